@@ -83,9 +83,9 @@ fn bench_cold_solve<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         bench.iter(|| {
             ws.pressure.fill(0.0);
             ws.void_fraction.fill(0.0);
-            let (mut state, scratch) = ws.split();
+            let (mut state, mut scratch) = ws.split();
             black_box(
-                b.solve_position(&op, e, &mut state, scratch)
+                b.solve_position(&op, e, &mut state, &mut scratch)
                     .expect("solve"),
             )
         })

@@ -21,25 +21,53 @@
 //! film, `δP_k = (−Φ_k − b_k δr_k)/a_k` in the cavitated zone). What is left is
 //! one unknown per node with the 5-point sparsity of the mass balance: with
 //! axial-fastest numbering a block-tridiagonal matrix with cyclic corners,
-//! solved directly by [`bigend_kernel::linalg::solve_block_cyclic`] in
+//! factored directly by [`bigend_kernel::linalg::factor_block_cyclic`] in
 //! `O(Nθ Nz³)`. This is the Schur complement of the Newton system, not an
 //! approximation of it: the iterates are those of Newton on `(P, r)`.
+//!
+//! **Load balance in the same Newton system** ([`bigend_kernel::coupled`]).
+//! For a prescribed load the journal position `x = e/c` joins the unknowns
+//! and the load balance `F(P, x) = 0` the equations. With the reduced film
+//! Jacobian `J` (one unknown `u_k` per node), the border columns
+//! `B = ∂R/∂x`, the load rows `G = ∂F/∂u` (through the elimination:
+//! `∂F/∂P_k` where `u_k = δP_k`, times the elimination slope where
+//! `u_k = δr_k`) and `E = ∂F/∂x`:
+//!
+//! ```text
+//! [ J  B ] [δu]   [−R]        J X₀ = −R,  J X_c = B_c  (one factorisation),
+//! [ G  E ] [δx] = [−F]   ⇒    (E − G X) δx = −F − G X₀,   δu = X₀ − X δx.
+//! ```
+//!
+//! The line search then runs on the merit with the load residual added,
+//! `(w F)²` with `w = tol/tol_F` so that every part weighs the same at
+//! convergence, moving the gap with `x` at every trial (the step is capped
+//! at three quarters of the way to the bore wall). The border joins once the
+//! film at the start position has settled (scaled residuals below
+//! `COUPLING_THRESHOLD`); if a bordered line search still stalls (far from
+//! a heavy load's position on a cold start, where the load map is strongly
+//! nonlinear), the solve goes on with the outer iteration
+//! ([`bigend_kernel::coupled::solve_outer`]) from the start position.
 //!
 //! **Globalisation.** Backtracking line search ("backstepping") on the merit
 //! `ψ = ½ Σ_k [(R_k/(12 A_k))² + Φ_k²]` with the Armijo condition
 //! `ψ(x + λ δ) ≤ (1 − 2·10⁻⁴ λ) ψ(x)`, halving `λ` down to `2⁻³⁰`.
 //!
 //! **Convergence** when `max_k |R_k|/(12 A_k)` and `max_k |Φ_k|` are both
-//! below the tolerance of [`bigend_kernel::film::SolverSettings`].
+//! below the tolerance of [`bigend_kernel::film::SolverSettings`] (and
+//! `|F|` below the load tolerance of the border).
 
 use bigend_kernel::Real;
+use bigend_kernel::coupled::{BorderedFilm, CoupledReport, solve_outer, solve2, wall_cap};
 use bigend_kernel::error::{KernelError, Solver};
 use bigend_kernel::film::{
-    FilmFields, FilmProblem, FilmReport, TimeTerm, apply_dirichlet, fischer_burmeister,
+    FilmFields, FilmProblem, FilmReport, LoadBalance, apply_dirichlet, fischer_burmeister,
     for_each_face, node_residual, prepare_fields, residual_norms,
 };
 use bigend_kernel::grid::Grid;
-use bigend_kernel::linalg::{block_cyclic_scratch, solve_block_cyclic};
+use bigend_kernel::linalg::{
+    BlockCyclicLu, block_cyclic_factor_len, block_cyclic_pivots_len, factor_block_cyclic,
+};
+use bigend_kernel::memory::{MemReq, Memory};
 use bigend_kernel::models::CavitationModel;
 use bigend_kernel::scalar::{cst, to_f64};
 use bigend_kernel::supply::NodeCondition;
@@ -49,10 +77,22 @@ use bigend_kernel::supply::NodeCondition;
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Complementarity;
 
-/// Smallest line-search step before a step is taken regardless.
-const MIN_STEP_HALVINGS: u32 = 30;
+/// Film residual (scaled mass and pair residuals) below which the load
+/// balance joins the Newton system of a bordered solve: until then the
+/// film's own Newton runs at the start position, whose linearisation is
+/// far off (a cold start) and would mislead the position.
+const COUPLING_THRESHOLD: f64 = 1e-6;
 
-/// Per-node scratch arrays, carved out of the caller's slice.
+/// Line-search halvings after which a bordered Newton step counts as
+/// stalled: the load map is too nonlinear for its linearisation here (a cold
+/// start far from a heavy load's position), and the solve falls back to the
+/// outer iteration, which re-solves the film at every trial position.
+const STALL_HALVINGS: u32 = 6;
+
+/// Line-search halvings after which a step is taken regardless.
+const MAX_STEP_HALVINGS: u32 = 30;
+
+/// Per-node arrays and factor storage, carved out of the caller's memory.
 struct Buffers<'s, T> {
     diag: &'s mut [T],
     lower: &'s mut [T],
@@ -62,53 +102,95 @@ struct Buffers<'s, T> {
     offset: &'s mut [T],
     slope: &'s mut [T],
     /// 1 where the primary unknown is `δr`, 0 where it is `δP`, for each node.
-    primary_is_void: &'s mut [T],
+    primary_is_void: &'s mut [u8],
     trial_p: &'s mut [T],
     trial_r: &'s mut [T],
-    linear: &'s mut [T],
+    factors: &'s mut [T],
+    pivots: &'s mut [usize],
 }
 
-fn layout(grid_len: usize, n_theta: usize, n_z: usize) -> [usize; 10] {
-    let n = grid_len;
-    [
-        n * n_z,
-        n,
-        n,
-        n,
-        n,
-        n,
-        n,
-        n,
-        n,
-        block_cyclic_scratch(n_theta, n_z),
-    ]
+/// Memory of the film Newton on `grid` (the bordered one adds two columns).
+fn film_memory<G: Real>(grid: &Grid<G>) -> MemReq {
+    let (n, nt, nz) = (grid.len(), grid.n_theta(), grid.n_z());
+    MemReq::reals(n * nz + 8 * n + block_cyclic_factor_len(nt, nz))
+        .and(MemReq::indices(block_cyclic_pivots_len(nt, nz)))
+        .and(MemReq::flags(n))
 }
 
 impl<'s, T: Real> Buffers<'s, T> {
-    fn carve<G: Real>(grid: &Grid<G>, scratch: &'s mut [T]) -> Self {
-        let sizes = layout(grid.len(), grid.n_theta(), grid.n_z());
-        let (diag, rest) = scratch.split_at_mut(sizes[0]);
-        let (lower, rest) = rest.split_at_mut(sizes[1]);
-        let (upper, rest) = rest.split_at_mut(sizes[2]);
-        let (rhs, rest) = rest.split_at_mut(sizes[3]);
-        let (offset, rest) = rest.split_at_mut(sizes[4]);
-        let (slope, rest) = rest.split_at_mut(sizes[5]);
-        let (primary_is_void, rest) = rest.split_at_mut(sizes[6]);
-        let (trial_p, rest) = rest.split_at_mut(sizes[7]);
-        let (trial_r, rest) = rest.split_at_mut(sizes[8]);
-        let (linear, _) = rest.split_at_mut(sizes[9]);
-        Self {
-            diag,
-            lower,
-            upper,
-            rhs,
-            offset,
-            slope,
-            primary_is_void,
-            trial_p,
-            trial_r,
-            linear,
-        }
+    fn carve(n: usize, nt: usize, nz: usize, mem: &mut Memory<'s, T>) -> Result<Self, KernelError> {
+        Ok(Self {
+            diag: mem.take_reals(n * nz)?,
+            lower: mem.take_reals(n)?,
+            upper: mem.take_reals(n)?,
+            rhs: mem.take_reals(n)?,
+            offset: mem.take_reals(n)?,
+            slope: mem.take_reals(n)?,
+            primary_is_void: mem.take_flags(n)?,
+            trial_p: mem.take_reals(n)?,
+            trial_r: mem.take_reals(n)?,
+            factors: mem.take_reals(block_cyclic_factor_len(nt, nz))?,
+            pivots: mem.take_indices(block_cyclic_pivots_len(nt, nz))?,
+        })
+    }
+}
+
+/// A film problem with no border, for [`CavitationModel::solve`].
+struct Unbordered<'p, T>(FilmProblem<'p, T>);
+
+impl<T: Real> BorderedFilm<T> for Unbordered<'_, T> {
+    fn problem(&self) -> FilmProblem<'_, T> {
+        self.0
+    }
+    fn border(&self) -> [T; 2] {
+        [T::zero(); 2]
+    }
+    fn set_border(&mut self, _x: [T; 2]) -> Result<(), KernelError> {
+        Ok(())
+    }
+    fn residual(&self, _p: &[T]) -> [T; 2] {
+        [T::zero(); 2]
+    }
+    fn tolerance(&self) -> T {
+        T::one()
+    }
+    fn load_magnitude(&self) -> T {
+        T::one()
+    }
+    fn load_row(&self, _k: usize) -> [T; 2] {
+        [T::zero(); 2]
+    }
+    fn jacobian(
+        &mut self,
+        _p: &[T],
+        _r: &[T],
+        _columns: [&mut [T]; 2],
+    ) -> Result<[[T; 2]; 2], KernelError> {
+        Ok([[T::one(), T::zero()], [T::zero(), T::one()]])
+    }
+}
+
+/// Merit of a state: `ψ` and the three max-norms (mass, pair, load).
+#[derive(Debug, Clone, Copy)]
+struct Merit<T> {
+    psi: T,
+    mass: T,
+    comp: T,
+    load: T,
+}
+
+/// The merit at `(p, r)` and the border's current position (`weight`
+/// scales the load residual; 0 for an unbordered solve).
+fn merit<T: Real, B: BorderedFilm<T>>(border: &B, p: &[T], r: &[T], weight: T) -> Merit<T> {
+    let norms = residual_norms(&border.problem(), p, r);
+    let f = border.residual(p);
+    let load = (f[0] * f[0] + f[1] * f[1]).sqrt();
+    let wf = weight * load;
+    Merit {
+        psi: (norms.sum_of_squares + wf * wf) * cst(0.5),
+        mass: norms.mass,
+        comp: norms.complementarity,
+        load,
     }
 }
 
@@ -123,16 +205,6 @@ fn fb_gradient<T: Real>(a: T, b: T) -> (T, T) {
         let g = T::one() - cst::<T>(core::f64::consts::FRAC_1_SQRT_2);
         (g, g)
     }
-}
-
-/// Merit `ψ` and the two max-norms of the residual, for fields `p`, `r`.
-fn merit<T: Real>(problem: &FilmProblem<'_, T>, p: &[T], r: &[T]) -> (T, T, T) {
-    let norms = residual_norms(problem, p, r);
-    (
-        norms.sum_of_squares * cst(0.5),
-        norms.mass,
-        norms.complementarity,
-    )
 }
 
 impl Complementarity {
@@ -150,25 +222,24 @@ impl Complementarity {
                 if problem.condition(i, j) != NodeCondition::Free {
                     buf.offset[k] = T::zero();
                     buf.slope[k] = T::zero();
-                    buf.primary_is_void[k] = T::zero();
+                    buf.primary_is_void[k] = 0;
                     continue;
                 }
                 let phi = fischer_burmeister(p[k], r[k]);
                 let (a, b) = fb_gradient(p[k], r[k]);
                 if b.abs() >= a.abs() {
                     // Primary δP, δr = (−Φ − a δP)/b.
-                    buf.primary_is_void[k] = T::zero();
+                    buf.primary_is_void[k] = 0;
                     buf.offset[k] = -phi / b;
                     buf.slope[k] = -a / b;
                 } else {
                     // Primary δr, δP = (−Φ − b δr)/a.
-                    buf.primary_is_void[k] = T::one();
+                    buf.primary_is_void[k] = 1;
                     buf.offset[k] = -phi / a;
                     buf.slope[k] = -b / a;
                 }
             }
         }
-        let twelve: T = cst(12.0);
         for i in 0..nt {
             let block = &mut buf.diag[i * nz * nz..(i + 1) * nz * nz];
             for j in 0..nz {
@@ -181,17 +252,13 @@ impl Complementarity {
                 let mut rhs = -node_residual(problem, p, r, i, j);
                 // Raw Jacobian entries of the mass row: self, then each face.
                 let mut jp_self = T::zero();
-                let mut jr_self = match problem.time {
-                    TimeTerm::Steady => T::zero(),
-                    TimeTerm::BackwardEuler { dt, .. } => {
-                        -twelve * grid.area(j) * problem.content_gap(k) / dt
-                    }
-                };
+                // ∂R/∂r_k of the storage term s_new θ_k − s_old.
+                let mut jr_self = -problem.storage(k, j).0;
                 let (offset, slope, void_primary) =
                     (&*buf.offset, &*buf.slope, &*buf.primary_is_void);
                 // Coefficient of node m's primary unknown given raw ∂R/∂P_m, ∂R/∂r_m; constants go to rhs.
                 let fold = |jp: T, jr: T, m: usize, rhs: &mut T| -> T {
-                    if void_primary[m] > T::zero() {
+                    if void_primary[m] != 0 {
                         *rhs -= jp * offset[m];
                         jp * slope[m] + jr
                     } else {
@@ -236,77 +303,248 @@ impl Complementarity {
 impl<T: Real> CavitationModel<T> for Complementarity {
     const NAME: &'static str = "complementarity";
 
-    fn scratch_len(&self, grid: &Grid<T>) -> usize {
-        layout(grid.len(), grid.n_theta(), grid.n_z()).iter().sum()
+    fn memory(&self, grid: &Grid<T>) -> MemReq {
+        film_memory(grid)
     }
 
     fn solve(
         &self,
         problem: &FilmProblem<'_, T>,
         fields: &mut FilmFields<'_, T>,
-        scratch: &mut [T],
+        memory: Memory<'_, T>,
     ) -> Result<FilmReport<T>, KernelError> {
-        let grid = problem.grid;
-        let n = grid.len();
-        let (p, r) = prepare_fields(problem, fields, scratch, self.scratch_len(grid))?;
-        let mut buf = Buffers::carve(grid, scratch);
-        apply_dirichlet(problem, p, r);
-        let tol = problem.settings.tolerance;
-        let (mut psi, mut mass, mut comp) = merit(problem, p, r);
-        let mut iterations = 0u32;
-        while mass > tol || comp > tol {
-            if iterations >= problem.settings.max_iterations {
-                return Err(KernelError::NotConverged {
-                    solver: Solver::Film,
-                    iterations,
-                    residual: to_f64(mass.max(comp)),
-                });
+        match newton(&mut Unbordered(*problem), false, fields, memory)? {
+            Newton::Converged(report) => Ok(report.film),
+            // Only a bordered line search stalls; kept total for the type.
+            Newton::Stalled { iterations } => Err(KernelError::NotConverged {
+                solver: Solver::Film,
+                iterations,
+                residual: f64::NAN,
+            }),
+        }
+    }
+
+    fn coupled_memory(&self, grid: &Grid<T>) -> MemReq {
+        let outer = bigend_kernel::coupled::outer_memory(self, grid);
+        let bordered = film_memory(grid).and(MemReq::reals(2 * grid.len()));
+        MemReq {
+            reals: outer.reals.max(bordered.reals),
+            indices: outer.indices.max(bordered.indices),
+            flags: outer.flags.max(bordered.flags),
+        }
+    }
+
+    fn solve_coupled<B: BorderedFilm<T>>(
+        &self,
+        border: &mut B,
+        fields: &mut FilmFields<'_, T>,
+        mut memory: Memory<'_, T>,
+    ) -> Result<CoupledReport<T>, KernelError> {
+        if border.problem().settings.load_balance == LoadBalance::Outer {
+            return solve_outer(self, border, fields, memory);
+        }
+        let start = border.border();
+        match newton(border, true, fields, memory.reborrow())? {
+            Newton::Converged(report) => Ok(report),
+            Newton::Stalled { iterations } => {
+                // Fall back to the outer iteration from the start position.
+                border.set_border(start)?;
+                let mut report = solve_outer(self, border, fields, memory)?;
+                report.iterations += iterations;
+                report.film_iterations += iterations;
+                report.factorizations += iterations;
+                Ok(report)
             }
-            iterations += 1;
-            Self::assemble(problem, p, r, &mut buf);
-            solve_block_cyclic(
-                grid.n_theta(),
-                grid.n_z(),
-                buf.lower,
-                buf.diag,
-                buf.upper,
-                buf.rhs,
-                buf.linear,
-            )?;
-            // Recover (δP, δr) in place: rhs ← δP, offset ← δr.
-            for k in 0..n {
-                let u = buf.rhs[k];
-                let other = buf.offset[k] + buf.slope[k] * u;
-                if buf.primary_is_void[k] > T::zero() {
-                    buf.rhs[k] = other;
-                    buf.offset[k] = u;
+        }
+    }
+}
+
+/// Newton on the film, bordered by the load balance when `bordered` (module docs).
+fn newton<T: Real, B: BorderedFilm<T>>(
+    border: &mut B,
+    bordered: bool,
+    fields: &mut FilmFields<'_, T>,
+    mut mem: Memory<'_, T>,
+) -> Result<Newton<T>, KernelError> {
+    let (nt, nz, n, settings) = {
+        let problem = border.problem();
+        let g = problem.grid;
+        (g.n_theta(), g.n_z(), g.len(), problem.settings)
+    };
+    let need = if bordered {
+        film_memory(border.problem().grid).and(MemReq::reals(2 * n))
+    } else {
+        film_memory(border.problem().grid)
+    };
+    let (p, r) = prepare_fields(&border.problem(), fields, &mem, need)?;
+    apply_dirichlet(&border.problem(), p, r);
+    let mut buf = Buffers::carve(n, nt, nz, &mut mem)?;
+    let mut columns = if bordered {
+        Some([mem.take_reals(n)?, mem.take_reals(n)?])
+    } else {
+        None
+    };
+    let tol = settings.tolerance;
+    let tol_load = border.tolerance();
+    let load_weight = tol / tol_load;
+    // The border joins once the film at the start position has settled.
+    let mut coupled = false;
+    let mut weight = T::zero();
+    let mut now = merit(border, p, r, weight);
+    let mut iterations = 0u32;
+    let converged = |m: &Merit<T>, coupled: bool| {
+        m.mass <= tol && m.comp <= tol && (!bordered || (coupled && m.load <= tol_load))
+    };
+    while !converged(&now, coupled) {
+        if iterations >= settings.max_iterations {
+            let film_done = now.mass <= tol && now.comp <= tol;
+            return Err(KernelError::NotConverged {
+                solver: if film_done {
+                    Solver::LoadBalance
                 } else {
-                    buf.offset[k] = other;
+                    Solver::Film
+                },
+                iterations,
+                residual: to_f64(if film_done {
+                    now.load / border.load_magnitude()
+                } else {
+                    now.mass.max(now.comp)
+                }),
+            });
+        }
+        if bordered && !coupled && now.mass.max(now.comp) <= cst::<T>(COUPLING_THRESHOLD) {
+            coupled = true;
+            weight = load_weight;
+            now = merit(border, p, r, weight);
+            if converged(&now, coupled) {
+                break;
+            }
+        }
+        iterations += 1;
+        let dfdx = match columns.as_mut().filter(|_| coupled) {
+            Some([c0, c1]) => border.jacobian(p, r, [&mut **c0, &mut **c1])?,
+            None => [[T::zero(); 2]; 2],
+        };
+        Complementarity::assemble(&border.problem(), p, r, &mut buf);
+        factor_block_cyclic(
+            nt,
+            nz,
+            buf.lower,
+            buf.diag,
+            buf.upper,
+            buf.factors,
+            buf.pivots,
+        )?;
+        let lu = BlockCyclicLu {
+            n: nt,
+            m: nz,
+            lower: buf.lower,
+            diag: buf.diag,
+            upper: buf.upper,
+            factors: buf.factors,
+            pivots: buf.pivots,
+        };
+        lu.solve(buf.rhs)?;
+        let mut dx = [T::zero(); 2];
+        if let Some([c0, c1]) = columns.as_mut().filter(|_| coupled) {
+            lu.solve(c0)?;
+            lu.solve(c1)?;
+            // Border rows through the elimination: δP_k = a_k + b_k u_k.
+            let f = border.residual(p);
+            let mut schur = dfdx;
+            let mut rhs = [-f[0], -f[1]];
+            for k in 0..n {
+                let row = border.load_row(k);
+                let (a, b) = if buf.primary_is_void[k] != 0 {
+                    (buf.offset[k], buf.slope[k])
+                } else {
+                    (T::zero(), T::one())
+                };
+                for q in 0..2 {
+                    let g = row[q] * b;
+                    rhs[q] -= row[q] * a + g * buf.rhs[k];
+                    schur[q][0] -= g * c0[k];
+                    schur[q][1] -= g * c1[k];
                 }
             }
-            let mut lambda = T::one();
-            let mut halvings = 0;
-            loop {
+            dx = solve2(schur, rhs).ok_or(KernelError::NotConverged {
+                solver: Solver::LoadBalance,
+                iterations,
+                residual: to_f64(now.load / border.load_magnitude()),
+            })?;
+            for k in 0..n {
+                buf.rhs[k] -= c0[k] * dx[0] + c1[k] * dx[1];
+            }
+        }
+        // Recover (δP, δr) in place: rhs ← δP, offset ← δr.
+        for k in 0..n {
+            let u = buf.rhs[k];
+            let other = buf.offset[k] + buf.slope[k] * u;
+            if buf.primary_is_void[k] != 0 {
+                buf.rhs[k] = other;
+                buf.offset[k] = u;
+            } else {
+                buf.offset[k] = other;
+            }
+        }
+        let x = border.border();
+        let mut lambda = if coupled { wall_cap(x, dx) } else { T::one() };
+        let mut halvings = 0;
+        loop {
+            let trial_x = [x[0] + lambda * dx[0], x[1] + lambda * dx[1]];
+            let moved = !coupled || border.set_border(trial_x).is_ok();
+            if moved {
                 for k in 0..n {
                     buf.trial_p[k] = p[k] + lambda * buf.rhs[k];
                     buf.trial_r[k] = r[k] + lambda * buf.offset[k];
                 }
-                let (psi_t, mass_t, comp_t) = merit(problem, buf.trial_p, buf.trial_r);
-                let armijo = psi_t <= (T::one() - cst::<T>(2e-4) * lambda) * psi;
-                if (armijo && psi_t.is_finite()) || halvings >= MIN_STEP_HALVINGS {
+                let trial = merit(border, buf.trial_p, buf.trial_r, weight);
+                let armijo = trial.psi <= (T::one() - cst::<T>(2e-4) * lambda) * now.psi;
+                if (armijo && trial.psi.is_finite()) || halvings >= MAX_STEP_HALVINGS {
                     p.copy_from_slice(buf.trial_p);
                     r.copy_from_slice(buf.trial_r);
-                    (psi, mass, comp) = (psi_t, mass_t, comp_t);
+                    now = trial;
                     break;
                 }
-                lambda *= cst(0.5);
-                halvings += 1;
             }
+            if coupled && halvings >= STALL_HALVINGS {
+                // The linearised load map is too far off here: back to the
+                // last accepted point, and let the caller fall back.
+                border.set_border(x)?;
+                return Ok(Newton::Stalled { iterations });
+            }
+            lambda *= cst(0.5);
+            halvings += 1;
         }
-        Ok(FilmReport {
-            iterations,
-            mass_residual: mass,
-            complementarity_residual: comp,
-        })
     }
+    let film = FilmReport {
+        iterations,
+        factorizations: iterations,
+        mass_residual: now.mass,
+        complementarity_residual: now.comp,
+    };
+    Ok(Newton::Converged(CoupledReport {
+        film,
+        iterations,
+        film_solves: 1,
+        film_iterations: iterations,
+        factorizations: iterations,
+        load_residual: if bordered {
+            now.load / border.load_magnitude()
+        } else {
+            T::zero()
+        },
+    }))
+}
+
+/// How the Newton iteration ended.
+enum Newton<T> {
+    /// Converged.
+    Converged(CoupledReport<T>),
+    /// A bordered line search stalled after `iterations` Newton iterations
+    /// (fields and border at the last accepted point).
+    Stalled {
+        /// Newton iterations (= factorisations) done.
+        iterations: u32,
+    },
 }

@@ -117,10 +117,11 @@
 use bigend_kernel::Real;
 use bigend_kernel::error::{InputField, KernelError, Solver};
 use bigend_kernel::film::{
-    FilmFields, FilmProblem, FilmReport, TimeTerm, apply_dirichlet, for_each_face, prepare_fields,
+    FilmFields, FilmProblem, FilmReport, apply_dirichlet, for_each_face, prepare_fields,
     residual_norms,
 };
 use bigend_kernel::grid::{AxialBoundary, Grid};
+use bigend_kernel::memory::{MemReq, Memory};
 use bigend_kernel::models::CavitationModel;
 use bigend_kernel::scalar::{cst, from_usize, to_f64};
 use bigend_kernel::supply::NodeCondition;
@@ -273,9 +274,9 @@ mod slot {
     pub const THETA_COEF: usize = 8;
     /// `1/b_k` (0 when `b_k = 0`).
     pub const INV_THETA_COEF: usize = 9;
-    /// Storage term of a full node, `12 A_k (H_k − m_old,k)/Δτ` (0 when steady).
+    /// Storage term of a full node, `12 A_k (a₀ H_k − m_hist,k)/Δτ` (0 when steady).
     pub const STORAGE_FULL: usize = 10;
-    /// `12 A_k m_old,k/Δτ` (0 when steady).
+    /// `12 A_k m_hist,k/Δτ` (0 when steady).
     pub const STORAGE_OLD: usize = 11;
     /// 1 for a free node, 0 for a Dirichlet node.
     pub const FREE: usize = 12;
@@ -286,7 +287,6 @@ mod slot {
 fn fill_coefficients<T: Real>(problem: &FilmProblem<'_, T>, co: &mut [T]) {
     let grid = problem.grid;
     let nz = grid.n_z();
-    let twelve: T = cst(12.0);
     for i in 0..grid.n_theta() {
         let next = grid.index(grid.next(i), 0);
         let prev = grid.index(grid.prev(i), 0);
@@ -317,14 +317,8 @@ fn fill_coefficients<T: Real>(problem: &FilmProblem<'_, T>, co: &mut [T]) {
                     rec[slot::COUETTE + face] = f.couette;
                 }
             });
-            let (s_gap, s_full, s_old) = match problem.time {
-                TimeTerm::Steady => (T::zero(), T::zero(), T::zero()),
-                TimeTerm::BackwardEuler { dt, content_old } => {
-                    let s = twelve * grid.area(j) / dt;
-                    let h = problem.content_gap(k);
-                    (s * h, s * (h - content_old[k]), s * content_old[k])
-                }
-            };
+            let (s_gap, s_old) = problem.storage(k, j);
+            let s_full = s_gap - s_old;
             let b = out + s_gap;
             rec[slot::INV_DIAG] = T::one() / diag;
             rec[slot::OUTFLOW] = out;
@@ -438,23 +432,23 @@ fn sweep<T: Real, const ESTIMATE: bool>(
 impl<T: Real> CavitationModel<T> for PTheta {
     const NAME: &'static str = "p-theta";
 
-    fn scratch_len(&self, grid: &Grid<T>) -> usize {
-        PER_NODE * grid.len()
+    fn memory(&self, grid: &Grid<T>) -> MemReq {
+        MemReq::reals(PER_NODE * grid.len())
     }
 
     fn solve(
         &self,
         problem: &FilmProblem<'_, T>,
         fields: &mut FilmFields<'_, T>,
-        scratch: &mut [T],
+        mut memory: Memory<'_, T>,
     ) -> Result<FilmReport<T>, KernelError> {
         let grid = problem.grid;
         let n = grid.len();
         let (p, r) = prepare_fields(
             problem,
             fields,
-            scratch,
-            CavitationModel::<T>::scratch_len(self, grid),
+            &memory,
+            CavitationModel::<T>::memory(self, grid),
         )?;
         // Start from an admissible state: P ≥ 0, 0 ≤ r ≤ 1, P r = 0.
         for (pk, rk) in p.iter_mut().zip(r.iter_mut()) {
@@ -466,7 +460,7 @@ impl<T: Real> CavitationModel<T> for PTheta {
             }
         }
         apply_dirichlet(problem, p, r);
-        let co = &mut scratch[..PER_NODE * n];
+        let co = memory.take_reals(PER_NODE * n)?;
         fill_coefficients(problem, co);
         let co = &*co;
         let forward = problem.speed >= T::zero();
@@ -482,6 +476,7 @@ impl<T: Real> CavitationModel<T> for PTheta {
             if mass <= tol && comp <= tol {
                 return Ok(FilmReport {
                     iterations: sweeps,
+                    factorizations: 0,
                     mass_residual: mass,
                     complementarity_residual: comp,
                 });
@@ -517,7 +512,7 @@ impl<T: Real> CavitationModel<T> for PTheta {
 mod tests {
     use super::*;
     use crate::Complementarity;
-    use bigend_kernel::film::{SolverSettings, residual_norms};
+    use bigend_kernel::film::{SolverSettings, TimeTerm, residual_norms};
     use bigend_kernel::supply::{SupplyRegion, SupplyShape};
 
     const NT: usize = 24;
@@ -542,15 +537,16 @@ mod tests {
     ) -> Result<Solved, KernelError> {
         let mut p = [0.0; N];
         let mut r = [0.0; N];
-        let mut scratch = [0.0; 8192];
-        assert!(model.scratch_len(problem.grid) <= scratch.len());
+        let (mut reals, mut indices, mut flags) = ([0.0; 16384], [0usize; N], [0u8; N]);
+        let need = model.memory(problem.grid);
+        assert!(need.reals <= reals.len() && need.indices <= indices.len());
         let report = model.solve(
             problem,
             &mut FilmFields {
                 pressure: &mut p,
                 void_fraction: &mut r,
             },
-            &mut scratch,
+            Memory::new(&mut reals, &mut indices, &mut flags),
         )?;
         Ok((p, r, report))
     }
@@ -573,6 +569,7 @@ mod tests {
             settings: SolverSettings::default(),
             average_flow: None,
             face_cache: None,
+            conditions: None,
         };
         let (p, r, report) = solve(&PTheta::default(), &problem(1.0)).unwrap();
         let (pc, rc, _) = solve(&Complementarity, &problem(1.0)).unwrap();
@@ -606,6 +603,7 @@ mod tests {
             settings: SolverSettings::default(),
             average_flow: None,
             face_cache: None,
+            conditions: None,
         };
         // No flow at all: the supply pressure everywhere (b_k = 0 nodes included).
         let (p, r, _) = solve(&PTheta::default(), &problem).unwrap();
@@ -614,10 +612,7 @@ mod tests {
         let content = [0.9; N];
         let opened = [1.0; N];
         problem.gap = &opened;
-        problem.time = TimeTerm::BackwardEuler {
-            dt: 1e-3,
-            content_old: &content,
-        };
+        problem.time = TimeTerm::backward_euler(1e-3, &content);
         let (p, r, _) = solve(&PTheta::default(), &problem).unwrap();
         let (pc, rc, _) = solve(&Complementarity, &problem).unwrap();
         assert!(r.iter().any(|v| *v > 0.05), "a cavity opens");
@@ -644,6 +639,7 @@ mod tests {
             settings: SolverSettings::default(),
             average_flow: None,
             face_cache: None,
+            conditions: None,
         };
         let bad = PTheta {
             relaxation: Relaxation::Fixed(2.0),
@@ -670,7 +666,7 @@ mod tests {
                     pressure: &mut p,
                     void_fraction: &mut r,
                 },
-                &mut short,
+                Memory::new(&mut short, &mut [], &mut []),
             ),
             Err(KernelError::BufferTooSmall { .. })
         ));

@@ -5,7 +5,7 @@
 use bigend_formulations::LinearContact;
 use bigend_formulations::greenwood_tripp::GreenwoodTripp;
 use bigend_kernel::bearing::{Bearing, BearingSpec, OperatingPoint, SupplySpec};
-use bigend_kernel::film::SolverSettings;
+use bigend_kernel::film::{LoadBalance, SolverSettings};
 use bigend_kernel::flow_factors::FlowFactors;
 use bigend_kernel::gap::{BoreProfile, Clearance, CrushRelief, Lemon};
 use bigend_kernel::models::{AsperityModel, CavitationModel, NoContact, NoDamage};
@@ -82,6 +82,7 @@ pub fn solver_settings(case: &Case) -> SolverSettings<f64> {
         max_iterations: case.solver.max_iterations,
         load_tolerance: case.solver.load_tolerance,
         couette: case.solver.couette,
+        load_balance: LoadBalance::default(),
     }
 }
 

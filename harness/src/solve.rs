@@ -27,6 +27,7 @@ use std::time::Instant;
 
 use bigend_formulations::{Complementarity, PTheta};
 use bigend_kernel::bearing::SteadySolution;
+use bigend_kernel::memory::MemReq;
 use bigend_kernel::models::{AsperityModel, CavitationModel};
 use bigend_kernel::workspace::Workspace;
 use bigend_kernel::{InputField, KernelError};
@@ -153,9 +154,9 @@ pub fn solve_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
 ) -> Result<Outcome, SolveError> {
     let start = Instant::now();
     let bearing = setup::build_bearing(case, grid, cavitation, asperity)?;
-    check_memory(grid, bearing.grid().len(), bearing.scratch_len())?;
+    check_memory(grid, bearing.grid().len(), bearing.memory())?;
     let mut ws = Workspace::new(&bearing);
-    let (mut state, scratch) = ws.split();
+    let (mut state, mut memory) = ws.split();
     let op = setup::operating_point(case);
     let c_op = bearing.clearance();
     let (solution, balance) = match case.steady.target {
@@ -164,12 +165,15 @@ pub fn solve_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
             angle_deg,
         } => {
             let e = setup::position_displacement(eccentricity_ratio, angle_deg, c_op);
-            (bearing.solve_position(&op, e, &mut state, scratch)?, None)
+            (
+                bearing.solve_position(&op, e, &mut state, &mut memory)?,
+                None,
+            )
         }
         SteadyTarget::Load { load_n } => {
             let e0 = setup::load_start(load_n, c_op, op.journal_speed);
             let eq = bearing
-                .solve_load(&op, load_n, e0, &mut state, scratch)
+                .solve_load(&op, load_n, e0, &mut state, &mut memory)
                 .map_err(|e| match e {
                     // The start point is valid, so an eccentricity error comes
                     // from the kernel's own iterates reaching the wall.
@@ -181,10 +185,10 @@ pub fn solve_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
                 })?;
             let balance = Balance {
                 target_n: load_n,
-                iterations: eq.iterations,
-                load_residual: eq.load_residual,
-                film_solves: eq.film_solves,
-                film_iterations: eq.film_iterations,
+                iterations: eq.balance.iterations,
+                load_residual: eq.balance.load_residual,
+                film_solves: eq.balance.film_solves,
+                film_iterations: eq.balance.film_iterations,
             };
             (eq.solution, Some(balance))
         }
@@ -200,10 +204,11 @@ pub fn solve_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     })
 }
 
-fn check_memory(grid: GridSize, nodes: usize, scratch: usize) -> Result<(), SolveError> {
-    // pressure, void fraction, gap, asperity pressure + scratch, f64 each.
-    let scalars = (4 * nodes as u128) + scratch as u128;
-    let bytes = scalars * 8;
+fn check_memory(grid: GridSize, nodes: usize, memory: MemReq) -> Result<(), SolveError> {
+    // pressure, void fraction, gap, asperity pressure + scratch scalars (f64),
+    // indices (usize) and flags (u8).
+    let scalars = (4 * nodes as u128) + memory.reals as u128;
+    let bytes = scalars * 8 + memory.indices as u128 * 8 + memory.flags as u128;
     if bytes > u128::from(MAX_SOLVER_BYTES) {
         return Err(SolveError::TooLarge {
             grid,
@@ -250,8 +255,8 @@ mod tests {
             circumferential: 8,
             axial: 3,
         };
-        assert!(check_memory(g, 24, 1000).is_ok());
-        let e = check_memory(g, 24, 2 << 30).unwrap_err();
+        assert!(check_memory(g, 24, MemReq::reals(1000)).is_ok());
+        let e = check_memory(g, 24, MemReq::reals(2 << 30)).unwrap_err();
         assert!(e.to_string().contains("GiB"), "{e}");
     }
 }

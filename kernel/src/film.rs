@@ -46,22 +46,51 @@
 use crate::error::{InputField, KernelError, check_len};
 use crate::flow_factors::{FlowFactors, phi_c};
 use crate::grid::Grid;
+use crate::memory::{MemReq, Memory};
 use crate::scalar::{Real, cst};
 use crate::supply::{NodeCondition, SupplyRegion, node_condition};
 
 /// Time discretisation of the film equation.
+///
+/// A transient step writes the rate of the liquid content `m = θ_f H_T` as
+/// one backward-differentiation formula,
+///
+/// ```text
+/// ∂m/∂τ ≈ (a₀ m − m_hist)/Δτ,
+/// ```
+///
+/// with the lead coefficient `a₀` and the history `m_hist` (a combination of
+/// earlier contents) prepared by the caller: backward Euler `a₀ = 1`,
+/// `m_hist = m_n`; BDF2 with step ratio `ω = Δτ_n/Δτ_{n−1}`
+/// `a₀ = (1 + 2ω)/(1 + ω)`, `m_hist = (1 + ω) m_n − ω²/(1 + ω) m_{n−1}`
+/// ([`crate::stepper::Integrator`]). The storage term of node `k` is then
+/// `12 A_k (a₀ θ_k H_T,k − m_hist,k)/Δτ` ([`FilmProblem::storage`]), the one
+/// place every formulation takes it from.
 #[derive(Debug, Clone, Copy)]
 pub enum TimeTerm<'a, T> {
     /// Steady state: no storage term.
     Steady,
-    /// One backward-Euler step of dimensionless length `dt = ω_ref Δt` from
-    /// the liquid content `θ_f H` per node of the previous step.
-    BackwardEuler {
-        /// Dimensionless step `ω_ref Δt`.
+    /// One implicit step of dimensionless length `dt = ω_ref Δt`.
+    Transient {
+        /// Dimensionless step `ω_ref Δt` (positive).
         dt: T,
-        /// `θ_f H` at every node at the previous step.
-        content_old: &'a [T],
+        /// Lead coefficient `a₀` of the new content (positive).
+        lead: T,
+        /// History `m_hist` at every node (see the type docs).
+        history: &'a [T],
     },
+}
+
+impl<'a, T: Real> TimeTerm<'a, T> {
+    /// One backward-Euler step of dimensionless length `dt` from the liquid
+    /// content `θ_f H_T` per node of the previous step.
+    pub fn backward_euler(dt: T, content_old: &'a [T]) -> Self {
+        Self::Transient {
+            dt,
+            lead: T::one(),
+            history: content_old,
+        }
+    }
 }
 
 /// Discretisation of the Couette (sliding) flux `Q_f θ_up` on a circumferential face.
@@ -92,6 +121,21 @@ pub struct SolverSettings<T> {
     pub load_tolerance: T,
     /// Discretisation of the Couette flux.
     pub couette: CouetteScheme,
+    /// How a prescribed load is balanced ([`crate::coupled`]).
+    pub load_balance: LoadBalance,
+}
+
+/// How the journal position is found for a prescribed load.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LoadBalance {
+    /// One Newton system for film and journal position (bordered Jacobian,
+    /// Schur complement) where the cavitation model has a Jacobian; models
+    /// without one (p-θ) use [`LoadBalance::Outer`]. The default.
+    #[default]
+    Monolithic,
+    /// An outer Newton iteration on the position around whole film solves
+    /// (finite-difference Jacobian, warm starts), for method comparison.
+    Outer,
 }
 
 impl<T: Real> Default for SolverSettings<T> {
@@ -103,6 +147,7 @@ impl<T: Real> Default for SolverSettings<T> {
             // eccentricity but only ~1e-9 near the wall (ε ≈ 0.98).
             load_tolerance: cst(1e-9),
             couette: CouetteScheme::Centred,
+            load_balance: LoadBalance::Monolithic,
         }
     }
 }
@@ -163,6 +208,45 @@ pub struct FilmProblem<'a, T> {
     /// Precomputed face coefficients ([`fill_face_cache`]) for this gap,
     /// speed and settings; `None` computes them on the fly.
     pub face_cache: Option<&'a [T]>,
+    /// Node conditions ([`fill_conditions`]) for these supplies; `None`
+    /// scans the supplies at every lookup.
+    pub conditions: Option<&'a [u8]>,
+}
+
+/// Node-mask code of a free node ([`fill_conditions`]).
+pub const NODE_FREE: u8 = 0;
+/// Node-mask code of an axial edge node.
+pub const NODE_EDGE: u8 = 1;
+/// Node-mask code of the first supply region; region `i` is `NODE_SUPPLY + i`.
+pub const NODE_SUPPLY: u8 = 2;
+
+/// Writes the condition of every node (free, edge, supply `i`) as a mask
+/// code, once per set of supplies, so that residuals need not scan them.
+///
+/// # Errors
+/// [`KernelError::BufferTooSmall`] if `out` is short.
+pub fn fill_conditions<T: Real>(
+    grid: &Grid<T>,
+    supplies: &[SupplyRegion<T>],
+    out: &mut [u8],
+) -> Result<(), KernelError> {
+    check_len("node conditions", out, grid.len())?;
+    for i in 0..grid.n_theta() {
+        for j in 0..grid.n_z() {
+            out[grid.index(i, j)] = match node_condition(grid, supplies, T::zero(), i, j) {
+                NodeCondition::Free => NODE_FREE,
+                NodeCondition::Edge(_) => NODE_EDGE,
+                NodeCondition::Supply { index, .. } => u8::try_from(index)
+                    .ok()
+                    .and_then(|i| NODE_SUPPLY.checked_add(i))
+                    .ok_or(KernelError::CapacityExceeded {
+                        which: "supply regions in a node mask",
+                        capacity: usize::from(u8::MAX - NODE_SUPPLY),
+                    })?,
+            };
+        }
+    }
+    Ok(())
 }
 
 impl<T: Real> FilmProblem<'_, T> {
@@ -200,21 +284,53 @@ impl<T: Real> FilmProblem<'_, T> {
         if let Some(cache) = self.face_cache {
             check_len("face cache", cache, FACE_CACHE_PER_NODE * n)?;
         }
-        if let TimeTerm::BackwardEuler { dt, content_old } = self.time {
-            if !(dt > T::zero() && dt.is_finite()) {
+        if let TimeTerm::Transient { dt, lead, history } = self.time {
+            let positive = |v: T| v > T::zero() && v.is_finite();
+            if !(positive(dt) && positive(lead)) {
                 return Err(KernelError::InvalidInput {
                     field: InputField::TimeStep,
                 });
             }
-            check_len("previous content", content_old, n)?;
+            check_len("content history", history, n)?;
+        }
+        if let Some(mask) = self.conditions {
+            check_len("node conditions", mask, n)?;
         }
         self.settings.validate()
     }
 
-    /// Condition (free, edge, supply) of node `(i, j)`.
+    /// Condition (free, edge, supply) of node `(i, j)`: from the node mask
+    /// when it is set, else by scanning the supplies.
     #[inline]
     pub fn condition(&self, i: usize, j: usize) -> NodeCondition<T> {
-        node_condition(self.grid, self.supplies, self.ambient, i, j)
+        match self.conditions {
+            Some(mask) => match mask[self.grid.index(i, j)] {
+                NODE_FREE => NodeCondition::Free,
+                NODE_EDGE => NodeCondition::Edge(self.ambient),
+                code => {
+                    let index = usize::from(code - NODE_SUPPLY);
+                    NodeCondition::Supply {
+                        index,
+                        pressure: self.supplies[index].pressure,
+                    }
+                }
+            },
+            None => node_condition(self.grid, self.supplies, self.ambient, i, j),
+        }
+    }
+
+    /// The storage term of node `k` (axial row `j`) as `(s_new, s_old)`:
+    /// `12 A_k (a₀ θ_k H_T,k − m_hist,k)/Δτ = s_new θ_k − s_old` ([`TimeTerm`]);
+    /// `(0, 0)` when steady.
+    #[inline]
+    pub fn storage(&self, k: usize, j: usize) -> (T, T) {
+        match self.time {
+            TimeTerm::Steady => (T::zero(), T::zero()),
+            TimeTerm::Transient { dt, lead, history } => {
+                let s = cst::<T>(12.0) * self.grid.area(j) / dt;
+                (s * lead * self.content_gap(k), s * history[k])
+            }
+        }
     }
 }
 
@@ -232,6 +348,8 @@ pub struct FilmFields<'a, T> {
 pub struct FilmReport<T> {
     /// Newton iterations (complementarity) or relaxation sweeps (p-θ).
     pub iterations: u32,
+    /// Factorisations of a film Jacobian (0 for relaxation models).
+    pub factorizations: u32,
     /// Largest local mass imbalance `max_k |R_k| / (12 A_k)`, a rate of change of
     /// `H` in units of `ω_ref`.
     pub mass_residual: T,
@@ -423,11 +541,8 @@ pub fn node_residual<T: Real>(
         let nb = f.neighbour;
         res += f.outflow(p[k], p[nb], theta_k, T::one() - r[nb]);
     });
-    if let TimeTerm::BackwardEuler { dt, content_old } = problem.time {
-        res += cst::<T>(12.0) * grid.area(j) * (theta_k * problem.content_gap(k) - content_old[k])
-            / dt;
-    }
-    res
+    let (s_new, s_old) = problem.storage(k, j);
+    res + s_new * theta_k - s_old
 }
 
 /// Writes the Dirichlet values (`P` fixed, `r = 0`) into the fields.
@@ -485,19 +600,19 @@ pub fn residual_norms<T: Real>(problem: &FilmProblem<'_, T>, p: &[T], r: &[T]) -
 ///
 /// # Errors
 /// The errors of [`FilmProblem::validate`], [`KernelError::BufferTooSmall`]
-/// for short fields or scratch (`scratch_needed` scalars), and
-/// [`InputField::Field`] for a non-finite initial guess.
+/// for short fields or memory (`needed`), and [`InputField::Field`] for a
+/// non-finite initial guess.
 pub fn prepare_fields<'f, T: Real>(
     problem: &FilmProblem<'_, T>,
     fields: &'f mut FilmFields<'_, T>,
-    scratch: &[T],
-    scratch_needed: usize,
+    memory: &Memory<'_, T>,
+    needed: MemReq,
 ) -> Result<(&'f mut [T], &'f mut [T]), KernelError> {
     problem.validate()?;
     let n = problem.grid.len();
     check_len("pressure", fields.pressure, n)?;
     check_len("void fraction", fields.void_fraction, n)?;
-    check_len("scratch", scratch, scratch_needed)?;
+    memory.check(needed)?;
     let p = &mut fields.pressure[..n];
     let r = &mut fields.void_fraction[..n];
     if p.iter().chain(r.iter()).any(|v| !v.is_finite()) {
@@ -612,6 +727,7 @@ mod tests {
             settings: SolverSettings::default(),
             average_flow: None,
             face_cache: None,
+            conditions: None,
         };
         assert!(node_residual(&prob, &p, &r, 3, 2).abs() < 1e-14);
         let mut n = 0;
@@ -640,6 +756,7 @@ mod tests {
                 factors: FlowFactors::equal_surfaces(3.0, GammaRule::Table).unwrap(),
             }),
             face_cache: None,
+            conditions: None,
         };
         let mut computed = [[0.0; 3]; 160];
         let mut n = 0;

@@ -54,14 +54,17 @@
 extern crate alloc;
 
 pub mod bearing;
+pub mod coupled;
 pub mod error;
 pub mod film;
 pub mod flow_factors;
 pub mod gap;
 pub mod grid;
 pub mod linalg;
+pub mod memory;
 pub mod models;
 pub mod scalar;
+pub mod stepper;
 pub mod supply;
 #[cfg(feature = "alloc")]
 pub mod workspace;

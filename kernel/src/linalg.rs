@@ -87,22 +87,23 @@
 //! Per block row: one LU (`2/3 m^3`), triangular solves for the `2m+1`
 //! right-hand-side columns of `G_i`, `H_i`, `y_i` (`≈ 4 m^3`) and one
 //! product `G_i Z_{i+1}` (`2 m^3`): about `(20/3) n m^3 ≈ 6.7 n m^3` flops
-//! overall, plus `O(n m^2)` for the diagonal couplings. Memory: the caller's
-//! `diag` (reused to hold `G_i`), `rhs` (reused to hold `y_i`, `z_i`, then
-//! `x`) and a scratch of `n m^2 + m` scalars (`H_i`/`Z_i` for
-//! `i = 0 .. n-2`, one `m×m` work block and `m` row scales), see
-//! [`block_cyclic_scratch`]. Nothing is allocated.
+//! overall, plus `O(n m^2)` for the diagonal couplings. A solve with the
+//! factors costs `O(n m^2)` per right-hand side.
 //!
-//! # Pivot storage
+//! # Factor and solve
 //!
-//! The block solver stores **no** pivot indices: the dense elimination applies
-//! each row interchange immediately to the right-hand sides it is solving
-//! for (the rows of `G_i`, `H_i` and `y_i`), exactly as LAPACK's `getrf`
-//! followed by `getrs` would, so the scratch can stay `&mut [T]` and no
-//! integer is ever encoded as a `T`. The public [`lu_factor_in_place`] and
-//! [`lu_factor_scaled_in_place`] record the interchanges in a
-//! `&mut [usize]` for later use by [`lu_solve_in_place`] /
-//! [`lu_solve_multi_in_place`].
+//! [`factor_block_cyclic`] keeps what a solve needs: the caller's `diag`
+//! holds the `G_i`, and a factor buffer of [`block_cyclic_factor_len`]
+//! scalars the LU factors of every `D~_i` and of `S`, the `Z_i` and the
+//! row scales; the row interchanges go to a `&mut [usize]` of
+//! [`block_cyclic_pivots_len`] entries (LAPACK `getrf` convention), so no
+//! integer is ever encoded as a `T`. [`BlockCyclicLu::solve`] then
+//! solves for any number of right-hand sides (a bordered Newton system needs
+//! three: the residual and two border columns). Nothing is allocated.
+//!
+//! The dense [`lu_factor_in_place`] / [`lu_factor_scaled_in_place`] and
+//! [`lu_solve_in_place`] / [`lu_solve_multi_in_place`] are the same block
+//! LU for a single dense matrix.
 
 use core::fmt;
 
@@ -163,17 +164,26 @@ impl fmt::Display for LinalgError {
 
 impl core::error::Error for LinalgError {}
 
-/// Scratch length (in scalars) that [`solve_block_cyclic`] needs for `n`
-/// blocks of size `m`: `n * m * m + m` (saturating on overflow, so an absurd
-/// request fails the length check instead of wrapping).
+/// Factor storage (in scalars) that [`factor_block_cyclic`] needs for `n`
+/// blocks of size `m`: `(2n - 1) m^2 + m` (saturating on overflow, so an
+/// absurd request fails the length check instead of wrapping).
 ///
-/// Layout: `n-1` dense `m×m` blocks for `H_i`/`Z_i`, one `m×m` work block
-/// that holds the LU factors of the block being eliminated, and `m` row
-/// scales for the scaled partial pivoting. No pivot indices are stored (see
-/// the module docs).
+/// Layout: the LU factors of the `n - 1` eliminated diagonal blocks and of
+/// the border Schur complement (`n m^2`), the `n - 1` blocks `Z_i` of the
+/// backward sweep, and `m` row scales for the scaled partial pivoting.
 #[must_use]
-pub const fn block_cyclic_scratch(n: usize, m: usize) -> usize {
-    n.saturating_mul(m).saturating_mul(m).saturating_add(m)
+pub const fn block_cyclic_factor_len(n: usize, m: usize) -> usize {
+    n.saturating_mul(2)
+        .saturating_sub(1)
+        .saturating_mul(m)
+        .saturating_mul(m)
+        .saturating_add(m)
+}
+
+/// Row interchanges [`factor_block_cyclic`] records: `m` per block row.
+#[must_use]
+pub const fn block_cyclic_pivots_len(n: usize, m: usize) -> usize {
+    n.saturating_mul(m)
 }
 
 /// `dst -= alpha * src` (elementwise over the common length).
@@ -320,7 +330,7 @@ fn lu_substitute<T: RealField + Copy>(a: &[T], m: usize, b: &mut [T], c: usize) 
 /// as LAPACK `getrf`), in place, of the row-major `m×m` matrix `a`.
 ///
 /// See [`lu_factor_scaled_in_place`] for the row-scaling-invariant variant
-/// used by [`solve_block_cyclic`].
+/// used by [`factor_block_cyclic`].
 ///
 /// On success `a` holds `L` (unit lower triangle, diagonal not stored) and
 /// `U` (upper triangle including the diagonal) with `P A = L U`, and
@@ -427,73 +437,89 @@ pub fn lu_solve_multi_in_place<T: RealField + Copy>(
     lu_substitute(a, m, b, nrhs);
 }
 
-/// Solves the cyclic block-tridiagonal system in place: on return `rhs`
-/// holds `x`.
+/// Length checks shared by [`factor_block_cyclic`] and [`BlockCyclicLu::solve`].
+/// `exact` slices must have exactly the needed length, the others at least it.
+fn check_lengths(
+    n: usize,
+    exact: &[(&'static str, usize, usize)],
+    at_least: &[(&'static str, usize, usize)],
+) -> Result<(), LinalgError> {
+    if n < 3 {
+        return Err(LinalgError::TooFewBlocks { n });
+    }
+    for &(which, needed, got) in exact {
+        if got != needed {
+            return Err(LinalgError::BadLength { which, needed, got });
+        }
+    }
+    for &(which, needed, got) in at_least {
+        if got < needed {
+            return Err(LinalgError::BadLength { which, needed, got });
+        }
+    }
+    Ok(())
+}
+
+/// Factors the cyclic block-tridiagonal matrix `(lower, diag, upper)` (see
+/// the module docs), keeping everything a later [`BlockCyclicLu::solve`]
+/// needs for any number of right-hand sides.
 ///
-/// * `lower`, `upper`: diagonals of `L_i`, `U_i`, length `n*m` each.
-/// * `diag`: the dense blocks `D_i`, row-major, length `n*m*m`. It is
-///   overwritten (used as factor storage); its contents on return are
-///   unspecified.
-/// * `rhs`: `b` on entry (length `n*m`), `x` on successful return.
-/// * `scratch`: at least [`block_cyclic_scratch`]`(n, m)` scalars; it may be
-///   longer (only the leading part is used). Its contents on entry do not
-///   matter.
+/// * `lower`, `upper`: diagonals of `L_i`, `U_i`, length `n*m` each (read only).
+/// * `diag`: the dense blocks `D_i`, row-major, length `n*m*m`; on return
+///   it holds the `G_i = D~_i^{-1} U_i` of the forward sweep (blocks
+///   `n-2`, `n-1` unspecified).
+/// * `factors`: at least [`block_cyclic_factor_len`]`(n, m)` scalars: the
+///   LU factors of every `D~_i` and of the border Schur complement `S`, the
+///   `Z_i` of the backward sweep and the row scales (contents on entry do
+///   not matter; it may be longer).
+/// * `pivots`: at least [`block_cyclic_pivots_len`]`(n, m)` row interchanges
+///   (`m` per block, LAPACK `getrf` convention).
 ///
-/// See the module documentation for the algorithm (bordered block Thomas
-/// elimination with scaled partial pivoting inside blocks, `≈ 6.7 n m^3` flops).
-/// For `m == 0` the system is empty and this returns `Ok(())` after the
-/// checks.
+/// Cost `≈ 6.7 n m^3` flops; nothing is allocated. For `m == 0` this
+/// returns `Ok(())` after the checks.
 ///
 /// # Errors
-///
-/// * [`LinalgError::TooFewBlocks`] if `n < 3` (checked first).
-/// * [`LinalgError::BadLength`] if a slice length is wrong (`diag`, `lower`,
-///   `upper`, `rhs` must match exactly; `scratch` must be long enough).
-/// * [`LinalgError::Singular`] if a block pivot is zero or not finite. In
-///   that case `diag`, `rhs` and `scratch` hold partial results.
-///
+/// [`LinalgError::TooFewBlocks`] if `n < 3` (checked first);
+/// [`LinalgError::BadLength`] for a slice of the wrong length (`diag`,
+/// `lower`, `upper` exactly; `factors`, `pivots` at least);
+/// [`LinalgError::Singular`] if a block pivot is zero or not finite.
 /// Nothing panics on bad input.
-pub fn solve_block_cyclic<T: RealField + Copy>(
+pub fn factor_block_cyclic<T: RealField + Copy>(
     n: usize,
     m: usize,
     lower: &[T],
     diag: &mut [T],
     upper: &[T],
-    rhs: &mut [T],
-    scratch: &mut [T],
+    factors: &mut [T],
+    pivots: &mut [usize],
 ) -> Result<(), LinalgError> {
-    if n < 3 {
-        return Err(LinalgError::TooFewBlocks { n });
-    }
     let nm = n.saturating_mul(m);
     let mm = m.saturating_mul(m);
-    let nmm = n.saturating_mul(mm);
-    let need_scratch = block_cyclic_scratch(n, m);
-    let check = |which: &'static str, needed: usize, got: usize, exact: bool| {
-        if got == needed || (!exact && got > needed) {
-            Ok(())
-        } else {
-            Err(LinalgError::BadLength { which, needed, got })
-        }
-    };
-    check("diag", nmm, diag.len(), true)?;
-    check("lower", nm, lower.len(), true)?;
-    check("upper", nm, upper.len(), true)?;
-    check("rhs", nm, rhs.len(), true)?;
-    check("scratch", need_scratch, scratch.len(), false)?;
+    let need = block_cyclic_factor_len(n, m);
+    check_lengths(
+        n,
+        &[
+            ("diag", n.saturating_mul(mm), diag.len()),
+            ("lower", nm, lower.len()),
+            ("upper", nm, upper.len()),
+        ],
+        &[
+            ("factors", need, factors.len()),
+            ("pivots", nm, pivots.len()),
+        ],
+    )?;
     if m == 0 {
         return Ok(());
     }
+    // Factor layout: LU of D~_0 .. D~_{n-2} and S, then Z_0 .. Z_{n-2}, then row scales.
+    let (lus, rest) = factors[..need].split_at_mut(n * mm);
+    let (zs, scale) = rest.split_at_mut((n - 1) * mm);
+    set_diagonal(&mut zs[..mm], m, &lower[..m]);
 
-    // Scratch layout: H_0 .. H_{n-2} (later Z_i), one work block, row scales.
-    let (hs, rest) = scratch[..need_scratch].split_at_mut((n - 1) * mm);
-    let (work, scale) = rest.split_at_mut(mm);
-    set_diagonal(&mut hs[..mm], m, &lower[..m]);
-
-    // ---- Forward sweep over block rows 0 .. n-2. ----
+    // ---- Forward sweep over block rows 0 .. n-2 (H_i kept in zs). ----
     for i in 0..n - 1 {
         let last = i == n - 2;
-        let (h_head, h_tail) = hs.split_at_mut((i + 1) * mm);
+        let (h_head, h_tail) = zs.split_at_mut((i + 1) * mm);
         let h_i = &mut h_head[i * mm..];
         if last {
             // C_{n-2} += U_{n-2}: row n-2 couples to the border directly.
@@ -503,90 +529,166 @@ pub fn solve_block_cyclic<T: RealField + Copy>(
         }
         let (d_head, d_tail) = diag.split_at_mut((i + 1) * mm);
         let d_i = &mut d_head[i * mm..];
-        let (r_head, r_tail) = rhs.split_at_mut((i + 1) * m);
-        let y_i = &mut r_head[i * m..];
-
-        // Factor D~_i in the work block; d_i receives G_i = D~_i^{-1} U_i.
-        work.copy_from_slice(d_i);
-        let singular = |row| LinalgError::Singular { block: i, row };
-        if last {
-            factor_with(work, m, Some(&mut *scale), |k, p| {
-                swap_rows(h_i, m, k, p);
-                y_i.swap(k, p);
-            })
-            .map_err(singular)?;
-        } else {
+        let lu = &mut lus[i * mm..(i + 1) * mm];
+        let piv = &mut pivots[i * m..(i + 1) * m];
+        lu.copy_from_slice(d_i);
+        factor_block(lu, m, piv, scale).map_err(|row| LinalgError::Singular { block: i, row })?;
+        if !last {
             set_diagonal(d_i, m, &upper[i * m..(i + 1) * m]);
-            factor_with(work, m, Some(&mut *scale), |k, p| {
-                swap_rows(h_i, m, k, p);
-                swap_rows(d_i, m, k, p);
-                y_i.swap(k, p);
-            })
-            .map_err(singular)?;
-            lu_substitute(work, m, d_i, m);
+            solve_block(lu, m, piv, d_i, m);
         }
-        lu_substitute(work, m, h_i, m);
-        lu_substitute(work, m, y_i, 1);
+        solve_block(lu, m, piv, h_i, m);
 
         if !last {
             // Eliminate x_i from block row i+1 (L_{i+1} is diagonal: row scaling).
             let l_next = &lower[(i + 1) * m..(i + 2) * m];
             let d_next = &mut d_tail[..mm];
             let h_next = &mut h_tail[..mm];
-            let b_next = &mut r_tail[..m];
             for (r, &l) in l_next.iter().enumerate() {
                 let rows = r * m..(r + 1) * m;
                 sub_scaled(&mut d_next[rows.clone()], l, &d_i[rows.clone()]);
                 for (hn, &h) in h_next[rows.clone()].iter_mut().zip(&h_i[rows]) {
                     *hn = -(l * h);
                 }
-                b_next[r] -= l * y_i[r];
             }
         }
     }
 
-    // ---- Backward sweep: Z_i = H_i - G_i Z_{i+1}, z_i = y_i - G_i z_{i+1}. ----
+    // ---- Backward sweep: Z_i = H_i - G_i Z_{i+1}. ----
     for i in (0..n - 2).rev() {
         let g_i = &diag[i * mm..(i + 1) * mm];
-        let (h_head, h_tail) = hs.split_at_mut((i + 1) * mm);
+        let (h_head, h_tail) = zs.split_at_mut((i + 1) * mm);
         let z_i = &mut h_head[i * mm..];
         let z_next = &h_tail[..mm];
-        let (r_head, r_tail) = rhs.split_at_mut((i + 1) * m);
-        let zv_i = &mut r_head[i * m..];
-        let zv_next = &r_tail[..m];
-        for ((z_row, g_row), zv) in z_i
-            .chunks_exact_mut(m)
-            .zip(g_i.chunks_exact(m))
-            .zip(zv_i.iter_mut())
-        {
-            for ((z_next_row, &g), &zn) in z_next.chunks_exact(m).zip(g_row).zip(zv_next) {
+        for (z_row, g_row) in z_i.chunks_exact_mut(m).zip(g_i.chunks_exact(m)) {
+            for (z_next_row, &g) in z_next.chunks_exact(m).zip(g_row) {
                 sub_scaled(z_row, g, z_next_row);
-                *zv -= g * zn;
             }
         }
     }
 
-    // ---- Border: S x_{n-1} = b_{n-1} - U_{n-1} z_0 - L_{n-1} z_{n-2}. ----
-    let (x_head, x_last) = rhs.split_at_mut((n - 1) * m);
-    let s = &mut diag[(n - 1) * mm..];
+    // ---- Border: S = D_{n-1} - U_{n-1} Z_0 - L_{n-1} Z_{n-2}. ----
+    let s = &mut lus[(n - 1) * mm..];
+    s.copy_from_slice(&diag[(n - 1) * mm..]);
     let u_last = &upper[(n - 1) * m..];
     let l_last = &lower[(n - 1) * m..];
-    let z_first = &hs[..mm];
-    let z_prev = &hs[(n - 2) * mm..];
-    let zv_first = &x_head[..m];
-    let zv_prev = &x_head[(n - 2) * m..];
     for r in 0..m {
         let rows = r * m..(r + 1) * m;
-        sub_scaled(&mut s[rows.clone()], u_last[r], &z_first[rows.clone()]);
-        sub_scaled(&mut s[rows.clone()], l_last[r], &z_prev[rows]);
-        x_last[r] -= u_last[r] * zv_first[r] + l_last[r] * zv_prev[r];
+        sub_scaled(&mut s[rows.clone()], u_last[r], &zs[rows.clone()]);
+        sub_scaled(&mut s[rows.clone()], l_last[r], &zs[(n - 2) * mm..][rows]);
     }
-    factor_with(s, m, Some(scale), |k, p| x_last.swap(k, p))
-        .map_err(|row| LinalgError::Singular { block: n - 1, row })?;
-    lu_substitute(s, m, x_last, 1);
+    factor_block(s, m, &mut pivots[(n - 1) * m..nm], scale)
+        .map_err(|row| LinalgError::Singular { block: n - 1, row })
+}
 
+/// A factored cyclic block-tridiagonal matrix: `lower`, `upper` as given
+/// to [`factor_block_cyclic`], `diag`, `factors` and `pivots` as it left them.
+#[derive(Debug, Clone, Copy)]
+pub struct BlockCyclicLu<'a, T> {
+    /// Number of block rows `n`.
+    pub n: usize,
+    /// Block size `m`.
+    pub m: usize,
+    /// Diagonals of `L_i`.
+    pub lower: &'a [T],
+    /// The `G_i` left in `diag` by the factorisation.
+    pub diag: &'a [T],
+    /// Diagonals of `U_i`.
+    pub upper: &'a [T],
+    /// The factor buffer.
+    pub factors: &'a [T],
+    /// The row interchanges.
+    pub pivots: &'a [usize],
+}
+
+impl<T: RealField + Copy> BlockCyclicLu<'_, T> {
+    /// Solves `A x = b` in place (`rhs`: `b` on entry, `x` on return,
+    /// length `n*m`). May be called any number of times for new right-hand
+    /// sides; costs `O(n m^2)`.
+    ///
+    /// # Errors
+    /// [`LinalgError::TooFewBlocks`] and [`LinalgError::BadLength`] as
+    /// [`factor_block_cyclic`] (and `rhs` must be `n*m` long).
+    pub fn solve(&self, rhs: &mut [T]) -> Result<(), LinalgError> {
+        solve_factored(self, rhs)
+    }
+}
+
+/// [`BlockCyclicLu::solve`].
+fn solve_factored<T: RealField + Copy>(
+    lu: &BlockCyclicLu<'_, T>,
+    rhs: &mut [T],
+) -> Result<(), LinalgError> {
+    let BlockCyclicLu {
+        n,
+        m,
+        lower,
+        diag,
+        upper,
+        factors,
+        pivots,
+    } = *lu;
+    let nm = n.saturating_mul(m);
+    let mm = m.saturating_mul(m);
+    let need = block_cyclic_factor_len(n, m);
+    check_lengths(
+        n,
+        &[
+            ("diag", n.saturating_mul(mm), diag.len()),
+            ("lower", nm, lower.len()),
+            ("upper", nm, upper.len()),
+            ("rhs", nm, rhs.len()),
+        ],
+        &[
+            ("factors", need, factors.len()),
+            ("pivots", nm, pivots.len()),
+        ],
+    )?;
+    if m == 0 {
+        return Ok(());
+    }
+    let (lus, rest) = factors[..need].split_at(n * mm);
+    let zs = &rest[..(n - 1) * mm];
+    // ---- Forward: y_i = D~_i^{-1} (b_i - L_i y_{i-1}). ----
+    for i in 0..n - 1 {
+        let (head, tail) = rhs.split_at_mut((i + 1) * m);
+        let y_i = &mut head[i * m..];
+        solve_block(
+            &lus[i * mm..(i + 1) * mm],
+            m,
+            &pivots[i * m..(i + 1) * m],
+            y_i,
+            1,
+        );
+        if i + 1 < n - 1 {
+            for ((b, &l), &y) in tail[..m].iter_mut().zip(&lower[(i + 1) * m..]).zip(&*y_i) {
+                *b -= l * y;
+            }
+        }
+    }
+    // ---- Backward: z_i = y_i - G_i z_{i+1}. ----
+    for i in (0..n - 2).rev() {
+        let (head, tail) = rhs.split_at_mut((i + 1) * m);
+        let z_i = &mut head[i * m..];
+        let z_next = &tail[..m];
+        for (z, g_row) in z_i
+            .iter_mut()
+            .zip(diag[i * mm..(i + 1) * mm].chunks_exact(m))
+        {
+            for (&g, &zn) in g_row.iter().zip(z_next) {
+                *z -= g * zn;
+            }
+        }
+    }
+    // ---- Border: S x_{n-1} = b_{n-1} - U_{n-1} z_0 - L_{n-1} z_{n-2}. ----
+    let (x_head, x_last) = rhs.split_at_mut((n - 1) * m);
+    for r in 0..m {
+        x_last[r] -=
+            upper[(n - 1) * m + r] * x_head[r] + lower[(n - 1) * m + r] * x_head[(n - 2) * m + r];
+    }
+    solve_block(&lus[(n - 1) * mm..], m, &pivots[(n - 1) * m..nm], x_last, 1);
     // ---- x_i = z_i - Z_i x_{n-1}. ----
-    for (x_i, z_i) in x_head.chunks_exact_mut(m).zip(hs.chunks_exact(mm)) {
+    for (x_i, z_i) in x_head.chunks_exact_mut(m).zip(zs.chunks_exact(mm)) {
         for (x, z_row) in x_i.iter_mut().zip(z_i.chunks_exact(m)) {
             let mut acc = T::zero();
             for (&z, &xl) in z_row.iter().zip(x_last.iter()) {
@@ -598,6 +700,29 @@ pub fn solve_block_cyclic<T: RealField + Copy>(
     Ok(())
 }
 
+/// Scaled-pivoting LU of one `m×m` block in place, interchanges into `pivots`.
+fn factor_block<T: RealField + Copy>(
+    a: &mut [T],
+    m: usize,
+    pivots: &mut [usize],
+    scale: &mut [T],
+) -> Result<(), usize> {
+    for (k, p) in pivots.iter_mut().enumerate() {
+        *p = k;
+    }
+    factor_with(a, m, Some(&mut scale[..m]), |k, p| pivots[k] = p)
+}
+
+/// Solves with one factored block for the row-major `m×c` matrix `b`.
+fn solve_block<T: RealField + Copy>(a: &[T], m: usize, pivots: &[usize], b: &mut [T], c: usize) {
+    for (k, &p) in pivots.iter().enumerate() {
+        if p > k {
+            swap_rows(b, c, k, p);
+        }
+    }
+    lu_substitute(a, m, b, c);
+}
+
 #[cfg(test)]
 mod tests {
     extern crate alloc;
@@ -606,6 +731,75 @@ mod tests {
     use alloc::vec::Vec;
 
     use super::*;
+
+    /// Factor and solve in one call (one right-hand side), checking the
+    /// `rhs` length first so that a failed call leaves it untouched.
+    fn solve_block_cyclic<T: RealField + Copy>(
+        n: usize,
+        m: usize,
+        lower: &[T],
+        diag: &mut [T],
+        upper: &[T],
+        rhs: &mut [T],
+        factors: &mut [T],
+    ) -> Result<(), LinalgError> {
+        let mut pivots = vec![usize::MAX; block_cyclic_pivots_len(n, m)];
+        if n >= 3 && rhs.len() != n * m {
+            return Err(LinalgError::BadLength {
+                which: "rhs",
+                needed: n * m,
+                got: rhs.len(),
+            });
+        }
+        factor_block_cyclic(n, m, lower, diag, upper, factors, &mut pivots)?;
+        let lu = BlockCyclicLu {
+            n,
+            m,
+            lower,
+            diag,
+            upper,
+            factors,
+            pivots: &pivots,
+        };
+        lu.solve(rhs)
+    }
+
+    /// One factorisation serves several right-hand sides, each solved to
+    /// rounding (the bordered Newton system needs three).
+    #[test]
+    fn one_factorisation_many_right_hand_sides() {
+        let (n, m) = (9, 4);
+        let sys = random_system(n, m, 0xfac7, true);
+        let mut diag = sys.diag.clone();
+        let mut factors = vec![f64::NAN; block_cyclic_factor_len(n, m)];
+        let mut pivots = vec![0; block_cyclic_pivots_len(n, m)];
+        factor_block_cyclic(
+            n,
+            m,
+            &sys.lower,
+            &mut diag,
+            &sys.upper,
+            &mut factors,
+            &mut pivots,
+        )
+        .unwrap();
+        let mut rng = Lcg(99);
+        for _ in 0..3 {
+            let x: Vec<f64> = (0..n * m).map(|_| rng.sym()).collect();
+            let mut b = apply(n, m, &sys.lower, &sys.diag, &sys.upper, &x);
+            let lu = BlockCyclicLu {
+                n,
+                m,
+                lower: &sys.lower,
+                diag: &diag,
+                upper: &sys.upper,
+                factors: &factors,
+                pivots: &pivots,
+            };
+            lu.solve(&mut b).unwrap();
+            assert!(max_rel_error(&b, &x) < 1e-12, "{}", max_rel_error(&b, &x));
+        }
+    }
 
     /// Deterministic 64-bit LCG (Knuth MMIX constants).
     struct Lcg(u64);
@@ -709,7 +903,7 @@ mod tests {
         let (n, m) = (sys.n, sys.m);
         let mut diag = sys.diag.clone();
         let mut rhs = sys.b.clone();
-        let mut scratch = vec![f64::NAN; block_cyclic_scratch(n, m)];
+        let mut scratch = vec![f64::NAN; block_cyclic_factor_len(n, m)];
         solve_block_cyclic(
             n,
             m,
@@ -803,7 +997,7 @@ mod tests {
         let sys = random_system(5, 3, 42, false);
         let mut diag = sys.diag.clone();
         let mut rhs = sys.b.clone();
-        let mut scratch = vec![0.0; block_cyclic_scratch(5, 3) + 17];
+        let mut scratch = vec![0.0; block_cyclic_factor_len(5, 3) + 17];
         solve_block_cyclic(
             5,
             3,
@@ -825,7 +1019,7 @@ mod tests {
             let upper: Vec<f32> = sys.upper.iter().map(|&v| v as f32).collect();
             let mut diag: Vec<f32> = sys.diag.iter().map(|&v| v as f32).collect();
             let mut rhs: Vec<f32> = sys.b.iter().map(|&v| v as f32).collect();
-            let mut scratch = vec![0.0f32; block_cyclic_scratch(n, m)];
+            let mut scratch = vec![0.0f32; block_cyclic_factor_len(n, m)];
             solve_block_cyclic(n, m, &lower, &mut diag, &upper, &mut rhs, &mut scratch).unwrap();
             let got: Vec<f64> = rhs.iter().map(|&v| f64::from(v)).collect();
             let err = max_rel_error(&got, &sys.x);
@@ -843,7 +1037,7 @@ mod tests {
         let upper = [-1.0; 3];
         let mut diag = [3.0; 3];
         let mut rhs = [1.0, 0.0, 0.0];
-        let mut scratch = [0.0; block_cyclic_scratch(3, 1)];
+        let mut scratch = [0.0; block_cyclic_factor_len(3, 1)];
         solve_block_cyclic(n, 1, &lower, &mut diag, &upper, &mut rhs, &mut scratch).unwrap();
         for (g, w) in rhs.iter().zip([0.5, 0.25, 0.25]) {
             assert!((g - w).abs() <= 1e-15, "{rhs:?}");
@@ -854,7 +1048,7 @@ mod tests {
         let upper = [-1.0; 4];
         let mut diag = [3.0; 4];
         let mut rhs = [3.0, 0.0, -3.0, 0.0];
-        let mut scratch = [0.0; block_cyclic_scratch(4, 1)];
+        let mut scratch = [0.0; block_cyclic_factor_len(4, 1)];
         solve_block_cyclic(4, 1, &lower, &mut diag, &upper, &mut rhs, &mut scratch).unwrap();
         for (g, w) in rhs.iter().zip([1.0, 0.0, -1.0, 0.0]) {
             assert!((g - w).abs() <= 1e-15, "{rhs:?}");
@@ -867,7 +1061,7 @@ mod tests {
         let upper = [-2.0; 9];
         let mut diag = [4.0; 9];
         let mut rhs = [1.0; 9];
-        let mut scratch = [0.0; block_cyclic_scratch(9, 1)];
+        let mut scratch = [0.0; block_cyclic_factor_len(9, 1)];
         solve_block_cyclic(n, 1, &lower, &mut diag, &upper, &mut rhs, &mut scratch).unwrap();
         assert!(rhs.iter().all(|&v| (v - 1.0).abs() <= 1e-14), "{rhs:?}");
     }
@@ -876,7 +1070,7 @@ mod tests {
     fn too_few_blocks() {
         let mut diag = [1.0; 2];
         let mut rhs = [1.0; 2];
-        let mut scratch = [0.0; block_cyclic_scratch(2, 1)];
+        let mut scratch = [0.0; block_cyclic_factor_len(2, 1)];
         let err = solve_block_cyclic(
             2,
             1,
@@ -898,7 +1092,7 @@ mod tests {
         let upper = vec![0.1; n * m];
         let mut diag = vec![1.0; n * m * m];
         let mut rhs = vec![1.0; n * m];
-        let mut scratch = vec![0.0; block_cyclic_scratch(n, m)];
+        let mut scratch = vec![0.0; block_cyclic_factor_len(n, m)];
         let bad = |which, needed, got| Err(LinalgError::BadLength { which, needed, got });
 
         let r = solve_block_cyclic(n, m, &lower, &mut diag[1..], &upper, &mut rhs, &mut scratch);
@@ -911,7 +1105,10 @@ mod tests {
         let r = solve_block_cyclic(n, m, &lower, &mut diag, &upper, &mut rhs[..3], &mut scratch);
         assert_eq!(r, bad("rhs", 8, 3));
         let r = solve_block_cyclic(n, m, &lower, &mut diag, &upper, &mut rhs, &mut scratch[1..]);
-        assert_eq!(r, bad("scratch", 18, 17));
+        assert_eq!(r, bad("factors", 30, 29));
+        let mut few = [0usize; 7];
+        let r = factor_block_cyclic(n, m, &lower, &mut diag, &upper, &mut scratch, &mut few);
+        assert_eq!(r, bad("pivots", 8, 7));
         // Nothing was touched by the failed calls.
         assert!(rhs.iter().all(|&v| v == 1.0));
         // Display does not panic and names the slice.
@@ -934,7 +1131,7 @@ mod tests {
         let upper = vec![0.0; n * m];
         let mut diag = vec![1.0, 2.0, 1.0, 2.0, 1.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 1.0];
         let mut rhs = vec![1.0; n * m];
-        let mut scratch = vec![0.0; block_cyclic_scratch(n, m)];
+        let mut scratch = vec![0.0; block_cyclic_factor_len(n, m)];
         let r = solve_block_cyclic(n, m, &lower, &mut diag, &upper, &mut rhs, &mut scratch);
         assert_eq!(r, Err(LinalgError::Singular { block: 0, row: 1 }));
 
@@ -963,7 +1160,7 @@ mod tests {
         let upper = [-1.0; 3];
         let mut diag = [2.0; 3];
         let mut rhs = [1.0; 3];
-        let mut scratch = [0.0; block_cyclic_scratch(3, 1)];
+        let mut scratch = [0.0; block_cyclic_factor_len(3, 1)];
         let r = solve_block_cyclic(3, 1, &lower, &mut diag, &upper, &mut rhs, &mut scratch);
         assert_eq!(r, Err(LinalgError::Singular { block: 2, row: 0 }));
     }

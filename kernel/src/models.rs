@@ -12,9 +12,11 @@
 //! * [`DamageLaw`]: accumulates a damage map from consecutive committed film
 //!   states (none, cavitation damage index, Archard wear).
 
+use crate::coupled::{BorderedFilm, CoupledReport, outer_memory, solve_outer};
 use crate::error::KernelError;
 use crate::film::{FilmFields, FilmProblem, FilmReport};
 use crate::grid::Grid;
+use crate::memory::{MemReq, Memory};
 use crate::scalar::Real;
 
 /// A cavitation formulation: solves the mass-conserving film problem.
@@ -22,8 +24,8 @@ pub trait CavitationModel<T: Real> {
     /// Name as used in case files (`cavitation = "…"`).
     const NAME: &'static str;
 
-    /// Scratch scalars [`CavitationModel::solve`] needs on `grid`.
-    fn scratch_len(&self, grid: &Grid<T>) -> usize;
+    /// Memory [`CavitationModel::solve`] needs on `grid`.
+    fn memory(&self, grid: &Grid<T>) -> MemReq;
 
     /// Solves `problem`, starting from and overwriting `fields`.
     ///
@@ -40,8 +42,37 @@ pub trait CavitationModel<T: Real> {
         &self,
         problem: &FilmProblem<'_, T>,
         fields: &mut FilmFields<'_, T>,
-        scratch: &mut [T],
+        memory: Memory<'_, T>,
     ) -> Result<FilmReport<T>, KernelError>;
+
+    /// Memory [`CavitationModel::solve_coupled`] needs on `grid`.
+    fn coupled_memory(&self, grid: &Grid<T>) -> MemReq
+    where
+        Self: Sized,
+    {
+        outer_memory(self, grid)
+    }
+
+    /// Solves the film and its border (the journal position of a prescribed
+    /// load, [`crate::coupled`]) together, starting from and overwriting
+    /// `fields` and the border. The default is the outer iteration
+    /// [`solve_outer`]; a model with a Jacobian overrides it with one
+    /// bordered Newton system.
+    ///
+    /// # Errors
+    /// As [`CavitationModel::solve`], and [`KernelError::NotConverged`]
+    /// (`Solver::LoadBalance`) when the load balance fails.
+    fn solve_coupled<B: BorderedFilm<T>>(
+        &self,
+        border: &mut B,
+        fields: &mut FilmFields<'_, T>,
+        memory: Memory<'_, T>,
+    ) -> Result<CoupledReport<T>, KernelError>
+    where
+        Self: Sized,
+    {
+        solve_outer(self, border, fields, memory)
+    }
 }
 
 /// An asperity contact model: a local law giving the contact pressure at

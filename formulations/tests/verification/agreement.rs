@@ -77,13 +77,13 @@ fn solve<C: CavitationModel<f64>>(
     )
     .expect("valid bearing");
     let mut ws = Workspace::new(&b);
-    let (mut state, scratch) = ws.split();
+    let (mut state, mut scratch) = ws.split();
     let sol = b
         .solve_position(
             &OperatingPoint::steady(OMEGA),
             [0.6 * CLEARANCE, 0.0],
             &mut state,
-            scratch,
+            &mut scratch,
         )
         .expect("solve");
     let mid = nz / 2;

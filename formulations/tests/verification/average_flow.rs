@@ -18,6 +18,7 @@ use bigend_kernel::models::CavitationModel;
 
 use crate::common::{rel, solve_at};
 use crate::mass_balance::{conserves_mass, whirling_bearing};
+use bigend_kernel::stepper::Integrator;
 
 fn isotropic() -> FlowFactors<f64> {
     FlowFactors::equal_surfaces(1.0, GammaRule::Table).expect("valid flow factors")
@@ -56,6 +57,7 @@ fn check<C: CavitationModel<f64> + Copy>(model: C) {
         &whirling_bearing(model)
             .with_average_flow(1.5e-6, isotropic())
             .expect("valid roughness"),
+        Integrator::Bdf2,
     );
 }
 

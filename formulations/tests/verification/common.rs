@@ -76,12 +76,12 @@ pub fn solve_at<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     eps: f64,
 ) -> SteadySolution<f64> {
     let mut ws = Workspace::new(b);
-    let (mut state, scratch) = ws.split();
+    let (mut state, mut scratch) = ws.split();
     b.solve_position(
         &OperatingPoint::steady(OMEGA),
         [eps * CLEARANCE, 0.0],
         &mut state,
-        scratch,
+        &mut scratch,
     )
     .expect("steady solve converges")
 }

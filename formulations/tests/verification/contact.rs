@@ -32,7 +32,7 @@ pub fn heavy<A: AsperityModel<f64>>(
 ) -> (Equilibrium<f64>, Workspace<f64>, f64) {
     let b = heavy_bearing(asperity);
     let mut ws = Workspace::new(&b);
-    let (mut state, scratch) = ws.split();
+    let (mut state, mut scratch) = ws.split();
     let dir = load[1].atan2(load[0]) + 0.3;
     let start = [0.9 * CLEARANCE * dir.cos(), 0.9 * CLEARANCE * dir.sin()];
     let eq = b
@@ -41,7 +41,7 @@ pub fn heavy<A: AsperityModel<f64>>(
             load,
             start,
             &mut state,
-            scratch,
+            &mut scratch,
         )
         .expect("equilibrium");
     (eq, ws, b.clearance())
@@ -174,12 +174,12 @@ fn contact_set(ws: &Workspace<f64>) -> Vec<bool> {
 fn at_position<A: AsperityModel<f64>>(asperity: A, displacement: [f64; 2]) -> Workspace<f64> {
     let b = heavy_bearing(asperity);
     let mut ws = Workspace::new(&b);
-    let (mut state, scratch) = ws.split();
+    let (mut state, mut scratch) = ws.split();
     b.solve_position(
         &OperatingPoint::steady(OMEGA),
         displacement,
         &mut state,
-        scratch,
+        &mut scratch,
     )
     .expect("solve");
     ws
@@ -261,7 +261,7 @@ fn linear_contact_near_onset_converges() {
         let share = s.asperity_load[0].hypot(s.asperity_load[1]) / s.load_magnitude;
         eprintln!(
             "linear near onset {load:?}: share {share:.3}, {} iterations, {} film solves",
-            eq.iterations, eq.film_solves
+            eq.balance.iterations, eq.balance.film_solves
         );
         assert!(share > 0.0 && share_error(&eq, load) <= 1e-8);
     }

@@ -31,13 +31,13 @@ fn friction_variable(eps: f64, shear: CavitatedShear) -> f64 {
     })
     .expect("valid friction settings");
     let mut ws = Workspace::new(&b);
-    let (mut state, scratch) = ws.split();
+    let (mut state, mut scratch) = ws.split();
     let sol = b
         .solve_position(
             &OperatingPoint::steady(OMEGA),
             [eps * CLEARANCE, 0.0],
             &mut state,
-            scratch,
+            &mut scratch,
         )
         .expect("solve");
     assert_eq!(sol.asperity_friction_force, 0.0, "smooth surfaces");

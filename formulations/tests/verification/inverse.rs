@@ -20,16 +20,16 @@ fn check<C: CavitationModel<f64> + Copy>(model: C) {
     let op = OperatingPoint::steady(OMEGA);
     for target in [[2000.0f64, 0.0], [-3000.0, 8000.0]] {
         let mut ws = Workspace::new(&b);
-        let (mut state, scratch) = ws.split();
+        let (mut state, mut scratch) = ws.split();
         let dir = target[1].atan2(target[0]) + core::f64::consts::FRAC_PI_4;
         let start = [0.5 * CLEARANCE * dir.cos(), 0.5 * CLEARANCE * dir.sin()];
         let eq = b
-            .solve_load(&op, target, start, &mut state, scratch)
+            .solve_load(&op, target, start, &mut state, &mut scratch)
             .expect("equilibrium");
         let mut cold = Workspace::new(&b);
-        let (mut state, scratch) = cold.split();
+        let (mut state, mut scratch) = cold.split();
         let fwd = b
-            .solve_position(&op, eq.solution.displacement, &mut state, scratch)
+            .solve_position(&op, eq.solution.displacement, &mut state, &mut scratch)
             .expect("forward");
         let w = target[0].hypot(target[1]);
         let residual = (fwd.load[0] - target[0]).hypot(fwd.load[1] - target[1]) / w;
@@ -37,8 +37,8 @@ fn check<C: CavitationModel<f64> + Copy>(model: C) {
             "{}: load {target:?}: eps {:.6}, {} Newton iterations on e, {} film solves, forward residual {residual:.2e}",
             C::NAME,
             eq.solution.eccentricity_ratio,
-            eq.iterations,
-            eq.film_solves
+            eq.balance.iterations,
+            eq.balance.film_solves
         );
         assert!(residual <= 1e-8, "forward residual {residual}");
     }

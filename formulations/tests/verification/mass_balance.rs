@@ -7,17 +7,20 @@
 
 use bigend_formulations::{Complementarity, PTheta};
 use bigend_kernel::bearing::{Bearing, OperatingPoint, SupplySpec};
-use bigend_kernel::film::liquid_content;
 use bigend_kernel::grid::AxialBoundary;
 use bigend_kernel::models::CavitationModel;
+use bigend_kernel::stepper::{Integrator, StepInputs, StepState, StepTarget, Stepper};
 use bigend_kernel::workspace::Workspace;
 
 use crate::common::{CLEARANCE, DIAMETER, OMEGA, bearing};
 
+/// Shell angle of the supply groove of the whirling bearing.
+const GROOVE_ANGLE: f64 = 0.5 * core::f64::consts::PI;
+
 /// The whirling bearing of this test (L/D = 1/2, 48 × 9, groove at 90°).
 pub fn whirling_bearing<C: CavitationModel<f64>>(model: C) -> Bearing<f64, C> {
     let groove = [SupplySpec::AxialGroove {
-        angle: 0.5 * core::f64::consts::PI,
+        angle: GROOVE_ANGLE,
         pressure: 0.0,
     }];
     bearing(
@@ -31,14 +34,21 @@ pub fn whirling_bearing<C: CavitationModel<f64>>(model: C) -> Bearing<f64, C> {
 }
 
 fn check<C: CavitationModel<f64>>(model: C) {
-    conserves_mass(&whirling_bearing(model));
+    let b = whirling_bearing(model);
+    conserves_mass(&b, Integrator::BackwardEuler);
+    conserves_mass(&b, Integrator::Bdf2);
 }
 
 /// Runs the whirl and asserts the volume balance (and that the film reformed).
-pub fn conserves_mass<C: CavitationModel<f64>>(b: &Bearing<f64, C>) {
-    let op = OperatingPoint::steady(OMEGA);
+///
+/// Summing the discrete mass balance over the free nodes, the internal
+/// fluxes cancel and each step gives `(a₀ V_{n+1} − V_hist)/Δt = Q_{n+1}`
+/// with `Q` the net boundary inflow. Backward Euler telescopes to
+/// `V_N − V_0 = Σ Δt Q`; BDF2 (constant steps, first step backward Euler)
+/// to `(3/2 V_N − ½ V_{N−1}) − (3/2 V_1 − ½ V_0) + (V_1 − V_0) = Σ Δt Q`.
+pub fn conserves_mass<C: CavitationModel<f64>>(b: &Bearing<f64, C>, integrator: Integrator) {
     let n = b.grid().len();
-    let mut ws = Workspace::new(b);
+    let mut ws = Workspace::with_memory(n, Stepper::memory(b));
     let steps = 200;
     let period = 2.0 * core::f64::consts::PI / OMEGA;
     let dt = 2.0 * period / steps as f64;
@@ -48,47 +58,65 @@ pub fn conserves_mass<C: CavitationModel<f64>>(b: &Bearing<f64, C>) {
         let a = 0.5 * OMEGA * t;
         [eps * CLEARANCE * a.cos(), eps * CLEARANCE * a.sin()]
     };
-    let (mut state, scratch) = ws.split();
-    let start = b
-        .solve_position(&op, position(0.0), &mut state, scratch)
-        .expect("initial steady film");
-    let mut content = vec![0.0; n];
+    let supplies = [SupplySpec::AxialGroove {
+        angle: GROOVE_ANGLE,
+        pressure: 0.0,
+    }];
+    // The initial film: the steady solution at the start position.
+    let v0 = {
+        let (mut film, mut memory) = ws.split();
+        let op = OperatingPoint::steady(OMEGA);
+        b.solve_position(&op, position(0.0), &mut film, &mut memory)
+            .expect("initial steady film")
+            .liquid_volume
+    };
+    let (film, memory) = ws.split();
+    let mut stepper = Stepper::new(b, integrator, OMEGA, memory).expect("stepper");
+    let mut state = StepState {
+        film,
+        displacement: position(0.0),
+    };
+    stepper.start(b, &supplies, &mut state).expect("start");
     let mut was_cavitated = vec![false; n];
-    let v0 = start.liquid_volume;
+    let mut volumes = vec![v0];
     let mut inflow = 0.0;
     let mut reformations = 0;
-    let mut sol = start;
     for step in 1..=steps {
-        liquid_content(
-            b.average_flow().as_ref(),
-            state.gap,
-            state.void_fraction,
-            &mut content,
-        );
-        for (w, r) in was_cavitated.iter_mut().zip(state.void_fraction.iter()) {
+        for (w, r) in was_cavitated
+            .iter_mut()
+            .zip(state.film.void_fraction.iter())
+        {
             *w = *r > 1e-6;
         }
-        sol = b
-            .step(
-                &op,
-                position(step as f64 * dt),
-                dt,
-                &content,
-                &mut state,
-                scratch,
-            )
-            .expect("transient step");
+        let inputs = StepInputs {
+            target: StepTarget::Displacement(position(step as f64 * dt)),
+            journal_speed: OMEGA,
+            dt,
+            supplies: &supplies,
+        };
+        let sol = stepper
+            .step(b, &inputs, &mut state)
+            .expect("transient step")
+            .solution;
+        stepper.commit(b, &state);
         inflow += dt * (sol.supply_flow - sol.side_flow);
+        volumes.push(sol.liquid_volume);
         reformations += was_cavitated
             .iter()
-            .zip(state.void_fraction.iter())
+            .zip(state.film.void_fraction.iter())
             .filter(|(w, r)| **w && **r <= 1e-6)
             .count();
     }
-    let change = sol.liquid_volume - v0;
+    let v = |k: usize| volumes[k];
+    let change = match integrator {
+        Integrator::BackwardEuler => v(steps) - v(0),
+        Integrator::Bdf2 => {
+            (1.5 * v(steps) - 0.5 * v(steps - 1)) - (1.5 * v(1) - 0.5 * v(0)) + (v(1) - v(0))
+        }
+    };
     let err = (change - inflow).abs() / v0;
     eprintln!(
-        "{}: volume change {change:.6e} m³, net inflow {inflow:.6e} m³, error {err:.2e} of the film volume, {reformations} node reformations",
+        "{} {integrator:?}: volume change {change:.6e} m³, net inflow {inflow:.6e} m³, error {err:.2e} of the film volume, {reformations} node reformations",
         C::NAME
     );
     assert!(reformations > 0, "the run must reform cavitated film");

@@ -109,6 +109,7 @@ use bigend_kernel::film::{
 use bigend_kernel::grid::{AxialBoundary, Grid};
 use bigend_kernel::models::CavitationModel;
 use bigend_kernel::supply::{SupplyRegion, SupplyShape};
+use bigend_kernel::workspace::OwnedMemory;
 
 use core::f64::consts::{FRAC_PI_2, PI};
 
@@ -372,7 +373,7 @@ fn run<C: CavitationModel<f64>>(model: C, exact: &Exact, nt: usize, steps: usize
     let mut r = vec![0.0; n];
     let mut h = vec![gap(0.0); n];
     let mut content = vec![0.0; n];
-    let mut scratch = vec![0.0; model.scratch_len(&grid)];
+    let mut memory = OwnedMemory::new(model.memory(&grid));
     let dt = 2.0 * PI / steps as f64;
     let (mut front, mut front_at, mut front_reformation) = (0.0f64, 0.0f64, 0.0f64);
     let mut volume = 0.0f64;
@@ -394,13 +395,11 @@ fn run<C: CavitationModel<f64>>(model: C, exact: &Exact, nt: usize, steps: usize
             ambient: 0.0,
             gap: &h,
             speed: 0.0,
-            time: TimeTerm::BackwardEuler {
-                dt,
-                content_old: &content,
-            },
+            time: TimeTerm::backward_euler(dt, &content),
             settings: SolverSettings::default(),
             average_flow: None,
             face_cache: None,
+            conditions: None,
         };
         let report = model
             .solve(
@@ -409,7 +408,7 @@ fn run<C: CavitationModel<f64>>(model: C, exact: &Exact, nt: usize, steps: usize
                     pressure: &mut p,
                     void_fraction: &mut r,
                 },
-                &mut scratch,
+                memory.borrow(),
             )
             .unwrap_or_else(|e| panic!("{}: step {step}: {e}", C::NAME));
         let norms = residual_norms(&problem, &p, &r);

@@ -45,14 +45,14 @@ fn check<C: CavitationModel<f32> + CavitationModel<f64> + Copy>(model: C) {
     )
     .expect("valid f32 bearing");
     let mut ws = Workspace::new(&b);
-    let (mut state, scratch) = ws.split();
+    let (mut state, mut scratch) = ws.split();
     let omega = 3000.0 * core::f32::consts::PI / 30.0;
     let single = b
         .solve_position(
             &OperatingPoint::steady(omega),
             [0.6 * 50e-6, 0.0],
             &mut state,
-            scratch,
+            &mut scratch,
         )
         .expect("f32 solve");
     let double = grooved_at_max_gap(model, 0.05, 48, 12, 0.6);

@@ -11,9 +11,9 @@
 
 use bigend_formulations::{Complementarity, PTheta};
 use bigend_kernel::bearing::{OperatingPoint, SupplySpec};
-use bigend_kernel::film::liquid_content;
 use bigend_kernel::grid::AxialBoundary;
 use bigend_kernel::models::CavitationModel;
+use bigend_kernel::stepper::{Integrator, StepInputs, StepState, StepTarget, Stepper};
 use bigend_kernel::workspace::Workspace;
 
 use crate::common::{CLEARANCE, DIAMETER, VISCOSITY, bearing, rel};
@@ -33,29 +33,26 @@ fn check<C: CavitationModel<f64>>(model: C) {
         journal_speed: 0.0,
         reference_speed: e_dot / CLEARANCE,
     };
-    let mut ws = Workspace::new(&b);
-    let e_old = [(eps * CLEARANCE) - e_dot * dt, 0.0];
-    // The previous step's content: a full film at e_old.
-    let (mut state, scratch) = ws.split();
-    b.solve_position(&op, e_old, &mut state, scratch)
-        .expect("full film at e_old");
-    let mut content = vec![0.0; b.grid().len()];
-    liquid_content(
-        b.average_flow().as_ref(),
-        state.gap,
-        state.void_fraction,
-        &mut content,
-    );
-    let sol = b
-        .step(
-            &op,
-            [eps * CLEARANCE, 0.0],
-            dt,
-            &content,
-            &mut state,
-            scratch,
-        )
-        .expect("squeeze step");
+    let mut ws = Workspace::with_memory(b.grid().len(), Stepper::memory(&b));
+    let (film, memory) = ws.split();
+    let mut stepper =
+        Stepper::new(&b, Integrator::BackwardEuler, op.reference_speed, memory).expect("stepper");
+    // The previous step: a full film (r = 0) at e_old.
+    let mut state = StepState {
+        film,
+        displacement: [(eps * CLEARANCE) - e_dot * dt, 0.0],
+    };
+    stepper.start(&b, &supply, &mut state).expect("start");
+    let inputs = StepInputs {
+        target: StepTarget::Displacement([eps * CLEARANCE, 0.0]),
+        journal_speed: 0.0,
+        dt,
+        supplies: &supply,
+    };
+    let sol = stepper
+        .step(&b, &inputs, &mut state)
+        .expect("squeeze step")
+        .solution;
     eprintln!(
         "{}: squeeze W {:.3} N (closed form {w_ref:.3} N), Wy {:.3e}, cavitated {}",
         C::NAME,

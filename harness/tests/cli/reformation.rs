@@ -39,7 +39,7 @@ impl Film {
 fn solve<C: CavitationModel<f64>>(case: &Case, model: C) -> Film {
     let bearing = setup::build_bearing(case, case.grid, model, NoContact).expect("bearing");
     let mut ws = Workspace::new(&bearing);
-    let (mut state, scratch) = ws.split();
+    let (mut state, mut scratch) = ws.split();
     let op = setup::operating_point(case);
     let SteadyTarget::Position {
         eccentricity_ratio,
@@ -50,7 +50,7 @@ fn solve<C: CavitationModel<f64>>(case: &Case, model: C) -> Film {
     };
     let e = setup::position_displacement(eccentricity_ratio, angle_deg, bearing.clearance());
     let s = bearing
-        .solve_position(&op, e, &mut state, scratch)
+        .solve_position(&op, e, &mut state, &mut scratch)
         .expect("solve");
     let grid = *bearing.grid();
     let supplies = bearing.supplies(&op);

@@ -2,29 +2,43 @@
 //! transient solve entry points.
 //!
 //! * [`solution`]: the film integrals engineers look at ([`SteadySolution`]).
-//! * [`load_balance`]: the prescribed-load problem ([`Bearing::solve_load`]).
+//! * `film_setup`: one solve's data on caller memory, and the journal
+//!   position as the border of a prescribed load ([`crate::coupled`]).
 //!
 //! A solve fills the gap (rigid gap, then the asperity model's contact
-//! pressure and deformed gap), builds the dimensionless [`FilmProblem`] with
-//! its face cache, hands it to the cavitation model, and integrates.
+//! pressure and deformed gap), builds the dimensionless [`crate::film::FilmProblem`] with
+//! its face cache and node mask, hands it to the cavitation model (with the
+//! load balance as a border for a prescribed load), and integrates.
+//! Transient steps are the [`crate::stepper`]'s.
 
-pub mod load_balance;
+pub(crate) mod film_setup;
 pub mod solution;
 
-pub use load_balance::Equilibrium;
 pub use solution::{CAVITATED_THRESHOLD, SteadySolution};
 
+use crate::coupled::{BorderedFilm, CoupledReport};
 use crate::error::{InputField, KernelError, check_len};
 use crate::film::{
-    AverageFlow, FACE_CACHE_PER_NODE, FilmFields, FilmProblem, SolverSettings, TimeTerm,
-    fill_face_cache,
+    AverageFlow, FACE_CACHE_PER_NODE, FilmFields, SolverSettings, TimeTerm, fill_conditions,
 };
 use crate::flow_factors::FlowFactors;
-use crate::gap::{BoreProfile, Clearance, GapInputs, fill_gap};
+use crate::gap::{BoreProfile, Clearance};
 use crate::grid::{AxialBoundary, Grid};
+use crate::memory::{MemReq, Memory};
 use crate::models::{AsperityModel, CavitationModel, DamageLaw, NoContact, NoDamage};
 use crate::scalar::{Real, cst};
 use crate::supply::{Supplies, SupplyRegion, SupplyShape, push_supply};
+use film_setup::SetupBuffers;
+
+/// Result of the prescribed-load problem.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Equilibrium<T> {
+    /// The film solution at the equilibrium position.
+    pub solution: SteadySolution<T>,
+    /// The load balance's report (iterations, film solves, factorisations,
+    /// final relative load residual).
+    pub balance: CoupledReport<T>,
+}
 
 /// Bearing data in SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -147,7 +161,7 @@ impl<T: Real> OperatingPoint<T> {
         }
     }
 
-    fn validate(&self) -> Result<(), KernelError> {
+    pub(crate) fn validate(&self) -> Result<(), KernelError> {
         if self.journal_speed.is_finite()
             && self.reference_speed > T::zero()
             && self.reference_speed.is_finite()
@@ -338,22 +352,14 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
         self.spec.viscosity * op.reference_speed * rc * rc
     }
 
-    /// Scratch scalars needed by [`Bearing::solve_position`], [`Bearing::solve_load`]
-    /// and [`Bearing::step`].
-    ///
-    /// Layout: the cavitation model's scratch, then a saved film (`2 N`, the
-    /// load balance's warm start), then the face cache (`6 N`, [`crate::film::fill_face_cache`]).
-    pub fn scratch_len(&self) -> usize {
-        self.cavitation.scratch_len(&self.grid) + (2 + FACE_CACHE_PER_NODE) * self.grid.len()
-    }
-
-    /// Splits scratch (at least [`Bearing::scratch_len`] long) into the
-    /// cavitation model's part, the saved film (`2 N`) and the face cache (`6 N`).
-    fn split_scratch<'s>(&self, scratch: &'s mut [T]) -> (&'s mut [T], &'s mut [T], &'s mut [T]) {
+    /// Memory [`Bearing::solve_position`] and [`Bearing::solve_load`] need:
+    /// the cavitation model's (for a bordered solve), the face cache (`6 N`),
+    /// a perturbed gap (`N`) and the node mask (`N` flags).
+    pub fn memory(&self) -> MemReq {
         let n = self.grid.len();
-        let (cavitation, rest) = scratch.split_at_mut(self.cavitation.scratch_len(&self.grid));
-        let (saved, rest) = rest.split_at_mut(2 * n);
-        (cavitation, saved, &mut rest[..FACE_CACHE_PER_NODE * n])
+        self.cavitation
+            .coupled_memory(&self.grid)
+            .and(setup_memory(n))
     }
 
     /// Solves the steady film for a prescribed journal displacement (m).
@@ -367,32 +373,123 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
         op: &OperatingPoint<T>,
         displacement: [T; 2],
         state: &mut FilmState<'_, T>,
-        scratch: &mut [T],
+        memory: &mut Memory<'_, T>,
     ) -> Result<SteadySolution<T>, KernelError> {
-        self.solve_film(op, displacement, TimeTerm::Steady, state, scratch)
+        Ok(self
+            .solve_steady(op, displacement, None, state, memory)?
+            .solution)
     }
 
-    /// One backward-Euler step of length `dt` (s) to a prescribed displacement
-    /// (m), from the liquid content `content_old = θ_f H` of the previous step
-    /// (see [`crate::film::liquid_content`]). The squeeze term `∂h/∂t` comes
-    /// from the change of the gap between the two steps.
+    /// Finds the journal displacement at which the film (and asperity
+    /// contact) carries `load` (N, the force on the bore), starting from
+    /// displacement `start` (m), with the film and the position solved
+    /// together ([`crate::coupled`]; `SolverSettings::load_balance`).
+    ///
+    /// Converges when `|W(e) − W_target| ≤ max(load_tolerance |W_target|,
+    /// 10 · tolerance · p_ref L D)` ([`SolverSettings`]): the second term is
+    /// the precision of the film solve itself, which bounds what a light
+    /// load can reach.
     ///
     /// # Errors
-    /// As [`Bearing::solve_position`], plus [`InputField::TimeStep`].
-    pub fn step(
+    /// [`InputField::Load`] for a zero or non-finite load,
+    /// [`KernelError::NotConverged`] (`solver = Solver::LoadBalance` or
+    /// `Solver::Film`), and the errors of [`Bearing::solve_position`].
+    pub fn solve_load(
+        &self,
+        op: &OperatingPoint<T>,
+        load: [T; 2],
+        start: [T; 2],
+        state: &mut FilmState<'_, T>,
+        memory: &mut Memory<'_, T>,
+    ) -> Result<Equilibrium<T>, KernelError> {
+        check_load(load)?;
+        self.solve_steady(op, start, Some(load), state, memory)
+    }
+
+    fn solve_steady(
         &self,
         op: &OperatingPoint<T>,
         displacement: [T; 2],
-        dt: T,
-        content_old: &[T],
+        load: Option<[T; 2]>,
         state: &mut FilmState<'_, T>,
-        scratch: &mut [T],
-    ) -> Result<SteadySolution<T>, KernelError> {
-        let time = TimeTerm::BackwardEuler {
-            dt: dt * op.reference_speed,
-            content_old,
+        memory: &mut Memory<'_, T>,
+    ) -> Result<Equilibrium<T>, KernelError> {
+        op.validate()?;
+        let x = self.border_of(displacement);
+        let supplies = self.supplies(op);
+        self.solve_film(op, &supplies, TimeTerm::Steady, x, load, state, memory)
+    }
+
+    /// One film solve (steady or one transient step) at border `x` with
+    /// supplies `supplies` (dimensionless), for a prescribed position
+    /// (`load = None`) or a prescribed load (N, then `x` is the start).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn solve_film(
+        &self,
+        op: &OperatingPoint<T>,
+        supplies: &[SupplyRegion<T>],
+        time: TimeTerm<'_, T>,
+        x: [T; 2],
+        load: Option<[T; 2]>,
+        state: &mut FilmState<'_, T>,
+        memory: &mut Memory<'_, T>,
+    ) -> Result<Equilibrium<T>, KernelError> {
+        self.check_state(state)?;
+        memory.check(self.memory())?;
+        let mut mem = memory.reborrow();
+        let n = self.grid.len();
+        let conditions = mem.take_flags(n)?;
+        fill_conditions(&self.grid, supplies, conditions)?;
+        let buffers = SetupBuffers {
+            gap: &mut *state.gap,
+            asperity_pressure: &mut *state.asperity_pressure,
+            face_cache: mem.take_reals(FACE_CACHE_PER_NODE * n)?,
+            work: mem.take_reals(n)?,
+            conditions,
         };
-        self.solve_film(op, displacement, time, state, scratch)
+        let mut setup = self.film_setup(op, supplies, time, x, load, buffers)?;
+        let mut fields = FilmFields {
+            pressure: &mut *state.pressure,
+            void_fraction: &mut *state.void_fraction,
+        };
+        let balance = match load {
+            None => {
+                let film = self
+                    .cavitation
+                    .solve(&setup.problem(), &mut fields, mem.reborrow())?;
+                CoupledReport {
+                    film,
+                    iterations: 0,
+                    film_solves: 1,
+                    film_iterations: film.iterations,
+                    factorizations: film.factorizations,
+                    load_residual: T::zero(),
+                }
+            }
+            Some(_) => self
+                .cavitation
+                .solve_coupled(&mut setup, &mut fields, mem.reborrow())?,
+        };
+        let solution = self.integrate(
+            op,
+            self.displacement_of(setup.border()),
+            &setup.problem(),
+            fields.pressure,
+            fields.void_fraction,
+            setup.asperity_pressure(),
+            balance.film,
+        );
+        Ok(Equilibrium { solution, balance })
+    }
+
+    /// The border `x = e/c` of displacement `e` (m).
+    pub(crate) fn border_of(&self, e: [T; 2]) -> [T; 2] {
+        [e[0] / self.clearance, e[1] / self.clearance]
+    }
+
+    /// The displacement `e = x c` (m) of border `x`.
+    pub(crate) fn displacement_of(&self, x: [T; 2]) -> [T; 2] {
+        [x[0] * self.clearance, x[1] * self.clearance]
     }
 
     /// The dimensionless supply list for operating point `op`.
@@ -405,85 +502,48 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
         out
     }
 
-    fn check_state(&self, state: &FilmState<'_, T>, scratch: &[T]) -> Result<(), KernelError> {
+    /// The dimensionless supply list of `specs` (SI) for operating point `op`.
+    ///
+    /// # Errors
+    /// As [`Bearing::new`] for a bad supply or too many.
+    pub fn supplies_of(
+        &self,
+        op: &OperatingPoint<T>,
+        specs: &[SupplySpec<T>],
+    ) -> Result<Supplies<T>, KernelError> {
+        let p_ref = self.pressure_scale(op);
+        let mut out = Supplies::new();
+        for spec in specs {
+            let mut region = spec.region(self.radius);
+            region.pressure /= p_ref;
+            push_supply(&mut out, region)?;
+        }
+        Ok(out)
+    }
+
+    pub(crate) fn check_state(&self, state: &FilmState<'_, T>) -> Result<(), KernelError> {
         let n = self.grid.len();
         check_len("pressure", state.pressure, n)?;
         check_len("void fraction", state.void_fraction, n)?;
         check_len("gap", state.gap, n)?;
-        check_len("asperity pressure", state.asperity_pressure, n)?;
-        check_len("scratch", scratch, self.scratch_len())
+        check_len("asperity pressure", state.asperity_pressure, n)
     }
+}
 
-    fn check_displacement(&self, e: [T; 2]) -> Result<(), KernelError> {
-        let eps = (e[0] * e[0] + e[1] * e[1]).sqrt() / self.clearance;
-        if eps < T::one() && eps.is_finite() {
-            Ok(())
-        } else {
-            Err(KernelError::InvalidInput {
-                field: InputField::Eccentricity,
-            })
-        }
-    }
+/// Memory of a film setup on `n` nodes besides the cavitation model's: face
+/// cache, perturbed gap, node mask.
+pub(crate) const fn setup_memory(n: usize) -> MemReq {
+    MemReq::reals((FACE_CACHE_PER_NODE + 1) * n).and(MemReq::flags(n))
+}
 
-    fn solve_film(
-        &self,
-        op: &OperatingPoint<T>,
-        displacement: [T; 2],
-        time: TimeTerm<'_, T>,
-        state: &mut FilmState<'_, T>,
-        scratch: &mut [T],
-    ) -> Result<SteadySolution<T>, KernelError> {
-        op.validate()?;
-        self.check_displacement(displacement)?;
-        self.check_state(state, scratch)?;
-        let gap_inputs = GapInputs {
-            radius: self.radius,
-            clearance: self.clearance,
-            displacement,
-            profile: &self.spec.profile,
-            elastic: None,
-        };
-        fill_gap(&self.grid, &gap_inputs, state.gap)?;
-        self.apply_contact(state.gap, state.asperity_pressure);
-        let supplies = self.supplies(op);
-        let (cav_scratch, _, cache) = self.split_scratch(scratch);
-        let mut problem = FilmProblem {
-            grid: &self.grid,
-            supplies: &supplies,
-            ambient: self.spec.ambient_pressure / self.pressure_scale(op),
-            gap: state.gap,
-            speed: op.journal_speed / op.reference_speed,
-            time,
-            settings: self.settings,
-            average_flow: self.average_flow(),
-            face_cache: None,
-        };
-        fill_face_cache(&problem, cache)?;
-        problem.face_cache = Some(cache);
-        let mut fields = FilmFields {
-            pressure: state.pressure,
-            void_fraction: state.void_fraction,
-        };
-        let report = self.cavitation.solve(&problem, &mut fields, cav_scratch)?;
-        Ok(self.integrate(
-            op,
-            displacement,
-            &problem,
-            fields.pressure,
-            fields.void_fraction,
-            state.asperity_pressure,
-            report,
-        ))
-    }
-
-    /// Asperity contact at every node: contact pressure from the rigid gap,
-    /// and the gap the film sees (`gap` is dimensionless, `H = h/c`).
-    fn apply_contact(&self, gap: &mut [T], asperity_pressure: &mut [T]) {
-        let c = self.clearance;
-        for (h, pa) in gap.iter_mut().zip(asperity_pressure.iter_mut()) {
-            let rigid = *h * c;
-            *pa = self.asperity.pressure(rigid);
-            *h = self.asperity.deformed_gap(rigid) / c;
-        }
+/// Checks a prescribed load: finite and non-zero.
+pub(crate) fn check_load<T: Real>(load: [T; 2]) -> Result<(), KernelError> {
+    let w = (load[0] * load[0] + load[1] * load[1]).sqrt();
+    if w > T::zero() && w.is_finite() {
+        Ok(())
+    } else {
+        Err(KernelError::InvalidInput {
+            field: InputField::Load,
+        })
     }
 }

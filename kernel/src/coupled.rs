@@ -1,0 +1,253 @@
+//! The film bordered by the journal position: the prescribed-load problem.
+//!
+//! Unknowns: the film fields `(P, r)` of the free nodes and the border
+//! `x = e/c` (journal displacement over the clearance). Equations: the
+//! discrete film problem of [`crate::film`] at the gap `H(x)`, and the load
+//! balance
+//!
+//! ```text
+//! F(P, x) = Σ_k P_k n_k A_k + W_asp(x)/(p_ref R²) − W/(p_ref R²) = 0,
+//! ```
+//!
+//! the force of the film and the asperities on the bore against the
+//! prescribed load `W` (`PHYSICS.md` §4), in the kernel's force unit
+//! `p_ref R²`. A [`BorderedFilm`] gives a cavitation model everything it
+//! needs: the film problem at the current border, the border residual, its
+//! derivatives, and a way to move the border (which refills the gap, the
+//! contact pressure and the face cache).
+//!
+//! * Newton-type models (complementarity) solve film and border as one
+//!   system: the film Jacobian `J` is bordered by the columns `∂R/∂x` and
+//!   the rows `∂F/∂P`; per iteration `J` is factored once, solved for the
+//!   residual and the two border columns, and the border increment follows
+//!   from the 2×2 Schur complement `∂F/∂x − (∂F/∂P) J⁻¹ (∂R/∂x)`
+//!   ([`crate::film::LoadBalance::Monolithic`]).
+//! * Models without a Jacobian (p-θ) use [`solve_outer`]: Newton on `x`
+//!   around whole film solves with a finite-difference Jacobian, each
+//!   column a warm-started film solve, the step capped at three quarters of
+//!   the way to the bore wall, backtracking on `|F|`, and wider secant steps
+//!   (`10⁻⁴`, then `10⁻²`) after a failed line search to reach across kinks
+//!   of the load map (contact onset) ([`crate::film::LoadBalance::Outer`]).
+//!
+//! `∂R/∂x` and the asperity part of `∂F/∂x` are central differences of the
+//! *residual* (not of film solves) in `x`, step [`BORDER_FD_STEP`]: one
+//! general rule for every gap law (flow factors, contact deformation),
+//! accurate to about `10⁻¹⁰` relative, which leaves Newton's convergence
+//! quadratic down to the film tolerance.
+
+use crate::error::{KernelError, Solver};
+use crate::film::{FilmFields, FilmProblem, FilmReport};
+use crate::grid::Grid;
+use crate::memory::{MemReq, Memory};
+use crate::models::CavitationModel;
+use crate::scalar::{Real, cst, to_f64};
+
+/// Step of the central differences in the border unknowns (`x = e/c`).
+pub const BORDER_FD_STEP: f64 = 1e-6;
+
+/// Finite-difference steps of the outer load-balance Jacobian, in `x`: the
+/// first for Newton, the wider ones after a failed line search.
+const OUTER_SECANT_STEPS: [f64; 3] = [1e-6, 1e-4, 1e-2];
+
+/// Iteration limit of the outer load balance.
+const OUTER_MAX_ITERATIONS: u32 = 60;
+
+/// A film problem bordered by the two journal-position unknowns.
+pub trait BorderedFilm<T: Real> {
+    /// The film problem at the current border.
+    fn problem(&self) -> FilmProblem<'_, T>;
+
+    /// The current border `x = e/c`.
+    fn border(&self) -> [T; 2];
+
+    /// Moves the border to `x`, refilling the gap and what depends on it.
+    ///
+    /// # Errors
+    /// [`KernelError::FilmCollapse`] or [`KernelError::InvalidInput`]
+    /// (eccentricity) when `x` touches the bore; the border is then unchanged.
+    fn set_border(&mut self, x: [T; 2]) -> Result<(), KernelError>;
+
+    /// The load-balance residual `F(P, x)` at the current border.
+    fn residual(&self, p: &[T]) -> [T; 2];
+
+    /// Tolerance on `|F|`.
+    fn tolerance(&self) -> T;
+
+    /// `|W|/(p_ref R²)`, the prescribed load in the residual's unit (for
+    /// relative residuals).
+    fn load_magnitude(&self) -> T;
+
+    /// `∂F/∂P_k` of node `k`.
+    fn load_row(&self, k: usize) -> [T; 2];
+
+    /// Fills `columns[c][k] = ∂R_k/∂x_c` at the fields `p`, `r` (0 at
+    /// Dirichlet nodes) and returns `∂F/∂x` (`[row][column]`).
+    ///
+    /// # Errors
+    /// As [`BorderedFilm::set_border`], for a perturbed border at the wall.
+    fn jacobian(
+        &mut self,
+        p: &[T],
+        r: &[T],
+        columns: [&mut [T]; 2],
+    ) -> Result<[[T; 2]; 2], KernelError>;
+}
+
+/// What a bordered solve reports.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CoupledReport<T> {
+    /// The last film solve's report (for the monolithic Newton, the whole solve).
+    pub film: FilmReport<T>,
+    /// Iterations on the border (Newton iterations of the monolithic system,
+    /// or outer iterations).
+    pub iterations: u32,
+    /// Film solves (1 for the monolithic Newton).
+    pub film_solves: u32,
+    /// Film iterations (Newton iterations or sweeps) over all film solves.
+    pub film_iterations: u32,
+    /// Film-Jacobian factorisations over all film solves.
+    pub factorizations: u32,
+    /// Final `|F|` over the prescribed load, `|W(e) − W|/|W|`.
+    pub load_residual: T,
+}
+
+/// `|v|` of a 2-vector.
+#[inline]
+pub fn norm2<T: Real>(v: [T; 2]) -> T {
+    (v[0] * v[0] + v[1] * v[1]).sqrt()
+}
+
+/// Largest step multiplier `λ ≤ 1` that keeps `|x + λ δx|` within three
+/// quarters of the remaining room to the wall `|x| = 1`.
+pub fn wall_cap<T: Real>(x: [T; 2], dx: [T; 2]) -> T {
+    let room = (T::one() - norm2(x)) * cst::<T>(0.75);
+    let grow = norm2([x[0] + dx[0], x[1] + dx[1]]) - norm2(x);
+    if grow > room && grow > T::zero() {
+        room / grow
+    } else {
+        T::one()
+    }
+}
+
+/// Memory of [`solve_outer`] for `model` on `grid`: the model's own and a
+/// saved film (`2 N`).
+pub fn outer_memory<T: Real, C: CavitationModel<T>>(model: &C, grid: &Grid<T>) -> MemReq {
+    model.memory(grid).and(MemReq::reals(2 * grid.len()))
+}
+
+/// The outer load balance (module docs): Newton on the border around whole
+/// film solves of `model`.
+///
+/// # Errors
+/// [`KernelError::NotConverged`] (`Solver::LoadBalance`) when the iteration
+/// limit is reached or the line search fails at the widest secant step, and
+/// the errors of the film solves.
+pub fn solve_outer<T: Real, C: CavitationModel<T>, B: BorderedFilm<T>>(
+    model: &C,
+    border: &mut B,
+    fields: &mut FilmFields<'_, T>,
+    mut mem: Memory<'_, T>,
+) -> Result<CoupledReport<T>, KernelError> {
+    let n = border.problem().grid.len();
+    let saved = mem.take_reals(2 * n)?;
+    let target_scale = border.tolerance();
+    let mut totals = (0u32, 0u32, 0u32); // film solves, film iterations, factorisations
+    let mut film_solve = |border: &mut B,
+                          fields: &mut FilmFields<'_, T>,
+                          mem: &mut Memory<'_, T>|
+     -> Result<([T; 2], FilmReport<T>), KernelError> {
+        let report = model.solve(&border.problem(), fields, mem.reborrow())?;
+        totals.0 += 1;
+        totals.1 += report.iterations;
+        totals.2 += report.factorizations;
+        Ok((border.residual(fields.pressure), report))
+    };
+    let save = |saved: &mut [T], fields: &FilmFields<'_, T>| {
+        saved[..n].copy_from_slice(&fields.pressure[..n]);
+        saved[n..].copy_from_slice(&fields.void_fraction[..n]);
+    };
+    let restore = |saved: &[T], fields: &mut FilmFields<'_, T>| {
+        fields.pressure[..n].copy_from_slice(&saved[..n]);
+        fields.void_fraction[..n].copy_from_slice(&saved[n..]);
+    };
+    let mut x = border.border();
+    let (mut f, mut report) = film_solve(border, fields, &mut mem)?;
+    let mut widening = 0;
+    let scale = border.load_magnitude();
+    for iteration in 0..OUTER_MAX_ITERATIONS {
+        if norm2(f) <= target_scale {
+            let (film_solves, film_iterations, factorizations) = totals;
+            return Ok(CoupledReport {
+                film: report,
+                iterations: iteration,
+                film_solves,
+                film_iterations,
+                factorizations,
+                load_residual: norm2(f) / scale,
+            });
+        }
+        save(saved, fields);
+        let h: T = cst(OUTER_SECANT_STEPS[widening]);
+        let mut jac = [[T::zero(); 2]; 2];
+        for col in 0..2 {
+            // Perturb towards the centre, away from the wall.
+            let hc = if x[col] > T::zero() { -h } else { h };
+            let mut xp = x;
+            xp[col] += hc;
+            restore(saved, fields);
+            border.set_border(xp)?;
+            let (fp, _) = film_solve(border, fields, &mut mem)?;
+            jac[0][col] = (fp[0] - f[0]) / hc;
+            jac[1][col] = (fp[1] - f[1]) / hc;
+        }
+        let not_converged = |iterations, f: [T; 2]| KernelError::NotConverged {
+            solver: Solver::LoadBalance,
+            iterations,
+            residual: to_f64(norm2(f) / scale),
+        };
+        let step = solve2(jac, [-f[0], -f[1]]).ok_or(not_converged(iteration, f))?;
+        let mut lambda = wall_cap(x, step);
+        let mut accepted = false;
+        for _ in 0..30 {
+            let trial = [x[0] + lambda * step[0], x[1] + lambda * step[1]];
+            restore(saved, fields);
+            if border.set_border(trial).is_ok()
+                && let Ok((ft, rt)) = film_solve(border, fields, &mut mem)
+                && norm2(ft) < norm2(f) * (T::one() - cst::<T>(1e-4) * lambda)
+            {
+                (x, f, report, accepted) = (trial, ft, rt, true);
+                break;
+            }
+            lambda *= cst(0.5);
+        }
+        if !accepted {
+            // Back to the last accepted point before widening or giving up.
+            restore(saved, fields);
+            border.set_border(x)?;
+            if widening + 1 < OUTER_SECANT_STEPS.len() {
+                widening += 1;
+                continue;
+            }
+            return Err(not_converged(iteration + 1, f));
+        }
+        widening = 0;
+    }
+    Err(KernelError::NotConverged {
+        solver: Solver::LoadBalance,
+        iterations: OUTER_MAX_ITERATIONS,
+        residual: to_f64(norm2(f) / scale),
+    })
+}
+
+/// Solves the 2×2 system `a x = b`; `None` when it is singular.
+pub fn solve2<T: Real>(a: [[T; 2]; 2], b: [T; 2]) -> Option<[T; 2]> {
+    let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+    if det.abs() > T::zero() && det.is_finite() {
+        Some([
+            (a[1][1] * b[0] - a[0][1] * b[1]) / det,
+            (a[0][0] * b[1] - a[1][0] * b[0]) / det,
+        ])
+    } else {
+        None
+    }
+}

@@ -1,0 +1,366 @@
+//! The engine-cycle stepper: one implicit time step of film, contact and
+//! load balance, with the history a step needs and an explicit commit.
+//!
+//! In the spirit of rapier's pipeline, a [`Stepper`] owns only scratch and
+//! history; the [`crate::bearing::Bearing`] is immutable and the caller owns
+//! the state ([`StepState`]: the film fields and the journal position).
+//!
+//! ```text
+//! stepper.start(&bearing, supplies, &mut state)?;         // initial film: history level 1
+//! loop {
+//!     let report = stepper.step(&bearing, &inputs, &mut state)?;   // solve, state updated
+//!     stepper.commit(&state);                                       // history shifts
+//! }
+//! ```
+//!
+//! A step solves, at the new time, the discrete film problem of
+//! [`crate::film`] with the storage term of the chosen [`Integrator`]
+//!
+//! ```text
+//! backward Euler:  ∂m/∂τ ≈ (m_{n+1} − m_n)/Δτ
+//! BDF2 (ω = Δτ_n/Δτ_{n−1}):
+//!     ∂m/∂τ ≈ [(1 + 2ω)/(1 + ω) m_{n+1} − (1 + ω) m_n + ω²/(1 + ω) m_{n−1}]/Δτ
+//! ```
+//!
+//! for the liquid content `m = θ_f H_T` (the squeeze term comes from the
+//! change of the gap with the journal position, PHYSICS §2), together with
+//! the load balance for a prescribed load ([`crate::coupled`]). BDF2 takes
+//! its first step with backward Euler (one history level only). The step
+//! ratio `ω` makes BDF2 exact for quadratics on uneven steps, so the caller
+//! may halve a step that fails and go on.
+//!
+//! `ω_ref` is fixed for the stepper (the crank speed, say): the
+//! dimensionless fields stay comparable from step to step, so the previous
+//! step is a good warm start. The start guess of the position is the linear
+//! extrapolation of the last two committed positions.
+//!
+//! A failed step leaves the state as it was at the last commit (fields and
+//! position), so the caller can retry, for example with a shorter step.
+//! Nothing here allocates: the stepper carves all it needs from the
+//! [`Memory`] given to [`Stepper::new`] ([`Stepper::memory`] says how much).
+
+use crate::bearing::{Bearing, Equilibrium, FilmState, OperatingPoint, SteadySolution, SupplySpec};
+use crate::coupled::{CoupledReport, norm2};
+use crate::error::{InputField, KernelError};
+use crate::film::{TimeTerm, liquid_content};
+use crate::memory::{MemReq, Memory};
+use crate::models::{AsperityModel, CavitationModel, DamageLaw};
+use crate::scalar::{Real, cst};
+
+/// Time integration of the film's storage term (`cycle.integrator`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Integrator {
+    /// Backward Euler: first order, L-stable.
+    BackwardEuler,
+    /// Variable-step BDF2: second order, L-stable; first step backward Euler.
+    #[default]
+    Bdf2,
+}
+
+/// What a step prescribes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StepTarget<T> {
+    /// The bearing load (force of film and asperities on the bore), N, rod frame.
+    Load([T; 2]),
+    /// The journal displacement, m, rod frame.
+    Displacement([T; 2]),
+}
+
+/// The inputs of one step, SI.
+#[derive(Debug, Clone, Copy)]
+pub struct StepInputs<'a, T> {
+    /// Load or displacement at the end of the step.
+    pub target: StepTarget<T>,
+    /// Journal speed relative to the bore `ω_rel` at the end of the step, rad/s.
+    pub journal_speed: T,
+    /// Step length, s.
+    pub dt: T,
+    /// Supply regions at the end of the step (a crankpin hole moves every step).
+    pub supplies: &'a [SupplySpec<T>],
+}
+
+/// The caller-owned state of a bearing in time: film fields and journal position.
+#[derive(Debug)]
+pub struct StepState<'a, T> {
+    /// The film fields (dimensionless pressure, void fraction, gap; asperity pressure, Pa).
+    pub film: FilmState<'a, T>,
+    /// Journal displacement, m, rod frame.
+    pub displacement: [T; 2],
+}
+
+/// What a step reports.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepReport<T> {
+    /// The film integrals at the end of the step (SI).
+    pub solution: SteadySolution<T>,
+    /// The solver's counts and the load residual.
+    pub balance: CoupledReport<T>,
+}
+
+/// A successful step waiting for its commit.
+#[derive(Debug, Clone, Copy)]
+struct Pending<T> {
+    dt: T,
+    x: [T; 2],
+}
+
+/// The time stepper (module docs).
+#[derive(Debug)]
+pub struct Stepper<'m, T> {
+    integrator: Integrator,
+    reference_speed: T,
+    /// Liquid content `θ_f H_T` at the last two commits.
+    content: &'m mut [T],
+    content_prev: &'m mut [T],
+    /// The history term `m_hist` of the step being solved.
+    history: &'m mut [T],
+    /// Film fields at the last commit (restored after a failed step).
+    saved_pressure: &'m mut [T],
+    saved_void: &'m mut [T],
+    /// Positions `x = e/c` at the last two commits, and the last step, dimensionless.
+    x_now: [T; 2],
+    x_prev: [T; 2],
+    dt_prev: T,
+    /// History levels available: 0 before `start`, then 1, then 2.
+    levels: u8,
+    pending: Option<Pending<T>>,
+    memory: Memory<'m, T>,
+}
+
+/// Scalars per node the stepper keeps besides the bearing's memory.
+const PER_NODE: usize = 5;
+
+impl<'m, T: Real> Stepper<'m, T> {
+    /// Memory a stepper needs for `bearing`: its history (`5 N`) and the
+    /// bearing's solve memory.
+    pub fn memory<C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>>(
+        bearing: &Bearing<T, C, A, D>,
+    ) -> MemReq {
+        MemReq::reals(PER_NODE * bearing.grid().len()).and(bearing.memory())
+    }
+
+    /// A stepper for `bearing` with reference speed `reference_speed`
+    /// (rad/s, positive; fixed for the run) on `memory`.
+    ///
+    /// # Errors
+    /// [`InputField::Speed`] for a bad reference speed;
+    /// [`KernelError::BufferTooSmall`] when `memory` is short of [`Stepper::memory`].
+    pub fn new<C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>>(
+        bearing: &Bearing<T, C, A, D>,
+        integrator: Integrator,
+        reference_speed: T,
+        mut memory: Memory<'m, T>,
+    ) -> Result<Self, KernelError> {
+        if !(reference_speed > T::zero() && reference_speed.is_finite()) {
+            return Err(KernelError::InvalidInput {
+                field: InputField::Speed,
+            });
+        }
+        memory.check(Self::memory(bearing))?;
+        let n = bearing.grid().len();
+        Ok(Self {
+            integrator,
+            reference_speed,
+            content: memory.take_reals(n)?,
+            content_prev: memory.take_reals(n)?,
+            history: memory.take_reals(n)?,
+            saved_pressure: memory.take_reals(n)?,
+            saved_void: memory.take_reals(n)?,
+            x_now: [T::zero(); 2],
+            x_prev: [T::zero(); 2],
+            dt_prev: T::zero(),
+            levels: 0,
+            pending: None,
+            memory,
+        })
+    }
+
+    /// The operating point of a step at journal speed `omega` (rad/s).
+    fn operating_point(&self, omega: T) -> OperatingPoint<T> {
+        OperatingPoint {
+            journal_speed: omega,
+            reference_speed: self.reference_speed,
+        }
+    }
+
+    /// Takes `state` as the initial condition: the film fields as they are
+    /// (e.g. a flooded film, or a steady solution) at `state.displacement`,
+    /// with supplies `supplies` there; fills the gap and the contact pressure
+    /// and commits it as history level 1.
+    ///
+    /// # Errors
+    /// Buffer errors, a bad supply, or a displacement at the wall.
+    pub fn start<C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>>(
+        &mut self,
+        bearing: &Bearing<T, C, A, D>,
+        supplies: &[SupplySpec<T>],
+        state: &mut StepState<'_, T>,
+    ) -> Result<(), KernelError> {
+        bearing.check_state(&state.film)?;
+        let op = self.operating_point(T::zero());
+        let regions = bearing.supplies_of(&op, supplies)?;
+        let x = bearing.border_of(state.displacement);
+        bearing.fill_film_gap(&op, &regions, x, &mut state.film, &mut self.memory)?;
+        self.x_now = x;
+        self.x_prev = x;
+        self.levels = 1;
+        self.pending = None;
+        self.save(bearing, state);
+        Ok(())
+    }
+
+    /// Solves one step to the end of `inputs.dt`; on success `state` holds
+    /// the new film and position (call [`Stepper::commit`] to accept them).
+    /// On failure `state` is back at the last commit.
+    ///
+    /// # Errors
+    /// [`InputField::TimeStep`] before [`Stepper::start`] or for a bad step,
+    /// [`InputField::Speed`], [`InputField::Load`], supply errors, and the
+    /// film and load-balance errors (`NotConverged`, `FilmCollapse`, …).
+    pub fn step<C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>>(
+        &mut self,
+        bearing: &Bearing<T, C, A, D>,
+        inputs: &StepInputs<'_, T>,
+        state: &mut StepState<'_, T>,
+    ) -> Result<StepReport<T>, KernelError> {
+        let dt = inputs.dt * self.reference_speed;
+        if self.levels == 0 || !(dt > T::zero() && dt.is_finite()) {
+            return Err(KernelError::InvalidInput {
+                field: InputField::TimeStep,
+            });
+        }
+        let op = self.operating_point(inputs.journal_speed);
+        op.validate()?;
+        let regions = bearing.supplies_of(&op, inputs.supplies)?;
+        let lead = self.prepare_history(dt);
+        let (x, load) = match inputs.target {
+            StepTarget::Load(w) => {
+                crate::bearing::check_load(w)?;
+                (self.predicted_position(dt), Some(w))
+            }
+            StepTarget::Displacement(e) => (bearing.border_of(e), None),
+        };
+        let time = TimeTerm::Transient {
+            dt,
+            lead,
+            history: self.history,
+        };
+        let result = bearing.solve_film(
+            &op,
+            &regions,
+            time,
+            x,
+            load,
+            &mut state.film,
+            &mut self.memory,
+        );
+        match result {
+            Ok(Equilibrium { solution, balance }) => {
+                state.displacement = solution.displacement;
+                self.pending = Some(Pending {
+                    dt,
+                    x: bearing.border_of(solution.displacement),
+                });
+                Ok(StepReport { solution, balance })
+            }
+            Err(e) => {
+                self.restore(bearing, state);
+                Err(e)
+            }
+        }
+    }
+
+    /// Accepts the last successful step: the history moves one step on.
+    /// Does nothing if there is no successful step since the last commit.
+    pub fn commit<C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>>(
+        &mut self,
+        bearing: &Bearing<T, C, A, D>,
+        state: &StepState<'_, T>,
+    ) {
+        let Some(done) = self.pending.take() else {
+            return;
+        };
+        core::mem::swap(&mut self.content, &mut self.content_prev);
+        self.save(bearing, state);
+        self.x_prev = self.x_now;
+        self.x_now = done.x;
+        self.dt_prev = done.dt;
+        self.levels = 2;
+    }
+
+    /// History levels available (0 before [`Stepper::start`], 1 after it, 2
+    /// after the first commit).
+    pub fn levels(&self) -> u8 {
+        self.levels
+    }
+
+    /// Writes `m_hist` for a step of dimensionless length `dt` and returns
+    /// the lead coefficient `a₀` (module docs).
+    fn prepare_history(&mut self, dt: T) -> T {
+        if self.integrator == Integrator::BackwardEuler || self.levels < 2 {
+            self.history.copy_from_slice(self.content);
+            return T::one();
+        }
+        let w = dt / self.dt_prev;
+        let one = T::one();
+        let (a1, a2) = (one + w, w * w / (one + w));
+        for ((h, m), m_prev) in self
+            .history
+            .iter_mut()
+            .zip(self.content.iter())
+            .zip(self.content_prev.iter())
+        {
+            *h = a1 * *m - a2 * *m_prev;
+        }
+        (one + w + w) / (one + w)
+    }
+
+    /// Start guess of a load step: the linear extrapolation of the last two
+    /// positions (the last position if that reaches too near the wall).
+    fn predicted_position(&self, dt: T) -> [T; 2] {
+        if self.levels < 2 {
+            return self.x_now;
+        }
+        let w = dt / self.dt_prev;
+        let guess = [
+            self.x_now[0] + w * (self.x_now[0] - self.x_prev[0]),
+            self.x_now[1] + w * (self.x_now[1] - self.x_prev[1]),
+        ];
+        let limit = (T::one() + norm2(self.x_now)) * cst(0.5);
+        if norm2(guess) < limit {
+            guess
+        } else {
+            self.x_now
+        }
+    }
+
+    /// Saves the state's film as the committed one, and its content as `m_n`.
+    fn save<C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>>(
+        &mut self,
+        bearing: &Bearing<T, C, A, D>,
+        state: &StepState<'_, T>,
+    ) {
+        let n = bearing.grid().len();
+        let f = &state.film;
+        self.saved_pressure.copy_from_slice(&f.pressure[..n]);
+        self.saved_void.copy_from_slice(&f.void_fraction[..n]);
+        liquid_content(
+            bearing.average_flow().as_ref(),
+            &f.gap[..n],
+            &f.void_fraction[..n],
+            self.content,
+        );
+    }
+
+    /// Puts the committed film and position back into `state`.
+    fn restore<C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>>(
+        &self,
+        bearing: &Bearing<T, C, A, D>,
+        state: &mut StepState<'_, T>,
+    ) {
+        let n = bearing.grid().len();
+        state.film.pressure[..n].copy_from_slice(self.saved_pressure);
+        state.film.void_fraction[..n].copy_from_slice(self.saved_void);
+        state.displacement = bearing.displacement_of(self.x_now);
+    }
+}
