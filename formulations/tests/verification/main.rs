@@ -8,6 +8,7 @@ mod agreement;
 mod average_flow;
 mod common;
 mod contact;
+mod cycle;
 mod friction;
 mod inverse;
 mod mass_balance;
