@@ -38,10 +38,12 @@
 //! [ G  E ] [δx] = [−F]   ⇒    (E − G X) δx = −F − G X₀,   δu = X₀ − X δx.
 //! ```
 //!
-//! The line search then runs on the merit with the load residual added,
-//! `(w F)²` with `w = tol/tol_F` so that every part weighs the same at
-//! convergence, moving the gap with `x` at every trial (the step is capped
-//! at three quarters of the way to the bore wall). The border joins once the
+//! The line search then runs on the merit with the relative load residual
+//! added, `(F/|W|)²` (of order one at the start, like the film residuals; a
+//! weight that made the parts equal only at convergence let the film
+//! residual veto every move of the journal), moving the gap with `x` at
+//! every trial (the step is capped at three quarters of the way to the bore
+//! wall). The border joins once the
 //! film at the start position has settled (scaled residuals below
 //! `COUPLING_THRESHOLD`); if a bordered line search still stalls (far from
 //! a heavy load's position on a cold start, where the load map is strongly
@@ -81,7 +83,7 @@ pub struct Complementarity;
 /// balance joins the Newton system of a bordered solve: until then the
 /// film's own Newton runs at the start position, whose linearisation is
 /// far off (a cold start) and would mislead the position.
-const COUPLING_THRESHOLD: f64 = 1e-6;
+const COUPLING_THRESHOLD: f64 = 1e-2;
 
 /// Line-search halvings after which a bordered Newton step counts as
 /// stalled: the load map is too nonlinear for its linearisation here (a cold
@@ -386,7 +388,9 @@ fn newton<T: Real, B: BorderedFilm<T>>(
     };
     let tol = settings.tolerance;
     let tol_load = border.tolerance();
-    let load_weight = tol / tol_load;
+    // The load residual relative to the load: O(1) at the start like the
+    // film residuals, and ≤ load_tolerance at convergence.
+    let load_weight = T::one() / border.load_magnitude().max(tol_load);
     // The border joins once the film at the start position has settled.
     let mut coupled = false;
     let mut weight = T::zero();

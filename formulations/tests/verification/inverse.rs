@@ -53,3 +53,62 @@ fn complementarity_inverse_problem_reproduces_the_load() {
 fn p_theta_inverse_problem_reproduces_the_load() {
     check(PTheta::default());
 }
+
+/// The monolithic load balance (film and position in one bordered Newton
+/// system) lands on the outer iteration's answer, to the load tolerance,
+/// with fewer film-Jacobian factorisations: the ROSS comparison bearing
+/// (D = L = 50 mm, c = 50 µm, μ = 0.01 Pa s, 3000 rpm, 2583 N, groove at 180°).
+#[test]
+fn monolithic_load_balance_matches_outer_with_fewer_factorisations() {
+    use bigend_kernel::film::{LoadBalance, SolverSettings};
+    let groove = [SupplySpec::AxialGroove {
+        angle: core::f64::consts::PI,
+        pressure: 0.0,
+    }];
+    let target = [2583.0, 0.0];
+    let op = OperatingPoint::steady(OMEGA);
+    for nz in [24, 40] {
+        let solve = |load_balance| {
+            let b = bigend_kernel::bearing::Bearing::new(
+                crate::common::spec(DIAMETER),
+                96,
+                nz,
+                AxialBoundary::Ambient,
+                &groove,
+                SolverSettings {
+                    load_balance,
+                    ..SolverSettings::default()
+                },
+                Complementarity,
+                bigend_kernel::models::NoContact,
+                bigend_kernel::models::NoDamage,
+            )
+            .expect("bearing");
+            let mut ws = Workspace::new(&b);
+            let (mut state, mut memory) = ws.split();
+            let start = [0.5 * CLEARANCE * 0.7071, 0.5 * CLEARANCE * 0.7071];
+            b.solve_load(&op, target, start, &mut state, &mut memory)
+                .expect("equilibrium")
+        };
+        let mono = solve(LoadBalance::Monolithic);
+        let outer = solve(LoadBalance::Outer);
+        let de = (mono.solution.displacement[0] - outer.solution.displacement[0])
+            .hypot(mono.solution.displacement[1] - outer.solution.displacement[1])
+            / CLEARANCE;
+        eprintln!(
+            "96 x {nz}: eps {:.8} (outer {:.8}), |de|/c {de:.2e}; factorisations {} vs {} (outer: {} film solves); load residual {:.1e} vs {:.1e}",
+            mono.solution.eccentricity_ratio,
+            outer.solution.eccentricity_ratio,
+            mono.balance.factorizations,
+            outer.balance.factorizations,
+            outer.balance.film_solves,
+            mono.balance.load_residual,
+            outer.balance.load_residual,
+        );
+        assert!(mono.balance.load_residual <= 1e-9 && outer.balance.load_residual <= 1e-9);
+        // Both satisfy |ΔW| ≤ 1e-9 |W|; the load map's slope at ε ≈ 0.6 turns
+        // that into |Δe|/c of order 1e-9.
+        assert!(de < 1e-7, "same position: {de}");
+        assert!(mono.balance.factorizations < outer.balance.factorizations);
+    }
+}
