@@ -236,6 +236,12 @@ pub fn kernel_key(err: &KernelError, case: &Case) -> String {
             InputField::Roughness => "surface.roughness".into(),
             InputField::ContactThreshold => "surface.contact_threshold".into(),
             InputField::ContactStiffness => "surface.contact_stiffness".into(),
+            InputField::CrankRadius => "engine.crank_radius".into(),
+            InputField::RodLength => "engine.rod_length".into(),
+            InputField::PistonDiameter => "engine.piston_diameter".into(),
+            InputField::ReciprocatingMass => "engine.reciprocating_mass".into(),
+            InputField::RotatingMass => "engine.rotating_mass".into(),
+            InputField::CrankSpeed => "engine.speed_rpm".into(),
             // Not case inputs of a steady run: the harness built them.
             InputField::TimeStep | InputField::Field => "steady".into(),
         },

@@ -45,6 +45,19 @@ pub enum InputField {
     ContactThreshold,
     /// Contact stiffness of the linear complementarity contact.
     ContactStiffness,
+    /// Crank radius of the crank-slider mechanism (not positive and finite).
+    CrankRadius,
+    /// Rod length of the crank-slider mechanism (not positive and finite, or
+    /// not longer than the crank radius).
+    RodLength,
+    /// Piston diameter (not positive and finite).
+    PistonDiameter,
+    /// Reciprocating mass of the two-mass rod model (negative or not finite).
+    ReciprocatingMass,
+    /// Rotating mass of the two-mass rod model (negative or not finite).
+    RotatingMass,
+    /// Crank speed (not finite).
+    CrankSpeed,
     /// Time step.
     TimeStep,
     /// Solver settings (tolerances, iteration limits).
@@ -74,6 +87,12 @@ impl fmt::Display for InputField {
             Self::Roughness => f.write_str("roughness"),
             Self::ContactThreshold => f.write_str("contact threshold"),
             Self::ContactStiffness => f.write_str("contact stiffness"),
+            Self::CrankRadius => f.write_str("crank radius"),
+            Self::RodLength => f.write_str("rod length"),
+            Self::PistonDiameter => f.write_str("piston diameter"),
+            Self::ReciprocatingMass => f.write_str("reciprocating mass"),
+            Self::RotatingMass => f.write_str("rotating mass"),
+            Self::CrankSpeed => f.write_str("crank speed"),
             Self::TimeStep => f.write_str("time step"),
             Self::SolverSettings => f.write_str("solver settings"),
             Self::Field => f.write_str("field"),

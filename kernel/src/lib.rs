@@ -19,6 +19,9 @@
 //!   implementations.
 //! * [`bearing`]: the steady solve entry points (prescribed position and
 //!   prescribed load) and the film integrals engineers look at.
+//! * [`kinematics`]: crank-slider kinematics of the engine cycle (rod angle,
+//!   piston motion, relative crankpin speed, crankpin oil-hole angle) and the
+//!   two-mass bearing load.
 //! * [`linalg`]: the block-cyclic tridiagonal direct solver on caller scratch.
 //!
 //! ## Non-dimensionalisation
@@ -59,6 +62,7 @@ pub mod film;
 pub mod flow_factors;
 pub mod gap;
 pub mod grid;
+pub mod kinematics;
 pub mod linalg;
 pub mod models;
 pub mod scalar;
