@@ -140,14 +140,15 @@ impl Summary {
     /// The summary of `outcome`, a run of `case` read from `file`.
     pub fn new(case: &Case, file: &Path, outcome: &Outcome) -> Self {
         let s = &outcome.solution;
-        let omega = case.steady.omega();
+        let steady = &outcome.steady;
+        let omega = steady.omega();
         let u = omega * 0.5 * case.bearing.diameter;
         let balance = outcome.balance;
         Self {
             case: case.name.clone(),
             case_file: file.display().to_string(),
             kind: case.kind.name(),
-            prescribed: match case.steady.target {
+            prescribed: match steady.target {
                 SteadyTarget::Position { .. } => "position",
                 SteadyTarget::Load { .. } => "load",
             },
@@ -156,7 +157,7 @@ impl Summary {
             flow_factors: outcome.flow_factors.name(),
             couette: couette_name(case.solver.couette),
             grid: [outcome.grid.circumferential, outcome.grid.axial],
-            speed_rpm: case.steady.speed_rpm,
+            speed_rpm: steady.speed_rpm,
             journal_speed_rad_s: omega,
             sliding_speed_m_s: u,
             load_n: s.load_magnitude,

@@ -11,7 +11,9 @@ use bigend_kernel::gap::{BoreProfile, Clearance, CrushRelief, Lemon};
 use bigend_kernel::models::{AsperityModel, CavitationModel, NoContact, NoDamage};
 use bigend_kernel::{InputField, KernelError, Solver};
 
-use crate::case::{Asperity, Case, FlowFactorModel, GridSize, Plugin, SteadyTarget, SupplyKind};
+use crate::case::{
+    Asperity, Case, FlowFactorModel, GridSize, Plugin, SteadyInput, SteadyTarget, SupplyKind,
+};
 use crate::solve::SolveError;
 
 /// Eccentricity ratio of the start guess of a prescribed-load solve.
@@ -56,7 +58,9 @@ pub fn bearing_spec(case: &Case) -> BearingSpec<f64> {
     }
 }
 
-/// The kernel's supply list for `case` (angles in radians).
+/// The kernel's supply list for `case` (angles in radians); a crankpin hole
+/// at its position at `φ = 0` (the crank-fixed angle `θ_h0`: a cycle runner
+/// moves it).
 pub fn supply_specs(case: &Case) -> Vec<SupplySpec<f64>> {
     case.supplies
         .iter()
@@ -65,12 +69,14 @@ pub fn supply_specs(case: &Case) -> Vec<SupplySpec<f64>> {
                 angle: s.angle_deg.to_radians(),
                 pressure: s.pressure,
             },
-            SupplyKind::Hole { z, diameter } => SupplySpec::Hole {
-                angle: s.angle_deg.to_radians(),
-                z,
-                diameter,
-                pressure: s.pressure,
-            },
+            SupplyKind::Hole { z, diameter } | SupplyKind::CrankpinHole { z, diameter } => {
+                SupplySpec::Hole {
+                    angle: s.angle_deg.to_radians(),
+                    z,
+                    diameter,
+                    pressure: s.pressure,
+                }
+            }
         })
         .collect()
 }
@@ -85,10 +91,10 @@ pub fn solver_settings(case: &Case) -> SolverSettings<f64> {
     }
 }
 
-/// The steady operating point of `case`: `ω = 2π n/60`, `ω_ref = |ω|`, or
-/// [`STANDSTILL_REFERENCE_SPEED`] when the journal does not rotate.
-pub fn operating_point(case: &Case) -> OperatingPoint<f64> {
-    let omega = case.steady.omega();
+/// The kernel's operating point of `steady`: `ω = 2π n/60`, `ω_ref = |ω|`,
+/// or [`STANDSTILL_REFERENCE_SPEED`] when the journal does not rotate.
+pub fn operating_point(steady: &SteadyInput) -> OperatingPoint<f64> {
+    let omega = steady.omega();
     if omega == 0.0 {
         OperatingPoint {
             journal_speed: 0.0,
@@ -211,9 +217,19 @@ pub fn load_start(load: [f64; 2], clearance: f64, omega: f64) -> [f64; 2] {
 
 /// The case key a kernel error is traced back to.
 pub fn kernel_key(err: &KernelError, case: &Case) -> String {
-    let target = match case.steady.target {
-        SteadyTarget::Position { .. } => "steady.eccentricity_ratio",
-        SteadyTarget::Load { .. } => "steady.load_n",
+    // The operating-point keys: of the steady point, or of the cycle.
+    let (table, target, speed, load) = match (&case.steady, &case.cycle) {
+        (Some(s), _) => (
+            "steady",
+            match s.target {
+                SteadyTarget::Position { .. } => "steady.eccentricity_ratio",
+                SteadyTarget::Load { .. } => "steady.load_n",
+            },
+            "steady.speed_rpm",
+            "steady.load_n",
+        ),
+        (None, Some(c)) => ("cycle", "cycle", "engine.speed_rpm", c.load.key()),
+        (None, None) => ("case.kind", "case.kind", "case.kind", "case.kind"),
     };
     match *err {
         KernelError::InvalidInput { field } => match field {
@@ -224,9 +240,9 @@ pub fn kernel_key(err: &KernelError, case: &Case) -> String {
             InputField::RadialClearance => "bearing.radial_clearance".into(),
             InputField::ThermalClearance => "bearing.thermal".into(),
             InputField::Viscosity => "lubricant.viscosity".into(),
-            InputField::Speed => "steady.speed_rpm".into(),
+            InputField::Speed => speed.into(),
             InputField::Eccentricity => target.into(),
-            InputField::Load => "steady.load_n".into(),
+            InputField::Load => load.into(),
             InputField::LemonProfile => "bearing.profile.lemon_depth".into(),
             InputField::CrushRelief => "bearing.profile.crush_depth".into(),
             InputField::Supply(i) => format!("supply[{i}]"),
@@ -242,13 +258,13 @@ pub fn kernel_key(err: &KernelError, case: &Case) -> String {
             InputField::ReciprocatingMass => "engine.reciprocating_mass".into(),
             InputField::RotatingMass => "engine.rotating_mass".into(),
             InputField::CrankSpeed => "engine.speed_rpm".into(),
-            // Not case inputs of a steady run: the harness built them.
-            InputField::TimeStep | InputField::Field => "steady".into(),
+            // Not case inputs: the harness built them.
+            InputField::TimeStep | InputField::Field => table.into(),
         },
         KernelError::NotConverged {
             solver: Solver::LoadBalance,
             ..
-        } => "steady.load_n".into(),
+        } => load.into(),
         KernelError::NotConverged { .. } => "solver.max_iterations".into(),
         KernelError::FilmCollapse { .. } => target.into(),
         KernelError::CapacityExceeded { .. } => "supply".into(),
@@ -332,14 +348,15 @@ mod tests {
                 pressure: 0.0
             }]
         );
-        let op = operating_point(&case);
+        let steady = case.steady.as_mut().unwrap();
+        let op = operating_point(steady);
         assert_eq!(op.journal_speed, op.reference_speed);
-        case.steady.speed_rpm = 0.0;
-        let op = operating_point(&case);
+        steady.speed_rpm = 0.0;
+        let op = operating_point(steady);
         assert_eq!(op.journal_speed, 0.0);
         assert_eq!(op.reference_speed, STANDSTILL_REFERENCE_SPEED);
-        case.steady.speed_rpm = -60.0;
-        let op = operating_point(&case);
+        steady.speed_rpm = -60.0;
+        let op = operating_point(steady);
         assert!((op.journal_speed + core::f64::consts::TAU).abs() < 1e-12);
         assert!(op.reference_speed > 0.0);
     }

@@ -31,7 +31,9 @@ use bigend_kernel::models::{AsperityModel, CavitationModel};
 use bigend_kernel::workspace::Workspace;
 use bigend_kernel::{InputField, KernelError};
 
-use crate::case::{Asperity, Case, Cavitation, FlowFactorModel, GridSize, SteadyTarget};
+use crate::case::{
+    Asperity, Case, CaseKind, Cavitation, FlowFactorModel, GridSize, SteadyInput, SteadyTarget,
+};
 use crate::error::Error;
 use crate::setup::{self, Contact, MissingSurface};
 
@@ -68,6 +70,10 @@ pub enum SolveError {
     /// The case has no `[surface]` data for its asperity model.
     #[error(transparent)]
     MissingSurface(#[from] MissingSurface),
+    /// The case is not a steady case (a cycle case: its runner is not part
+    /// of this build).
+    #[error("{} runs are not implemented in this build", .0.name())]
+    NotSteady(CaseKind),
 }
 
 /// The result of the load balance of a prescribed-load case.
@@ -96,6 +102,8 @@ pub struct Outcome {
     pub asperity: Asperity,
     /// The average-flow model used.
     pub flow_factors: FlowFactorModel,
+    /// The steady operating point solved.
+    pub steady: SteadyInput,
     /// The film solution (at the equilibrium position for a prescribed load).
     pub solution: SteadySolution<f64>,
     /// Load-balance data, for a prescribed-load case.
@@ -111,8 +119,9 @@ pub struct Outcome {
 /// the first level of the dispatch, on the cavitation formulation.
 ///
 /// # Errors
-/// The kernel's errors, [`SolveError::TooLarge`], or
-/// [`SolveError::MissingSurface`].
+/// The kernel's errors, [`SolveError::TooLarge`],
+/// [`SolveError::MissingSurface`], or [`SolveError::NotSteady`] for a case
+/// that is not steady.
 pub fn solve_steady(case: &Case, grid: GridSize) -> Result<Outcome, SolveError> {
     let contact = Contact::of(case)?;
     setup::average_flow(case)?;
@@ -143,8 +152,9 @@ fn with_contact<C: CavitationModel<f64>>(
 /// [`setup::build_bearing`]).
 ///
 /// # Errors
-/// The kernel's errors, [`SolveError::TooLarge`], or
-/// [`SolveError::MissingSurface`].
+/// The kernel's errors, [`SolveError::TooLarge`],
+/// [`SolveError::MissingSurface`], or [`SolveError::NotSteady`] for a case
+/// that is not steady.
 pub fn solve_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     case: &Case,
     grid: GridSize,
@@ -152,13 +162,14 @@ pub fn solve_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     asperity: A,
 ) -> Result<Outcome, SolveError> {
     let start = Instant::now();
+    let steady = case.steady.ok_or(SolveError::NotSteady(case.kind))?;
     let bearing = setup::build_bearing(case, grid, cavitation, asperity)?;
     check_memory(grid, bearing.grid().len(), bearing.scratch_len())?;
     let mut ws = Workspace::new(&bearing);
     let (mut state, scratch) = ws.split();
-    let op = setup::operating_point(case);
+    let op = setup::operating_point(&steady);
     let c_op = bearing.clearance();
-    let (solution, balance) = match case.steady.target {
+    let (solution, balance) = match steady.target {
         SteadyTarget::Position {
             eccentricity_ratio,
             angle_deg,
@@ -194,6 +205,7 @@ pub fn solve_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         cavitation: case.cavitation,
         asperity: case.asperity,
         flow_factors: case.flow_factors,
+        steady,
         solution,
         balance,
         wall_time: start.elapsed(),
@@ -234,6 +246,7 @@ pub fn run_steady(
             SolveError::WallReached { .. } => "steady.load_n".to_owned(),
             SolveError::TooLarge { .. } => "grid".to_owned(),
             SolveError::MissingSurface(_) => "surface".to_owned(),
+            SolveError::NotSteady(_) => "case.kind".to_owned(),
         },
         context: context.to_owned(),
         source,

@@ -16,6 +16,9 @@ pub const MAX_AXIAL: usize = 10_000;
 pub enum CaseKind {
     /// A steady operating point: prescribed position or prescribed load.
     Steady,
+    /// An engine cycle: crank-angle dependent load and speed
+    /// ([`CycleInput`](super::CycleInput)).
+    Cycle,
 }
 
 impl CaseKind {
@@ -23,6 +26,7 @@ impl CaseKind {
     pub fn name(self) -> &'static str {
         match self {
             Self::Steady => "steady",
+            Self::Cycle => "cycle",
         }
     }
 }
@@ -169,8 +173,17 @@ impl SteadyInput {
 pub enum SupplyKind {
     /// A flooded line over the full bearing length.
     AxialGroove,
-    /// A circular hole.
+    /// A circular hole in the bore (fixed in the bore frame).
     Hole {
+        /// Axial position of the centre, m (0 = mid-plane).
+        z: f64,
+        /// Hole diameter, m.
+        diameter: f64,
+    },
+    /// A circular oil hole drilled in the crankpin (cycle cases): at
+    /// crank-fixed angle `angle_deg = θ_h0`, it sits in the bore frame at
+    /// `θ_h0 + φ + β(φ)` ([`CycleInput::crankpin_hole_angle`](super::CycleInput::crankpin_hole_angle)).
+    CrankpinHole {
         /// Axial position of the centre, m (0 = mid-plane).
         z: f64,
         /// Hole diameter, m.
@@ -183,7 +196,9 @@ pub enum SupplyKind {
 pub struct SupplyInput {
     /// Shape.
     pub kind: SupplyKind,
-    /// Shell angle of the groove line or hole centre, degrees.
+    /// Shell angle of the groove line or bore hole centre, degrees; for a
+    /// crankpin hole the crank-fixed angle `θ_h0` (its shell angle at
+    /// `φ = 0`, where `β = 0`).
     pub angle_deg: f64,
     /// Supply pressure, Pa.
     pub pressure: f64,

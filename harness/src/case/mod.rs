@@ -8,11 +8,18 @@
 //!    from [`serde_path_to_error`].
 //! 2. **Validation** into a [`Case`]: required keys, finiteness, ranges and
 //!    consistency, each problem reported as a [`CaseIssue`] naming the key
-//!    path (`bearing.radial_clearance`, `supply[1].diameter`, …).
+//!    path (`bearing.radial_clearance`, `supply[1].diameter`, …). A cycle
+//!    case's CSV data (cylinder pressure or load diagram) is read and
+//!    validated here too, relative to a data folder (the case file's for
+//!    [`Case::load`]); a problem in it is reported at the key that names the
+//!    file, with the file and its line in the message
+//!    (`load.cylinder_pressure: data/p.csv line 7: crank angles must increase …`).
 //!
 //! The keys, their units and defaults are documented in `docs/cases.md`.
 
 mod checks;
+mod curve;
+mod cycle;
 mod input;
 mod issue;
 mod parse;
@@ -26,6 +33,12 @@ pub(crate) mod tests;
 
 use std::path::Path;
 
+pub use curve::{CYCLE_DEG, CurveIssue, CycleCurve};
+pub use cycle::{
+    CycleInput, DIAGRAM_COLUMNS, EngineInput, INTEGRATOR_CHOICES, Integrator, LoadInput,
+    MAX_CYCLES, MAX_STEP_HALVINGS, MAX_STEPS_PER_CYCLE, OMEGA_REL_COLUMN, PRESSURE_COLUMNS,
+    RelativeSpeed,
+};
 pub use input::{
     BearingInput, CaseKind, GridSize, MAX_AXIAL, MAX_CIRCUMFERENTIAL, Profile, SolverInput,
     SteadyInput, SteadyTarget, SupplyInput, SupplyKind, Thermal,
@@ -63,14 +76,17 @@ pub struct Case {
     pub surface: SurfaceInput,
     /// Solver settings.
     pub solver: SolverInput,
-    /// The steady operating point.
-    pub steady: SteadyInput,
+    /// The steady operating point (`Some` exactly for `kind = "steady"`).
+    pub steady: Option<SteadyInput>,
+    /// The engine cycle (`Some` exactly for `kind = "cycle"`).
+    pub cycle: Option<CycleInput>,
     /// Supply regions, at most [`MAX_SUPPLIES`](bigend_kernel::supply::MAX_SUPPLIES).
     pub supplies: Vec<SupplyInput>,
 }
 
 impl Case {
-    /// Reads and validates the case file at `path`.
+    /// Reads and validates the case file at `path`; the data files of a
+    /// cycle case are read relative to the case file's folder.
     ///
     /// # Errors
     /// [`Error::Read`] if the file cannot be read, [`Error::Invalid`] naming
@@ -92,15 +108,26 @@ impl Case {
             file: path.to_path_buf(),
             source,
         })?;
-        Self::from_toml_for(&text, also).map_err(|issue| Error::invalid(path, issue))
+        let dir = path.parent().unwrap_or_else(|| Path::new(""));
+        Self::from_toml_in_for(&text, dir, also).map_err(|issue| Error::invalid(path, issue))
     }
 
-    /// Parses and validates a case from TOML text.
+    /// Parses and validates a case from TOML text; the data files of a cycle
+    /// case are read relative to the current directory.
     ///
     /// # Errors
     /// The first problem found, with its key path.
     pub fn from_toml(text: &str) -> Result<Self, CaseIssue> {
         Self::from_toml_for(text, &[])
+    }
+
+    /// [`Case::from_toml`] with the data files of a cycle case read relative
+    /// to the folder `dir`.
+    ///
+    /// # Errors
+    /// The first problem found, with its key path.
+    pub fn from_toml_in(text: &str, dir: &Path) -> Result<Self, CaseIssue> {
+        Self::from_toml_in_for(text, dir, &[])
     }
 
     /// [`Case::from_toml`] for runs with the case's own plug-ins and every
@@ -109,6 +136,15 @@ impl Case {
     /// # Errors
     /// The first problem found, with its key path.
     pub fn from_toml_for(text: &str, also: &[Plugin]) -> Result<Self, CaseIssue> {
-        validate::validate(parse::parse(text)?, also)
+        Self::from_toml_in_for(text, Path::new(""), also)
+    }
+
+    /// [`Case::from_toml_in`] for runs with the case's own plug-ins and every
+    /// plug-in in `also` ([`Case::load_for`]).
+    ///
+    /// # Errors
+    /// The first problem found, with its key path.
+    pub fn from_toml_in_for(text: &str, dir: &Path, also: &[Plugin]) -> Result<Self, CaseIssue> {
+        validate::validate(parse::parse(text)?, also, dir)
     }
 }

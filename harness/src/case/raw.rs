@@ -14,6 +14,9 @@ pub(super) struct RawCase {
     pub(super) surface: Option<RawSurface>,
     pub(super) solver: Option<RawSolver>,
     pub(super) steady: Option<RawSteady>,
+    pub(super) engine: Option<RawEngine>,
+    pub(super) load: Option<RawLoad>,
+    pub(super) cycle: Option<RawCycle>,
     pub(super) supply: Option<Vec<RawSupply>>,
 }
 
@@ -134,6 +137,34 @@ pub(super) struct RawSteady {
     pub(super) eccentricity_ratio: Option<f64>,
     pub(super) eccentricity_angle_deg: Option<f64>,
     pub(super) load_n: Option<Vec<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a table")]
+pub(super) struct RawEngine {
+    pub(super) speed_rpm: Option<f64>,
+    pub(super) crank_radius: Option<f64>,
+    pub(super) rod_length: Option<f64>,
+    pub(super) piston_diameter: Option<f64>,
+    pub(super) reciprocating_mass: Option<f64>,
+    pub(super) rotating_mass: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a table")]
+pub(super) struct RawLoad {
+    pub(super) cylinder_pressure: Option<String>,
+    pub(super) diagram: Option<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a table")]
+pub(super) struct RawCycle {
+    pub(super) step_deg: Option<f64>,
+    pub(super) integrator: Option<String>,
+    pub(super) periodicity_tolerance: Option<f64>,
+    pub(super) max_cycles: Option<i64>,
+    pub(super) max_step_halvings: Option<i64>,
 }
 
 #[derive(Debug, Deserialize)]

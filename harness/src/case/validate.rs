@@ -1,12 +1,16 @@
 //! Validation of the raw tables into a `Case`: the header, `[bearing]`,
 //! `[lubricant]`, `[grid]`, `[model]`, `[solver]`, `[steady]` and
-//! `[[supply]]` (`[surface]` is validated in `surface`).
+//! `[[supply]]` (`[surface]` is validated in `surface`, the cycle tables
+//! `[engine]`, `[load]` and `[cycle]` in `cycle`).
+
+use std::path::Path;
 
 use bigend_kernel::grid::{AxialBoundary, MIN_AXIAL, MIN_CIRCUMFERENTIAL};
 use bigend_kernel::supply::MAX_SUPPLIES;
 
 use super::Case;
 use super::checks::{count, finite, in_range, non_negative, positive, required};
+use super::cycle::validate_cycle;
 use super::input::{
     BearingInput, CaseKind, GridSize, MAX_AXIAL, MAX_CIRCUMFERENTIAL, Profile, SolverInput,
     SteadyInput, SteadyTarget, SupplyInput, SupplyKind, Thermal,
@@ -26,7 +30,8 @@ fn valid_name(name: &str) -> bool {
             .all(|c| c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-'))
 }
 
-pub(super) fn validate(raw: RawCase, also: &[Plugin]) -> Result<Case, CaseIssue> {
+/// Validates `raw`; the data files of a cycle case are read relative to `dir`.
+pub(super) fn validate(raw: RawCase, also: &[Plugin], dir: &Path) -> Result<Case, CaseIssue> {
     let header = raw.case.ok_or_else(|| CaseIssue::missing_table("case"))?;
     let name = required("case.name", header.name)?;
     if !valid_name(&name) {
@@ -39,10 +44,11 @@ pub(super) fn validate(raw: RawCase, also: &[Plugin]) -> Result<Case, CaseIssue>
     }
     let kind = match required("case.kind", header.kind)?.as_str() {
         "steady" => CaseKind::Steady,
+        "cycle" => CaseKind::Cycle,
         other => {
             return Err(CaseIssue::new(
                 "case.kind",
-                format!("kind {other:?} is not supported yet (supported: steady)"),
+                format!("kind {other:?} is not supported yet (supported: steady, cycle)"),
             ));
         }
     };
@@ -119,12 +125,6 @@ pub(super) fn validate(raw: RawCase, also: &[Plugin]) -> Result<Case, CaseIssue>
         }
     }
 
-    let steady = match kind {
-        CaseKind::Steady => validate_steady(raw.steady.ok_or_else(|| {
-            CaseIssue::new("steady", "missing required table (case.kind = \"steady\")")
-        })?)?,
-    };
-
     let raw_supplies = raw.supply.unwrap_or_default();
     if raw_supplies.len() > MAX_SUPPLIES {
         return Err(CaseIssue::new(
@@ -138,8 +138,46 @@ pub(super) fn validate(raw: RawCase, also: &[Plugin]) -> Result<Case, CaseIssue>
     let supplies = raw_supplies
         .into_iter()
         .enumerate()
-        .map(|(i, s)| validate_supply(i, s, bearing.length))
+        .map(|(i, s)| validate_supply(i, s, bearing.length, kind))
         .collect::<Result<Vec<_>, _>>()?;
+
+    let only_for = |table: &str, k: CaseKind| {
+        CaseIssue::new(
+            table,
+            format!("only applies to case.kind = \"{}\"", k.name()),
+        )
+    };
+    let (steady, cycle) = match kind {
+        CaseKind::Steady => {
+            for (table, given) in [
+                ("engine", raw.engine.is_some()),
+                ("load", raw.load.is_some()),
+                ("cycle", raw.cycle.is_some()),
+            ] {
+                if given {
+                    return Err(only_for(table, CaseKind::Cycle));
+                }
+            }
+            let steady = validate_steady(raw.steady.ok_or_else(|| {
+                CaseIssue::new("steady", "missing required table (case.kind = \"steady\")")
+            })?)?;
+            (Some(steady), None)
+        }
+        CaseKind::Cycle => {
+            if raw.steady.is_some() {
+                return Err(CaseIssue::new(
+                    "steady",
+                    "only applies to case.kind = \"steady\" (a cycle case takes its speed and \
+                     load from [engine] and [load])",
+                ));
+            }
+            let crankpin_hole = supplies
+                .iter()
+                .position(|s| matches!(s.kind, SupplyKind::CrankpinHole { .. }));
+            let cycle = validate_cycle(raw.engine, raw.load, raw.cycle, crankpin_hole, dir)?;
+            (None, Some(cycle))
+        }
+    };
     // PHYSICS.md §2: without a flooded supply the steady film drains (edge
     // flow at ambient pressure 0 only leaves the film).
     let fed_by_edges =
@@ -147,8 +185,11 @@ pub(super) fn validate(raw: RawCase, also: &[Plugin]) -> Result<Case, CaseIssue>
     if supplies.is_empty() && !fed_by_edges {
         return Err(CaseIssue::new(
             "supply",
-            "a steady case needs at least one [[supply]] region (without one the film drains), \
-             unless the edges are at bearing.ambient_pressure > 0",
+            format!(
+                "a {} case needs at least one [[supply]] region (without one the film drains), \
+                 unless the edges are at bearing.ambient_pressure > 0",
+                kind.name()
+            ),
         ));
     }
 
@@ -164,6 +205,7 @@ pub(super) fn validate(raw: RawCase, also: &[Plugin]) -> Result<Case, CaseIssue>
         surface,
         solver,
         steady,
+        cycle,
         supplies,
     })
 }
@@ -337,42 +379,64 @@ fn validate_steady(s: RawSteady) -> Result<SteadyInput, CaseIssue> {
     Ok(SteadyInput { speed_rpm, target })
 }
 
-fn validate_supply(i: usize, s: RawSupply, length: f64) -> Result<SupplyInput, CaseIssue> {
+fn validate_supply(
+    i: usize,
+    s: RawSupply,
+    length: f64,
+    case_kind: CaseKind,
+) -> Result<SupplyInput, CaseIssue> {
     let k = |name: &str| format!("supply[{i}].{name}");
     let kind_name = required(&k("kind"), s.kind)?;
     let angle_deg = finite(&k("angle_deg"), required(&k("angle_deg"), s.angle_deg)?)?;
     let pressure = non_negative(&k("pressure"), s.pressure.unwrap_or(0.0))?;
+    let hole = || -> Result<(f64, f64), CaseIssue> {
+        let diameter = positive(&k("diameter"), required(&k("diameter"), s.diameter)?)?;
+        let z = finite(&k("z"), s.z.unwrap_or(0.0))?;
+        if z.abs() + 0.5 * diameter > 0.5 * length {
+            return Err(CaseIssue::new(
+                k("z"),
+                format!(
+                    "the hole must lie on the bearing, |z| + diameter/2 <= length/2 = {}, got \
+                     |z| + diameter/2 = {}",
+                    fmt_number(0.5 * length),
+                    fmt_number(z.abs() + 0.5 * diameter)
+                ),
+            ));
+        }
+        Ok((z, diameter))
+    };
     let kind = match kind_name.as_str() {
         "axial-groove" => {
             for (name, v) in [("z", s.z), ("diameter", s.diameter)] {
                 if v.is_some() {
                     return Err(CaseIssue::new(
                         k(name),
-                        "only applies to kind = \"hole\" (an axial groove spans the full length)",
+                        "only applies to kind = \"hole\" or \"crankpin-hole\" (an axial groove \
+                         spans the full length)",
                     ));
                 }
             }
             SupplyKind::AxialGroove
         }
         "hole" => {
-            let diameter = positive(&k("diameter"), required(&k("diameter"), s.diameter)?)?;
-            let z = finite(&k("z"), s.z.unwrap_or(0.0))?;
-            if z.abs() > 0.5 * length {
+            let (z, diameter) = hole()?;
+            SupplyKind::Hole { z, diameter }
+        }
+        "crankpin-hole" => {
+            if case_kind != CaseKind::Cycle {
                 return Err(CaseIssue::new(
-                    k("z"),
-                    format!(
-                        "must lie on the bearing, |z| <= length/2 = {}, got {}",
-                        fmt_number(0.5 * length),
-                        fmt_number(z)
-                    ),
+                    k("kind"),
+                    "a crankpin hole only applies to case.kind = \"cycle\" (it moves with the \
+                     crank angle)",
                 ));
             }
-            SupplyKind::Hole { z, diameter }
+            let (z, diameter) = hole()?;
+            SupplyKind::CrankpinHole { z, diameter }
         }
         other => {
             return Err(CaseIssue::new(
                 k("kind"),
-                format!("unknown supply kind {other:?} (known: axial-groove, hole)"),
+                format!("unknown supply kind {other:?} (known: axial-groove, hole, crankpin-hole)"),
             ));
         }
     };

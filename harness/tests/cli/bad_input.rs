@@ -189,7 +189,7 @@ fn wrong_type() {
 
 #[test]
 fn unsupported_kind() {
-    let t = base_with("kind = \"steady\"", "kind = \"cycle\"");
+    let t = base_with("kind = \"steady\"", "kind = \"transient\"");
     rejects("kind", &t, "case.kind: ", "not supported yet");
 }
 

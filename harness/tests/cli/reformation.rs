@@ -40,11 +40,12 @@ fn solve<C: CavitationModel<f64>>(case: &Case, model: C) -> Film {
     let bearing = setup::build_bearing(case, case.grid, model, NoContact).expect("bearing");
     let mut ws = Workspace::new(&bearing);
     let (mut state, scratch) = ws.split();
-    let op = setup::operating_point(case);
+    let steady = case.steady.expect("the fixture is a steady case");
+    let op = setup::operating_point(&steady);
     let SteadyTarget::Position {
         eccentricity_ratio,
         angle_deg,
-    } = case.steady.target
+    } = steady.target
     else {
         panic!("the fixture prescribes the position");
     };

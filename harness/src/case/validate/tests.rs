@@ -22,13 +22,13 @@ fn base_case_parses_with_defaults() {
     assert_eq!(c.solver, SolverInput::default());
     assert_eq!(c.bearing.profile, Profile::default());
     assert_eq!(
-        c.steady.target,
+        c.steady.unwrap().target,
         SteadyTarget::Position {
             eccentricity_ratio: 0.6,
             angle_deg: 0.0
         }
     );
-    assert!((c.steady.omega() - 100.0 * core::f64::consts::PI).abs() < 1e-12);
+    assert!((c.steady.unwrap().omega() - 100.0 * core::f64::consts::PI).abs() < 1e-12);
     assert_eq!(c.supplies.len(), 1);
     assert_eq!(c.supplies[0].kind, SupplyKind::AxialGroove);
     assert_eq!(c.bearing.operating_clearance(), 50e-6);
@@ -84,7 +84,7 @@ angle_deg = 270
     assert_eq!(c.bearing.axial_boundary, AxialBoundary::Sealed);
     assert!((c.bearing.operating_clearance() - (30e-6 - 120.0 * 2.9e-6 * 0.025)).abs() < 1e-15);
     assert_eq!(
-        c.steady.target,
+        c.steady.unwrap().target,
         SteadyTarget::Load {
             load_n: [0.0, 1500.0]
         }
@@ -178,9 +178,9 @@ fn value_errors_name_the_key() {
             "unknown scheme \"central\" (known: centred, upwind)",
         ),
         (
-            with("kind = \"steady\"", "kind = \"cycle\""),
+            with("kind = \"steady\"", "kind = \"transient\""),
             "case.kind",
-            "not supported yet",
+            "not supported yet (supported: steady, cycle)",
         ),
         (
             with("name = \"t\"", "name = \"../x\""),

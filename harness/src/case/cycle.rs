@@ -1,0 +1,454 @@
+//! The inputs of a `cycle` case (`case.kind = "cycle"`): `[engine]`,
+//! `[load]` and `[cycle]`, validated into a [`CycleInput`] that gives the
+//! runner the bearing load, the relative speed and the crankpin hole angle at
+//! any crank angle (`PHYSICS.md` §4).
+
+use std::path::{Path, PathBuf};
+
+use bigend_kernel::kinematics::CrankSlider;
+
+use super::checks::{count, non_negative, positive, required};
+use super::curve::{CYCLE_DEG, CurveIssue, CycleCurve, read_table};
+use super::issue::{CaseIssue, fmt_number};
+use super::raw::{RawCycle, RawEngine, RawLoad};
+
+/// Largest number of crank-angle steps per cycle (`720 / cycle.step_deg`).
+pub const MAX_STEPS_PER_CYCLE: usize = 720_000;
+/// Largest `cycle.max_step_halvings`.
+pub const MAX_STEP_HALVINGS: u32 = 30;
+/// Largest `cycle.max_cycles`.
+pub const MAX_CYCLES: u32 = 10_000;
+/// Relative tolerance of "`step_deg` divides 720".
+const DIVIDES_TOLERANCE: f64 = 1e-9;
+
+/// Header of a cylinder-pressure CSV.
+pub const PRESSURE_COLUMNS: [&str; 2] = ["crank_deg", "pressure_pa"];
+/// Header of a load-diagram CSV (an optional fourth column
+/// [`OMEGA_REL_COLUMN`] may follow).
+pub const DIAGRAM_COLUMNS: [&str; 3] = ["crank_deg", "wx_n", "wy_n"];
+/// Optional fourth column of a load diagram: `ω_rel`, rad/s.
+pub const OMEGA_REL_COLUMN: &str = "omega_rel_rad_s";
+
+/// Time integrator of the cycle (`cycle.integrator`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Integrator {
+    /// Second-order backward differentiation (the default).
+    Bdf2,
+    /// First-order backward Euler.
+    BackwardEuler,
+}
+
+/// The names of the integrators, in case-file spelling.
+pub const INTEGRATOR_CHOICES: [&str; 2] = ["bdf2", "backward-euler"];
+
+impl Integrator {
+    /// The name used in case files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Bdf2 => "bdf2",
+            Self::BackwardEuler => "backward-euler",
+        }
+    }
+
+    /// The integrator named `name`.
+    ///
+    /// # Errors
+    /// The message for an unknown name, listing the known ones.
+    pub fn parse(name: &str) -> Result<Self, String> {
+        match name {
+            "bdf2" => Ok(Self::Bdf2),
+            "backward-euler" => Ok(Self::BackwardEuler),
+            other => Err(format!(
+                "unknown integrator {other:?} (known: {})",
+                INTEGRATOR_CHOICES.join(", ")
+            )),
+        }
+    }
+}
+
+/// The engine (`[engine]`), SI units except the speed; optional keys are
+/// `None` where the case leaves them out (allowed only where the load does
+/// not need them).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EngineInput {
+    /// Crank speed, rev/min (> 0).
+    pub speed_rpm: f64,
+    /// Crank radius `R_c`, m.
+    pub crank_radius: Option<f64>,
+    /// Rod length `L_r`, m (longer than the crank radius).
+    pub rod_length: Option<f64>,
+    /// Piston diameter `B`, m.
+    pub piston_diameter: Option<f64>,
+    /// Reciprocating mass `m_rec`, kg.
+    pub reciprocating_mass: Option<f64>,
+    /// Rotating mass `m_rot`, kg.
+    pub rotating_mass: Option<f64>,
+}
+
+impl EngineInput {
+    /// Crank angular speed `ω = 2π n/60`, rad/s.
+    pub fn omega(&self) -> f64 {
+        self.speed_rpm * core::f64::consts::TAU / 60.0
+    }
+
+    /// The whole crank-slider mechanism, when every key of it is given
+    /// (always in a cylinder-pressure case).
+    pub fn crank_slider(&self) -> Option<CrankSlider<f64>> {
+        Some(CrankSlider {
+            crank_radius: self.crank_radius?,
+            rod_length: self.rod_length?,
+            piston_diameter: self.piston_diameter?,
+            reciprocating_mass: self.reciprocating_mass?,
+            rotating_mass: self.rotating_mass?,
+            crank_speed: self.omega(),
+        })
+    }
+
+    /// The mechanism for its kinematics only (rod angle, relative speed, hole
+    /// angle), when the crank radius and rod length are given.
+    fn rod_kinematics(&self) -> Option<CrankSlider<f64>> {
+        Some(self.kinematics_with(self.crank_radius?, self.rod_length?))
+    }
+
+    /// The mechanism with crank radius `crank_radius` and rod length
+    /// `rod_length`, for its kinematics: the piston diameter and masses,
+    /// which do not enter the kinematics, are zero where not given.
+    fn kinematics_with(&self, crank_radius: f64, rod_length: f64) -> CrankSlider<f64> {
+        CrankSlider {
+            crank_radius,
+            rod_length,
+            piston_diameter: self.piston_diameter.unwrap_or(0.0),
+            reciprocating_mass: self.reciprocating_mass.unwrap_or(0.0),
+            rotating_mass: self.rotating_mass.unwrap_or(0.0),
+            crank_speed: self.omega(),
+        }
+    }
+}
+
+/// Where the relative speed `ω_rel` of a load diagram comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RelativeSpeed {
+    /// The diagram's own `omega_rel_rad_s` column, rad/s.
+    Column(CycleCurve<1>),
+    /// The crank-slider kinematics `ω + β̇` (crank radius and rod length
+    /// given; the masses and piston diameter do not enter).
+    Kinematics(CrankSlider<f64>),
+}
+
+/// The bearing load of a cycle case (`[load]`).
+#[derive(Debug, Clone, PartialEq)]
+pub enum LoadInput {
+    /// A cylinder-pressure curve and the two-mass model of the mechanism.
+    CylinderPressure {
+        /// The CSV file, as resolved against the case file's folder.
+        file: PathBuf,
+        /// Cylinder pressure (relative to the crankcase), Pa.
+        pressure: CycleCurve<1>,
+        /// The crank-slider mechanism (from `[engine]`).
+        crank: CrankSlider<f64>,
+    },
+    /// A load diagram `W(φ)` in the rod frame.
+    Diagram {
+        /// The CSV file, as resolved against the case file's folder.
+        file: PathBuf,
+        /// Bearing load `[W_x, W_y]` (force of the film on the bore, rod
+        /// frame), N.
+        load: CycleCurve<2>,
+        /// The relative speed.
+        omega_rel: RelativeSpeed,
+    },
+}
+
+impl LoadInput {
+    /// The case key of the load (`load.cylinder_pressure` or `load.diagram`).
+    pub fn key(&self) -> &'static str {
+        match self {
+            Self::CylinderPressure { .. } => "load.cylinder_pressure",
+            Self::Diagram { .. } => "load.diagram",
+        }
+    }
+}
+
+/// A validated cycle case: engine, load and time-stepping settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CycleInput {
+    /// The engine.
+    pub engine: EngineInput,
+    /// The bearing load.
+    pub load: LoadInput,
+    /// Crank-angle step, degrees (divides 720).
+    pub step_deg: f64,
+    /// Steps per 720° cycle, `720 / step_deg`.
+    pub steps_per_cycle: usize,
+    /// Time integrator.
+    pub integrator: Integrator,
+    /// Periodicity tolerance: largest `|e(φ) − e(φ − 720°)| / c` between
+    /// consecutive cycles at which the cycle counts as periodic.
+    pub periodicity_tolerance: f64,
+    /// Largest number of cycles to run (≥ 1).
+    pub max_cycles: u32,
+    /// Retries with halved steps when a step fails.
+    pub max_step_halvings: u32,
+}
+
+impl CycleInput {
+    /// Crank angular speed `ω`, rad/s.
+    pub fn omega(&self) -> f64 {
+        self.engine.omega()
+    }
+
+    /// The crank-slider mechanism of the engine, when `[engine]` gives all
+    /// of it (always with `load.cylinder_pressure`).
+    pub fn crank_slider(&self) -> Option<CrankSlider<f64>> {
+        self.engine.crank_slider()
+    }
+
+    /// Bearing load `W` (rod frame, force of the film on the bore, N) and
+    /// relative speed `ω_rel` (rad/s) at crank angle `crank_deg` (any angle:
+    /// the curves are periodic over 720°): from the cylinder pressure and the
+    /// two-mass model, or from the load diagram with its `ω_rel` column or
+    /// the kinematics.
+    pub fn load_at(&self, crank_deg: f64) -> ([f64; 2], f64) {
+        let phi = crank_deg.to_radians();
+        match &self.load {
+            LoadInput::CylinderPressure {
+                pressure, crank, ..
+            } => (
+                crank.bearing_load(phi, pressure.at(crank_deg)[0]),
+                crank.relative_speed(phi),
+            ),
+            LoadInput::Diagram {
+                load, omega_rel, ..
+            } => {
+                let w = match omega_rel {
+                    RelativeSpeed::Column(c) => c.at(crank_deg)[0],
+                    RelativeSpeed::Kinematics(k) => k.relative_speed(phi),
+                };
+                (load.at(crank_deg), w)
+            }
+        }
+    }
+
+    /// Bore-frame angle (rad, in `[0, 2π)`) of a crankpin oil hole at
+    /// crank-fixed angle `theta_h0_rad` at crank angle `crank_deg`:
+    /// `θ_h0 + φ + β(φ)`. `None` without the crank radius and rod length
+    /// (a case with a crankpin hole always has them).
+    pub fn crankpin_hole_angle(&self, theta_h0_rad: f64, crank_deg: f64) -> Option<f64> {
+        self.engine
+            .rod_kinematics()
+            .map(|k| k.oil_hole_angle(theta_h0_rad, crank_deg.to_radians()))
+    }
+}
+
+/// Validates the cycle tables; `crankpin_hole` is the index of the first
+/// crankpin-hole supply, if any (it needs the crank radius and rod length);
+/// CSV paths are resolved against `dir`.
+pub(super) fn validate_cycle(
+    engine: Option<RawEngine>,
+    load: Option<RawLoad>,
+    cycle: Option<RawCycle>,
+    crankpin_hole: Option<usize>,
+    dir: &Path,
+) -> Result<CycleInput, CaseIssue> {
+    let for_cycle = |t: &str| CaseIssue::new(t, "missing required table (case.kind = \"cycle\")");
+    let engine = engine.ok_or_else(|| for_cycle("engine"))?;
+    let load = load.ok_or_else(|| for_cycle("load"))?;
+    let engine = validate_engine(engine)?;
+
+    // What needs which engine key.
+    let need = |key: &str, v: Option<f64>, why: &str| {
+        v.ok_or_else(|| CaseIssue::new(key, format!("missing required key ({why})")))
+    };
+    if let Some(i) = crankpin_hole {
+        let why = format!("for the crankpin hole supply[{i}]");
+        need("engine.crank_radius", engine.crank_radius, &why)?;
+        need("engine.rod_length", engine.rod_length, &why)?;
+    }
+    let load = match (load.cylinder_pressure, load.diagram) {
+        (Some(_), Some(_)) => {
+            return Err(CaseIssue::new(
+                "load.diagram",
+                "cannot be given together with load.cylinder_pressure (give exactly one)",
+            ));
+        }
+        (None, None) => {
+            return Err(CaseIssue::new(
+                "load",
+                "needs exactly one of cylinder_pressure (a CSV of crank_deg,pressure_pa) and \
+                 diagram (a CSV of crank_deg,wx_n,wy_n[,omega_rel_rad_s])",
+            ));
+        }
+        (Some(path), None) => {
+            let key = "load.cylinder_pressure";
+            let why = "with load.cylinder_pressure";
+            let crank = CrankSlider {
+                crank_radius: need("engine.crank_radius", engine.crank_radius, why)?,
+                rod_length: need("engine.rod_length", engine.rod_length, why)?,
+                piston_diameter: need("engine.piston_diameter", engine.piston_diameter, why)?,
+                reciprocating_mass: need(
+                    "engine.reciprocating_mass",
+                    engine.reciprocating_mass,
+                    why,
+                )?,
+                rotating_mass: need("engine.rotating_mass", engine.rotating_mass, why)?,
+                crank_speed: engine.omega(),
+            };
+            let file = dir.join(path);
+            let (rows, lines, _) = read_csv(key, &file, &PRESSURE_COLUMNS, None)?;
+            let issue = |e: CurveIssue| CaseIssue::new(key, e.in_file(&file));
+            if let Some((row, &line)) = rows.iter().zip(&lines).find(|(r, _)| r[1] < 0.0) {
+                return Err(issue(CurveIssue {
+                    line: Some(line),
+                    message: format!(
+                        "pressure_pa must be non-negative (relative to the crankcase), got {}",
+                        fmt_number(row[1])
+                    ),
+                }));
+            }
+            let pressure = CycleCurve::new(rows.iter().map(|r| (r[0], [r[1]])).collect(), &lines)
+                .map_err(issue)?;
+            LoadInput::CylinderPressure {
+                file,
+                pressure,
+                crank,
+            }
+        }
+        (None, Some(path)) => {
+            let key = "load.diagram";
+            let file = dir.join(path);
+            let (rows, lines, has_omega) =
+                read_csv(key, &file, &DIAGRAM_COLUMNS, Some(OMEGA_REL_COLUMN))?;
+            let issue = |e: CurveIssue| CaseIssue::new(key, e.in_file(&file));
+            let load = CycleCurve::new(rows.iter().map(|r| (r[0], [r[1], r[2]])).collect(), &lines)
+                .map_err(issue)?;
+            let omega_rel = if has_omega {
+                RelativeSpeed::Column(
+                    CycleCurve::new(rows.iter().map(|r| (r[0], [r[3]])).collect(), &lines)
+                        .map_err(issue)?,
+                )
+            } else {
+                let why = "with a load.diagram without an omega_rel_rad_s column";
+                RelativeSpeed::Kinematics(engine.kinematics_with(
+                    need("engine.crank_radius", engine.crank_radius, why)?,
+                    need("engine.rod_length", engine.rod_length, why)?,
+                ))
+            };
+            LoadInput::Diagram {
+                file,
+                load,
+                omega_rel,
+            }
+        }
+    };
+
+    let c = cycle.ok_or_else(|| for_cycle("cycle"))?;
+    let step_deg = positive("cycle.step_deg", required("cycle.step_deg", c.step_deg)?)?;
+    let steps = (CYCLE_DEG / step_deg).round();
+    if !(steps >= 1.0 && (steps * step_deg - CYCLE_DEG).abs() <= DIVIDES_TOLERANCE * CYCLE_DEG) {
+        return Err(CaseIssue::new(
+            "cycle.step_deg",
+            format!(
+                "must divide the 720° cycle into a whole number of steps, got {} (720/step = {})",
+                fmt_number(step_deg),
+                fmt_number(CYCLE_DEG / step_deg)
+            ),
+        ));
+    }
+    // steps ≥ 1 and finite here; the cap keeps the conversion exact.
+    if steps > MAX_STEPS_PER_CYCLE as f64 {
+        return Err(CaseIssue::new(
+            "cycle.step_deg",
+            format!(
+                "at most {MAX_STEPS_PER_CYCLE} steps per cycle (step ≥ {}°), got {}",
+                fmt_number(CYCLE_DEG / MAX_STEPS_PER_CYCLE as f64),
+                fmt_number(step_deg)
+            ),
+        ));
+    }
+    let steps_per_cycle = steps as usize;
+    let integrator = match c.integrator {
+        None => Integrator::Bdf2,
+        Some(name) => Integrator::parse(&name)
+            .map_err(|message| CaseIssue::new("cycle.integrator", message))?,
+    };
+    let periodicity_tolerance = positive(
+        "cycle.periodicity_tolerance",
+        c.periodicity_tolerance.unwrap_or(1e-3),
+    )?;
+    let small = |key: &str, v: Option<i64>, default: u32, min: u32, max: u32| {
+        v.map_or(Ok(default), |v| {
+            count(key, v, min as usize, max as usize).map(|n| n as u32)
+        })
+    };
+    let max_cycles = small("cycle.max_cycles", c.max_cycles, 10, 1, MAX_CYCLES)?;
+    let max_step_halvings = small(
+        "cycle.max_step_halvings",
+        c.max_step_halvings,
+        4,
+        0,
+        MAX_STEP_HALVINGS,
+    )?;
+    Ok(CycleInput {
+        engine,
+        load,
+        step_deg,
+        steps_per_cycle,
+        integrator,
+        periodicity_tolerance,
+        max_cycles,
+        max_step_halvings,
+    })
+}
+
+fn validate_engine(e: RawEngine) -> Result<EngineInput, CaseIssue> {
+    let speed_rpm = positive(
+        "engine.speed_rpm",
+        required("engine.speed_rpm", e.speed_rpm)?,
+    )?;
+    let opt = |key: &str, v: Option<f64>, check: fn(&str, f64) -> Result<f64, CaseIssue>| {
+        v.map(|v| check(key, v)).transpose()
+    };
+    let out = EngineInput {
+        speed_rpm,
+        crank_radius: opt("engine.crank_radius", e.crank_radius, positive)?,
+        rod_length: opt("engine.rod_length", e.rod_length, positive)?,
+        piston_diameter: opt("engine.piston_diameter", e.piston_diameter, positive)?,
+        reciprocating_mass: opt(
+            "engine.reciprocating_mass",
+            e.reciprocating_mass,
+            non_negative,
+        )?,
+        rotating_mass: opt("engine.rotating_mass", e.rotating_mass, non_negative)?,
+    };
+    match (out.crank_radius, out.rod_length) {
+        (Some(r), Some(l)) if r >= l => Err(CaseIssue::new(
+            "engine.rod_length",
+            format!(
+                "must be longer than engine.crank_radius = {} (rod ratio λ = R_c/L_r < 1), got {}",
+                fmt_number(r),
+                fmt_number(l)
+            ),
+        )),
+        (Some(_), None) => Err(CaseIssue::new(
+            "engine.rod_length",
+            "missing required key (given together with engine.crank_radius)",
+        )),
+        (None, Some(_)) => Err(CaseIssue::new(
+            "engine.crank_radius",
+            "missing required key (given together with engine.rod_length)",
+        )),
+        _ => Ok(out),
+    }
+}
+
+/// Reads and parses the CSV `file` named by `key`.
+fn read_csv(
+    key: &str,
+    file: &Path,
+    columns: &[&str],
+    optional: Option<&str>,
+) -> Result<(Vec<Vec<f64>>, Vec<u64>, bool), CaseIssue> {
+    let text = std::fs::read_to_string(file)
+        .map_err(|e| CaseIssue::new(key, format!("{}: cannot read: {e}", file.display())))?;
+    read_table(&text, columns, optional).map_err(|e| CaseIssue::new(key, e.in_file(file)))
+}
