@@ -231,7 +231,9 @@ pub fn read_table(
         // lines), past the blank lines the record's offset may include.
         r.position().map_or(0, |p| {
             let bytes = text.as_bytes();
-            let mut at = usize::try_from(p.byte()).unwrap_or(usize::MAX).min(bytes.len());
+            let mut at = usize::try_from(p.byte())
+                .unwrap_or(usize::MAX)
+                .min(bytes.len());
             while at < bytes.len() && matches!(bytes[at], b'\n' | b'\r') {
                 at += 1;
             }

@@ -165,3 +165,91 @@ fn every_key_is_documented() {
         assert!(e.message.starts_with("unknown key"), "{e}");
     }
 }
+
+/// The fixture folder.
+fn fixtures() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures")
+}
+
+/// Every case file in `fixtures/` and `fixtures/verification/` (steady and
+/// cycle) is valid.
+#[test]
+fn every_fixture_is_valid() {
+    let mut n = 0;
+    for dir in [fixtures(), fixtures().join("verification")] {
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                Case::load(&path).unwrap_or_else(|e| panic!("{e}"));
+                n += 1;
+            }
+        }
+    }
+    assert!(n >= 14, "found only {n} fixtures");
+}
+
+/// The bearing loads of the cycle fixtures from their pressure curves and
+/// the two-mass model, sampled every 0.1° (run with `--nocapture` for the
+/// table quoted in the fixtures' headers): the marine diesel peaks at
+/// 650 kN near firing TDC (seed 001), to 0.5 % (the curve was tuned on its
+/// 1° samples; 0.1° sampling of the interpolated curve finds the same peak
+/// to well within that); every fixture's load at gas-exchange TDC is the
+/// inertia of PHYSICS.md §4, `W_x = −(m_rec (1 + λ) + m_rot) R_c ω²` plus
+/// the gas force of the gauge pressure there, to 1e-9 relative.
+#[test]
+fn cycle_fixture_loads() {
+    let names = [
+        "marine-diesel-1000",
+        "hp-steel-8500",
+        "hp-steel-10500",
+        "hp-steel-11500",
+        "hp-steel-12500",
+        "hp-titanium-12500",
+    ];
+    println!(
+        "{:<20} {:>12} {:>8} {:>24} {:>24} {:>10} {:>10}",
+        "fixture", "peak |W| N", "at deg", "W(0) N", "W(360) N", "ω_rel min", "ω_rel max"
+    );
+    for name in names {
+        let case = Case::load(&fixtures().join(format!("{name}.toml"))).unwrap();
+        let cycle = case.cycle.as_ref().unwrap();
+        let crank = cycle.crank_slider().unwrap();
+        let (mut peak, mut at) = (0.0f64, 0.0);
+        let (mut w_min, mut w_max) = (f64::INFINITY, f64::NEG_INFINITY);
+        for i in 0..7200 {
+            let deg = f64::from(i) * 0.1;
+            let (w, omega_rel) = cycle.load_at(deg);
+            let m = w[0].hypot(w[1]);
+            if m > peak {
+                (peak, at) = (m, deg);
+            }
+            w_min = w_min.min(omega_rel);
+            w_max = w_max.max(omega_rel);
+        }
+        let (w0, _) = cycle.load_at(0.0);
+        let (w360, _) = cycle.load_at(360.0);
+        println!(
+            "{name:<20} {peak:>12.4e} {at:>8.1} [{:>11.4e},{:>11.4e}] [{:>11.4e},{:>11.4e}] {w_min:>10.2} {w_max:>10.2}",
+            w0[0], w0[1], w360[0], w360[1]
+        );
+        let lambda = crank.rod_ratio();
+        let inertia = -(crank.reciprocating_mass * (1.0 + lambda) + crank.rotating_mass)
+            * crank.crank_radius
+            * crank.crank_speed
+            * crank.crank_speed;
+        let crate::case::LoadInput::CylinderPressure { pressure, .. } = &cycle.load else {
+            panic!("{name}: a pressure case");
+        };
+        let gas = pressure.at(0.0)[0] * core::f64::consts::PI * crank.piston_diameter.powi(2) / 4.0;
+        assert!(
+            (w0[0] - (inertia + gas)).abs() <= 1e-9 * inertia.abs(),
+            "{name}: {w0:?} vs {inertia} + {gas}"
+        );
+        assert!((w_min - crank.crank_speed * (1.0 - lambda)).abs() < 1e-6 * w_min);
+        assert!((w_max - crank.crank_speed * (1.0 + lambda)).abs() < 1e-6 * w_max);
+        if name == "marine-diesel-1000" {
+            assert!((peak - 650e3).abs() <= 0.005 * 650e3, "{peak}");
+            assert!((355.0..=380.0).contains(&at), "{at}");
+        }
+    }
+}
