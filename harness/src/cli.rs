@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use clap::{ArgGroup, Parser, Subcommand};
 
-use crate::case::Case;
+use crate::case::{Case, CaseKind};
 use crate::compare::{Axis, AxisValues, compare, surface_plugins, table};
 use crate::error::Error;
 use crate::refine::{level_header, level_row, orders_table, refine};
@@ -127,8 +127,21 @@ pub fn execute(cli: &Cli, stdout: &mut impl Write) -> Result<(), Error> {
     }
 }
 
+/// `Ok` for a case `bigend` can run (a steady case), before anything is
+/// printed.
+fn runnable(case: &Case, file: &Path) -> Result<(), Error> {
+    match case.kind {
+        CaseKind::Steady => Ok(()),
+        kind @ CaseKind::Cycle => Err(Error::NotImplemented {
+            file: file.to_path_buf(),
+            kind,
+        }),
+    }
+}
+
 fn run(file: &Path, out: Option<&Path>, stdout: &mut impl Write) -> Result<(), Error> {
     let case = Case::load(file)?;
+    runnable(&case, file)?;
     let dir = output_dir(out, &case);
     let outcome = run_steady(&case, file, case.grid, "")?;
     let summary = Summary::new(&case, file, &outcome);
@@ -146,6 +159,7 @@ fn refine_cmd(
     stdout: &mut impl Write,
 ) -> Result<(), Error> {
     let case = Case::load(file)?;
+    runnable(&case, file)?;
     let dir = output_dir(out, &case);
     writeln!(
         stdout,
@@ -180,6 +194,7 @@ fn compare_cmd(
         .map(|&(axis, list)| AxisValues::parse(axis, list))
         .collect::<Result<Vec<_>, _>>()?;
     let case = Case::load_for(file, &surface_plugins(&axes))?;
+    runnable(&case, file)?;
     let dir = out.map_or_else(
         || output_dir(None, &case).join("compare"),
         Path::to_path_buf,

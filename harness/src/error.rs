@@ -10,7 +10,7 @@
 use std::io;
 use std::path::{Path, PathBuf};
 
-use crate::case::CaseIssue;
+use crate::case::{CaseIssue, CaseKind};
 use crate::solve::SolveError;
 
 /// Errors of the harness.
@@ -34,6 +34,15 @@ pub enum Error {
         key: String,
         /// What is wrong.
         message: String,
+    },
+    /// The case is of a kind this build cannot run yet (`case.kind =
+    /// "cycle"`: its inputs are validated, the runner is not written yet).
+    #[error("{}: case.kind: {} runs are not implemented in this build", file.display(), kind.name())]
+    NotImplemented {
+        /// The case file.
+        file: PathBuf,
+        /// The case kind.
+        kind: CaseKind,
     },
     /// The solve failed; `key` is the case key the failure is traced back to.
     #[error("{}: {key}{context}", file.display())]

@@ -6,6 +6,8 @@ mod bad_input;
 mod compare;
 #[path = "cli/contact.rs"]
 mod contact;
+#[path = "cli/cycle_input.rs"]
+mod cycle_input;
 #[path = "cli/reformation.rs"]
 mod reformation;
 #[path = "cli/runs.rs"]

@@ -452,3 +452,232 @@ fn read_csv(
         .map_err(|e| CaseIssue::new(key, format!("{}: cannot read: {e}", file.display())))?;
     read_table(&text, columns, optional).map_err(|e| CaseIssue::new(key, e.in_file(file)))
 }
+
+#[cfg(test)]
+mod tests {
+    use std::path::{Path, PathBuf};
+
+    use super::*;
+    use crate::case::tests::{BASE, issue_at};
+    use crate::case::{Case, SupplyKind};
+
+    /// The valid cycle case shared with the `bigend` command-line tests.
+    const CYCLE: &str = include_str!("../../tests/data/cycle-case.toml");
+
+    fn data() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data")
+    }
+
+    fn load(text: &str) -> Result<Case, CaseIssue> {
+        Case::from_toml_in(text, &data())
+    }
+
+    fn with(from: &str, to: &str) -> String {
+        assert!(CYCLE.contains(from), "{from}");
+        CYCLE.replacen(from, to, 1)
+    }
+
+    /// The issue of the cycle case `text`, at `key` with `msg` in its message.
+    fn cycle_issue(text: &str, key: &str, msg: &str) {
+        let e = load(text).unwrap_err();
+        assert_eq!(e.key, key, "{e}");
+        assert!(e.message.contains(msg), "{e} does not contain {msg:?}");
+    }
+
+    #[test]
+    fn cycle_case_parses_with_defaults() {
+        let c = load(CYCLE).unwrap();
+        assert_eq!(c.kind, crate::case::CaseKind::Cycle);
+        assert!(c.steady.is_none());
+        let cy = c.cycle.unwrap();
+        assert_eq!(cy.steps_per_cycle, 720);
+        assert_eq!(cy.integrator, Integrator::Bdf2);
+        assert_eq!(cy.periodicity_tolerance, 1e-3);
+        assert_eq!((cy.max_cycles, cy.max_step_halvings), (10, 4));
+        assert_eq!(cy.load.key(), "load.cylinder_pressure");
+        assert!(matches!(
+            c.supplies[0].kind,
+            SupplyKind::CrankpinHole {
+                z: 0.0,
+                diameter: 0.004
+            }
+        ));
+        // Firing TDC: the gas force of 5 MPa on ∅90 mm and the inertia; the
+        // same two-mass formula as the kernel, so to rounding (1e-12).
+        let k = cy.crank_slider().unwrap();
+        let (w, omega_rel) = cy.load_at(360.0);
+        let expected = k.bearing_load(core::f64::consts::TAU, 5e6);
+        assert!((w[0] - expected[0]).abs() < 1e-12 * expected[0].abs());
+        assert!((omega_rel - cy.omega() * (1.0 + 0.04 / 0.14)).abs() < 1e-9);
+        // Halfway between the samples at 360° (5 MPa) and 540° (0).
+        let (w, _) = cy.load_at(450.0 + 720.0);
+        let expected = k.bearing_load(450f64.to_radians(), 2.5e6);
+        assert!(
+            (w[0] - expected[0]).abs() < 1e-9 * expected[0].abs(),
+            "{w:?}"
+        );
+        // The hole: θ_h0 at dead centres (β = 0), wrapped.
+        let t = cy.crankpin_hole_angle(90f64.to_radians(), 360.0).unwrap();
+        assert!((t - 90f64.to_radians()).abs() < 1e-12, "{t}");
+    }
+
+    #[test]
+    fn every_cycle_key_parses() {
+        let t = with(
+            "step_deg = 1.0",
+            "step_deg = 0.5\nintegrator = \"backward-euler\"\nperiodicity_tolerance = 1e-4\n\
+             max_cycles = 3\nmax_step_halvings = 0",
+        );
+        let cy = load(&t).unwrap().cycle.unwrap();
+        assert_eq!(cy.steps_per_cycle, 1440);
+        assert_eq!(cy.integrator, Integrator::BackwardEuler);
+        assert_eq!(cy.periodicity_tolerance, 1e-4);
+        assert_eq!((cy.max_cycles, cy.max_step_halvings), (3, 0));
+    }
+
+    #[test]
+    fn load_diagram_with_and_without_omega_rel() {
+        let t = with(
+            "cylinder_pressure = \"cycle-pressure.csv\"",
+            "diagram = \"cycle-diagram.csv\"",
+        );
+        let cy = load(&t).unwrap().cycle.unwrap();
+        // Exact at a sample, linear between, wrapping from 360° to 720° ≡ 0°.
+        assert_eq!(cy.load_at(360.0), ([4000.0, 100.0], 700.0));
+        assert_eq!(cy.load_at(180.0), ([1500.0, 50.0], 700.0));
+        assert_eq!(cy.load_at(540.0), ([1500.0, 50.0], 700.0));
+        // Without the column: ω_rel from the kinematics, which needs the crank.
+        let dir = std::env::temp_dir().join(format!("bigend-cycle-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("d.csv"), "crank_deg,wx_n,wy_n\n0,-1,0\n360,4,0\n").unwrap();
+        let t = with(
+            "cylinder_pressure = \"cycle-pressure.csv\"",
+            "diagram = \"d.csv\"",
+        );
+        let cy = Case::from_toml_in(&t, &dir).unwrap().cycle.unwrap();
+        let (w, omega_rel) = cy.load_at(0.0);
+        assert_eq!(w, [-1.0, 0.0]);
+        assert!((omega_rel - cy.omega() * (1.0 + 0.04 / 0.14)).abs() < 1e-9);
+        let t = t
+            .replacen("crank_radius = 0.04\n", "", 1)
+            .replacen("rod_length = 0.14\n", "", 1)
+            .replacen("kind = \"crankpin-hole\"", "kind = \"hole\"", 1);
+        let e = Case::from_toml_in(&t, &dir).unwrap_err();
+        assert_eq!(e.key, "engine.crank_radius", "{e}");
+        assert!(
+            e.message.contains("without an omega_rel_rad_s column"),
+            "{e}"
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn cycle_errors_name_the_key() {
+        cycle_issue(
+            &with(
+                "cylinder_pressure = \"cycle-pressure.csv\"",
+                "cylinder_pressure = \"cycle-pressure.csv\"\ndiagram = \"cycle-diagram.csv\"",
+            ),
+            "load.diagram",
+            "cannot be given together",
+        );
+        cycle_issue(
+            &with("cylinder_pressure = \"cycle-pressure.csv\"", ""),
+            "load",
+            "needs exactly one of",
+        );
+        cycle_issue(
+            &with("piston_diameter = 0.09\n", ""),
+            "engine.piston_diameter",
+            "missing required key (with load.cylinder_pressure)",
+        );
+        cycle_issue(
+            &with("rod_length = 0.14\n", ""),
+            "engine.rod_length",
+            "given together with engine.crank_radius",
+        );
+        cycle_issue(
+            &with("crank_radius = 0.04", "crank_radius = 0.0"),
+            "engine.crank_radius",
+            "must be positive",
+        );
+        cycle_issue(
+            &with("speed_rpm = 6000.0\n", ""),
+            "engine.speed_rpm",
+            "missing required key",
+        );
+        cycle_issue(
+            &with("[cycle]\nstep_deg = 1.0\n", ""),
+            "cycle",
+            "missing required table",
+        );
+        cycle_issue(
+            &with("step_deg = 1.0", "step_deg = 1.0\nintegrator = \"rk4\""),
+            "cycle.integrator",
+            "unknown integrator \"rk4\" (known: bdf2, backward-euler)",
+        );
+        cycle_issue(
+            &with("step_deg = 1.0", "step_deg = 1.0\nmax_cycles = 0"),
+            "cycle.max_cycles",
+            "at least 1",
+        );
+        cycle_issue(
+            &with("step_deg = 1.0", "step_deg = 1.0\nmax_step_halvings = 31"),
+            "cycle.max_step_halvings",
+            "at most 30",
+        );
+        cycle_issue(
+            &with("step_deg = 1.0", "step_deg = 1e-4"),
+            "cycle.step_deg",
+            "at most 720000 steps",
+        );
+        cycle_issue(
+            &with(
+                "step_deg = 1.0",
+                "step_deg = 1.0\nperiodicity_tolerance = 0.0",
+            ),
+            "cycle.periodicity_tolerance",
+            "must be positive",
+        );
+        cycle_issue(
+            &with("[engine]", "[engine]\nstroke = 0.08"),
+            "engine.stroke",
+            "unknown key",
+        );
+        // A crankpin hole needs the crank, also with a diagram that has ω_rel.
+        let t = with(
+            "cylinder_pressure = \"cycle-pressure.csv\"",
+            "diagram = \"cycle-diagram.csv\"",
+        )
+        .replacen("crank_radius = 0.04\n", "", 1)
+        .replacen("rod_length = 0.14\n", "", 1);
+        cycle_issue(
+            &t,
+            "engine.crank_radius",
+            "missing required key (for the crankpin hole supply[0])",
+        );
+    }
+
+    #[test]
+    fn steady_and_cycle_tables_do_not_mix() {
+        issue_at(
+            &format!("{BASE}[engine]\nspeed_rpm = 1000.0\n"),
+            "engine",
+            "only applies to case.kind = \"cycle\"",
+        );
+        issue_at(
+            &format!("{BASE}[cycle]\nstep_deg = 1.0\n"),
+            "cycle",
+            "only applies to case.kind = \"cycle\"",
+        );
+        issue_at(
+            &BASE.replacen(
+                "kind = \"axial-groove\"",
+                "kind = \"crankpin-hole\"\ndiameter = 0.004",
+                1,
+            ),
+            "supply[0].kind",
+            "only applies to case.kind = \"cycle\"",
+        );
+    }
+}

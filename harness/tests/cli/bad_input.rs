@@ -18,7 +18,10 @@ fn rejected_run(label: &str, text: &str, key: &str, what: &str) -> (String, Stri
     (file_s, line)
 }
 
-fn check_error(out: &std::process::Output, file: &str, key: &str, what: &str) -> String {
+/// Checks the error contract on the output `out` of a `bigend` run on
+/// `file`: failure, one `error: <file>: <key>…` line containing `what` on
+/// stderr, nothing on stdout; returns the line.
+pub(super) fn check_error(out: &std::process::Output, file: &str, key: &str, what: &str) -> String {
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
     assert!(
         !out.status.success(),
