@@ -193,9 +193,19 @@ impl<const N: usize> CycleCurve<N> {
     }
 }
 
+/// The numbers of a CSV table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    /// The rows, one number per column.
+    pub rows: Vec<Vec<f64>>,
+    /// The file line of each row (1-based).
+    pub lines: Vec<u64>,
+    /// Whether the optional last column is present.
+    pub has_optional: bool,
+}
+
 /// Reads a CSV table with the header `columns` (and optionally, when
-/// `optional` is given, one more column of that name): returns the rows
-/// (first column and the others) and their lines.
+/// `optional` is given, one more column of that name).
 ///
 /// Lines starting with `#` are comments; spaces around fields are ignored.
 ///
@@ -206,7 +216,7 @@ pub fn read_table(
     text: &str,
     columns: &[&str],
     optional: Option<&str>,
-) -> Result<(Vec<Vec<f64>>, Vec<u64>, bool), CurveIssue> {
+) -> Result<Table, CurveIssue> {
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(false)
         .trim(csv::Trim::All)
@@ -242,10 +252,8 @@ pub fn read_table(
     };
     let header_line = line_of(&header);
     let names: Vec<&str> = header.iter().collect();
-    let with_optional = match optional {
-        Some(o) if names.len() == columns.len() + 1 && names.last() == Some(&o) => true,
-        _ => false,
-    };
+    let with_optional = matches!(optional,
+        Some(o) if names.len() == columns.len() + 1 && names.last() == Some(&o));
     if names[..names.len().min(columns.len())] != *columns
         || !(names.len() == columns.len() || with_optional)
     {
@@ -282,7 +290,11 @@ pub fn read_table(
         rows.push(row);
         lines.push(line);
     }
-    Ok((rows, lines, with_optional))
+    Ok(Table {
+        rows,
+        lines,
+        has_optional: with_optional,
+    })
 }
 
 fn csv_issue(e: &csv::Error) -> CurveIssue {
@@ -352,13 +364,12 @@ mod tests {
 
     #[test]
     fn tables() {
-        let (rows, lines, extra) =
-            read_table("# note\na, b\n1, 2\n\n3,4\n", &["a", "b"], None).unwrap();
-        assert_eq!(rows, vec![vec![1.0, 2.0], vec![3.0, 4.0]]);
-        assert_eq!(lines, vec![3, 5]);
-        assert!(!extra);
-        let (_, _, extra) = read_table("a,b,c\n1,2,3\n", &["a", "b"], Some("c")).unwrap();
-        assert!(extra);
+        let t = read_table("# note\na, b\n1, 2\n\n3,4\n", &["a", "b"], None).unwrap();
+        assert_eq!(t.rows, vec![vec![1.0, 2.0], vec![3.0, 4.0]]);
+        assert_eq!(t.lines, vec![3, 5]);
+        assert!(!t.has_optional);
+        let t = read_table("a,b,c\n1,2,3\n", &["a", "b"], Some("c")).unwrap();
+        assert!(t.has_optional);
         let e = read_table("a,x\n1,2\n", &["a", "b"], None).unwrap_err();
         assert_eq!(e.line, Some(1));
         assert!(e.message.contains("header must be a,b, got a,x"), "{e}");

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use bigend_kernel::kinematics::CrankSlider;
 
 use super::checks::{count, non_negative, positive, required};
-use super::curve::{CYCLE_DEG, CurveIssue, CycleCurve, read_table};
+use super::curve::{CYCLE_DEG, CurveIssue, CycleCurve, Table, read_table};
 use super::issue::{CaseIssue, fmt_number};
 use super::raw::{RawCycle, RawEngine, RawLoad};
 
@@ -294,7 +294,7 @@ pub(super) fn validate_cycle(
                 crank_speed: engine.omega(),
             };
             let file = dir.join(path);
-            let (rows, lines, _) = read_csv(key, &file, &PRESSURE_COLUMNS, None)?;
+            let Table { rows, lines, .. } = read_csv(key, &file, &PRESSURE_COLUMNS, None)?;
             let issue = |e: CurveIssue| CaseIssue::new(key, e.in_file(&file));
             if let Some((row, &line)) = rows.iter().zip(&lines).find(|(r, _)| r[1] < 0.0) {
                 return Err(issue(CurveIssue {
@@ -316,8 +316,11 @@ pub(super) fn validate_cycle(
         (None, Some(path)) => {
             let key = "load.diagram";
             let file = dir.join(path);
-            let (rows, lines, has_omega) =
-                read_csv(key, &file, &DIAGRAM_COLUMNS, Some(OMEGA_REL_COLUMN))?;
+            let Table {
+                rows,
+                lines,
+                has_optional: has_omega,
+            } = read_csv(key, &file, &DIAGRAM_COLUMNS, Some(OMEGA_REL_COLUMN))?;
             let issue = |e: CurveIssue| CaseIssue::new(key, e.in_file(&file));
             let load = CycleCurve::new(rows.iter().map(|r| (r[0], [r[1], r[2]])).collect(), &lines)
                 .map_err(issue)?;
@@ -447,7 +450,7 @@ fn read_csv(
     file: &Path,
     columns: &[&str],
     optional: Option<&str>,
-) -> Result<(Vec<Vec<f64>>, Vec<u64>, bool), CaseIssue> {
+) -> Result<Table, CaseIssue> {
     let text = std::fs::read_to_string(file)
         .map_err(|e| CaseIssue::new(key, format!("{}: cannot read: {e}", file.display())))?;
     read_table(&text, columns, optional).map_err(|e| CaseIssue::new(key, e.in_file(file)))

@@ -144,6 +144,19 @@ fn every_key_is_documented() {
         "supply[i].pressure",
         "supply[i].z",
         "supply[i].diameter",
+        "engine.speed_rpm",
+        "engine.crank_radius",
+        "engine.rod_length",
+        "engine.piston_diameter",
+        "engine.reciprocating_mass",
+        "engine.rotating_mass",
+        "load.cylinder_pressure",
+        "load.diagram",
+        "cycle.step_deg",
+        "cycle.integrator",
+        "cycle.periodicity_tolerance",
+        "cycle.max_cycles",
+        "cycle.max_step_halvings",
     ];
     let surface = SURFACE_KEYS.iter().map(|(k, _)| format!("surface.{k}"));
     for key in keys.iter().map(|k| (*k).to_owned()).chain(surface) {
