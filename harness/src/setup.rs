@@ -335,6 +335,19 @@ mod tests {
     }
 
     #[test]
+    fn kernel_errors_of_a_cycle_case_map_to_its_keys() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+        let text = include_str!("../tests/data/cycle-case.toml");
+        let case = Case::from_toml_in(text, &dir).unwrap();
+        let key = |field| kernel_key(&KernelError::InvalidInput { field }, &case);
+        assert_eq!(key(InputField::CrankRadius), "engine.crank_radius");
+        assert_eq!(key(InputField::RotatingMass), "engine.rotating_mass");
+        assert_eq!(key(InputField::Speed), "engine.speed_rpm");
+        assert_eq!(key(InputField::Load), "load.cylinder_pressure");
+        assert_eq!(key(InputField::TimeStep), "cycle");
+    }
+
+    #[test]
     fn spec_and_point() {
         let mut case = Case::from_toml(crate::case::tests::BASE).unwrap();
         let spec = bearing_spec(&case);

@@ -511,9 +511,11 @@ mod tests {
         let (w, omega_rel) = cy.load_at(360.0);
         let expected = k.bearing_load(core::f64::consts::TAU, 5e6);
         assert!((w[0] - expected[0]).abs() < 1e-12 * expected[0].abs());
+        // ω(1 + λ) at TDC: closed form, to rounding (1e-9 rad/s on 900).
         assert!((omega_rel - cy.omega() * (1.0 + 0.04 / 0.14)).abs() < 1e-9);
         // Halfway between the samples at 360° (5 MPa) and 540° (0).
         let (w, _) = cy.load_at(450.0 + 720.0);
+        // (1e-9: 450° + 720° wraps with rounding in the angle.)
         let expected = k.bearing_load(450f64.to_radians(), 2.5e6);
         assert!(
             (w[0] - expected[0]).abs() < 1e-9 * expected[0].abs(),

@@ -258,6 +258,8 @@ fn cycle_fixture_loads() {
             (w0[0] - (inertia + gas)).abs() <= 1e-9 * inertia.abs(),
             "{name}: {w0:?} vs {inertia} + {gas}"
         );
+        // The extremes ω(1 ± λ) sit at the dead centres, which are samples:
+        // exact to rounding (1e-6 relative is loose).
         assert!((w_min - crank.crank_speed * (1.0 - lambda)).abs() < 1e-6 * w_min);
         assert!((w_max - crank.crank_speed * (1.0 + lambda)).abs() < 1e-6 * w_max);
         if name == "marine-diesel-1000" {
