@@ -14,6 +14,7 @@ use crate::common::{CLEARANCE, DIAMETER, OMEGA, VISCOSITY, bearing, rel};
 /// Runs `steps` steps of length `dt` under load `load(t)` at journal speed
 /// `omega`, from the journal at the centre with a flooded film; returns the
 /// eccentricity ratio after every step (`None` from the step that failed).
+#[allow(clippy::too_many_arguments)]
 fn run<C: CavitationModel<f64>>(
     b: &Bearing<f64, C>,
     integrator: Integrator,

@@ -86,7 +86,7 @@ fn monolithic_load_balance_matches_outer_with_fewer_factorisations() {
             .expect("bearing");
             let mut ws = Workspace::new(&b);
             let (mut state, mut memory) = ws.split();
-            let start = [0.5 * CLEARANCE * 0.7071, 0.5 * CLEARANCE * 0.7071];
+            let start = [0.5 * CLEARANCE * core::f64::consts::FRAC_1_SQRT_2; 2];
             b.solve_load(&op, target, start, &mut state, &mut memory)
                 .expect("equilibrium")
         };
