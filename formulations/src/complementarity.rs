@@ -147,6 +147,9 @@ impl<T: Real> BorderedFilm<T> for Unbordered<'_, T> {
     fn border(&self) -> [T; 2] {
         [T::zero(); 2]
     }
+    fn room(&self) -> Option<T> {
+        None
+    }
     fn set_border(&mut self, _x: [T; 2]) -> Result<(), KernelError> {
         Ok(())
     }
@@ -492,7 +495,11 @@ fn newton<T: Real, B: BorderedFilm<T>>(
             }
         }
         let x = border.border();
-        let mut lambda = if coupled { wall_cap(x, dx) } else { T::one() };
+        let mut lambda = if coupled {
+            wall_cap(x, dx, border.room())
+        } else {
+            T::one()
+        };
         let mut halvings = 0;
         loop {
             let trial_x = [x[0] + lambda * dx[0], x[1] + lambda * dx[1]];

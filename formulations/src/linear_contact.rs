@@ -79,6 +79,11 @@ impl<T: Real> AsperityModel<T> for LinearContact<T> {
         h.max(self.threshold)
     }
 
+    /// `h_c` when it is positive: the deformed gap never falls below it.
+    fn film_gap_floor(&self) -> Option<T> {
+        (self.threshold > T::zero()).then_some(self.threshold)
+    }
+
     /// 1 where the pair is in contact (`p_asp > 0`), 0 elsewhere.
     fn contact_area_ratio(&self, _h: T, pressure: T) -> T {
         if pressure > T::zero() {

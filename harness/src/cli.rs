@@ -7,6 +7,8 @@ use clap::{ArgGroup, Parser, Subcommand};
 
 use crate::case::{Case, CaseKind};
 use crate::compare::{Axis, AxisValues, compare, surface_plugins, table};
+use crate::cycle::run_cycle;
+use crate::cycle_report::{CycleSummary, write_pressure_maps, write_timeseries};
 use crate::error::Error;
 use crate::refine::{level_header, level_row, orders_table, refine};
 use crate::report::{Summary, write_json};
@@ -127,9 +129,9 @@ pub fn execute(cli: &Cli, stdout: &mut impl Write) -> Result<(), Error> {
     }
 }
 
-/// `Ok` for a case `bigend` can run (a steady case), before anything is
-/// printed.
-fn runnable(case: &Case, file: &Path) -> Result<(), Error> {
+/// `Ok` for a case `bigend refine` can run (a steady case), before anything
+/// is printed.
+fn refinable(case: &Case, file: &Path) -> Result<(), Error> {
     match case.kind {
         CaseKind::Steady => Ok(()),
         kind @ CaseKind::Cycle => Err(Error::NotImplemented {
@@ -141,13 +143,29 @@ fn runnable(case: &Case, file: &Path) -> Result<(), Error> {
 
 fn run(file: &Path, out: Option<&Path>, stdout: &mut impl Write) -> Result<(), Error> {
     let case = Case::load(file)?;
-    runnable(&case, file)?;
     let dir = output_dir(out, &case);
-    let outcome = run_steady(&case, file, case.grid, "")?;
-    let summary = Summary::new(&case, file, &outcome);
-    let path = write_json(&dir, "summary.json", &summary)?;
-    write!(stdout, "{}", summary.table()).map_err(Error::Stdout)?;
-    writeln!(stdout, "wrote {}", path.display()).map_err(Error::Stdout)?;
+    match case.kind {
+        CaseKind::Steady => {
+            let outcome = run_steady(&case, file, case.grid, "")?;
+            let summary = Summary::new(&case, file, &outcome);
+            let path = write_json(&dir, "summary.json", &summary)?;
+            write!(stdout, "{}", summary.table()).map_err(Error::Stdout)?;
+            writeln!(stdout, "wrote {}", path.display()).map_err(Error::Stdout)?;
+        }
+        CaseKind::Cycle => {
+            let outcome = run_cycle(&case, file, case.grid, "")?;
+            let summary = CycleSummary::new(&case, file, &outcome);
+            let paths = [
+                write_timeseries(&dir, &outcome.rows)?,
+                write_pressure_maps(&dir, &outcome)?,
+                write_json(&dir, "summary.json", &summary)?,
+            ];
+            write!(stdout, "{}", summary.table()).map_err(Error::Stdout)?;
+            for path in paths {
+                writeln!(stdout, "wrote {}", path.display()).map_err(Error::Stdout)?;
+            }
+        }
+    }
     Ok(())
 }
 
@@ -159,7 +177,7 @@ fn refine_cmd(
     stdout: &mut impl Write,
 ) -> Result<(), Error> {
     let case = Case::load(file)?;
-    runnable(&case, file)?;
+    refinable(&case, file)?;
     let dir = output_dir(out, &case);
     writeln!(
         stdout,
@@ -194,7 +212,6 @@ fn compare_cmd(
         .map(|&(axis, list)| AxisValues::parse(axis, list))
         .collect::<Result<Vec<_>, _>>()?;
     let case = Case::load_for(file, &surface_plugins(&axes))?;
-    runnable(&case, file)?;
     let dir = out.map_or_else(
         || output_dir(None, &case).join("compare"),
         Path::to_path_buf,

@@ -39,9 +39,11 @@ use serde::de::{DeserializeSeed, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::ser::{SerializeMap, Serializer};
 
 use crate::case::{
-    Asperity, COUETTE_SCHEMES, Case, Cavitation, FlowFactorModel, Plugin, couette_name,
+    Asperity, COUETTE_SCHEMES, Case, CaseKind, Cavitation, FlowFactorModel, Plugin, couette_name,
     parse_couette, two_digit_exponent,
 };
+use crate::cycle::run_cycle;
+use crate::cycle_report::{CycleSummary, write_pressure_maps, write_timeseries};
 use crate::error::Error;
 use crate::report::{Summary, write_json};
 use crate::solve::run_steady;
@@ -265,12 +267,16 @@ pub fn variants(base: &Case, axes: &[AxisValues]) -> Vec<Variant> {
 /// labels; listed per run in the cost block, not compared as quantities.
 /// Keys absent from a summary (the load-balance counts of a prescribed
 /// position) are left out.
-pub const COST_KEYS: [(&str, &str); 5] = [
+pub const COST_KEYS: [(&str, &str); 9] = [
     ("wall_time_s", "wall time [s]"),
     ("newton_iterations", "film iterations"),
     ("load_balance_iterations", "load-balance iterations"),
     ("film_solves", "film solves"),
     ("film_iterations_total", "film iterations (all solves)"),
+    ("total_newton_iterations", "film iterations (cycle)"),
+    ("total_factorizations", "factorisations (cycle)"),
+    ("total_film_solves", "film solves (cycle)"),
+    ("step_halvings", "step halvings"),
 ];
 
 /// The numeric leaves of `value` as serialized to JSON, in document order
@@ -452,7 +458,7 @@ pub struct RunRecord {
     #[serde(serialize_with = "serialize_pairs")]
     pub iterations: Vec<(&'static str, u64)>,
     /// The run's summary (the content of its `summary.json`).
-    pub summary: Summary,
+    pub summary: serde_json::Value,
 }
 
 fn serialize_values<S: Serializer>(values: &[AxisValue], s: S) -> Result<S::Ok, S::Error> {
@@ -500,6 +506,32 @@ pub struct Comparison {
     pub wall_time_s: f64,
 }
 
+/// Runs `case` (steady or cycle) and returns its `summary.json` content; a
+/// cycle run also writes its time series and maps to `run_dir`.
+fn run_summary(
+    case: &Case,
+    file: &Path,
+    context: &str,
+    run_dir: &Path,
+) -> Result<serde_json::Value, Error> {
+    let value = match case.kind {
+        CaseKind::Steady => {
+            let outcome = run_steady(case, file, case.grid, context)?;
+            serde_json::to_value(Summary::new(case, file, &outcome))
+        }
+        CaseKind::Cycle => {
+            let outcome = run_cycle(case, file, case.grid, context)?;
+            write_timeseries(run_dir, &outcome.rows)?;
+            write_pressure_maps(run_dir, &outcome)?;
+            serde_json::to_value(CycleSummary::new(case, file, &outcome))
+        }
+    };
+    value.map_err(|e| Error::Write {
+        path: run_dir.join("summary.json"),
+        source: e.into(),
+    })
+}
+
 /// Runs every variant of `case` (read from `file`) along `axes`, writing
 /// each run's `DIR/<label>/summary.json`; `progress` is called after each run.
 ///
@@ -518,9 +550,8 @@ pub fn compare(
     let mut leaves = Vec::new();
     for variant in variants(case, axes) {
         let context = format!(" (compare run {})", variant.label);
-        let outcome = run_steady(&variant.case, file, variant.case.grid, &context)?;
-        let summary = Summary::new(&variant.case, file, &outcome);
         let run_dir = dir.join(&variant.label);
+        let summary = run_summary(&variant.case, file, &context, &run_dir)?;
         write_json(&run_dir, "summary.json", &summary)?;
         let all = numeric_leaves(&summary).map_err(|e| Error::Write {
             path: run_dir.join("summary.json"),
@@ -540,7 +571,7 @@ pub fn compare(
             summary_file: format!("{}/summary.json", variant.label),
             label: variant.label,
             values: variant.values,
-            wall_time_s: summary.wall_time_s,
+            wall_time_s: summary["wall_time_s"].as_f64().unwrap_or(f64::NAN),
             iterations,
             summary,
         };

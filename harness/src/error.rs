@@ -35,9 +35,9 @@ pub enum Error {
         /// What is wrong.
         message: String,
     },
-    /// The case is of a kind this build cannot run yet (`case.kind =
-    /// "cycle"`: its inputs are validated, the runner is not written yet).
-    #[error("{}: case.kind: {} runs are not implemented in this build", file.display(), kind.name())]
+    /// The command cannot run a case of this kind (`bigend refine` on a
+    /// `cycle` case: refine its grid by hand and compare the runs).
+    #[error("{}: case.kind: `bigend refine` runs steady cases only, not {} cases", file.display(), kind.name())]
     NotImplemented {
         /// The case file.
         file: PathBuf,

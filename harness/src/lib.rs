@@ -11,6 +11,10 @@
 //! * [`solve`]: the run-time choice of cavitation formulation and asperity
 //!   model (one `match` level per plug-in axis) and the generic steady solve
 //!   they dispatch to.
+//! * [`cycle`]: running a cycle case with the kernel's stepper until the
+//!   journal orbit repeats.
+//! * [`cycle_report`]: a cycle run's `summary.json`, `timeseries.csv` and
+//!   cycle-averaged pressure maps.
 //! * [`report`]: `summary.json` and the result table.
 //! * [`refine`]: grid refinement studies with observed orders.
 //! * [`compare`]: one case under several formulations / schemes / asperity
@@ -24,6 +28,8 @@
 pub mod case;
 pub mod cli;
 pub mod compare;
+pub mod cycle;
+pub mod cycle_report;
 pub mod error;
 pub mod refine;
 pub mod report;

@@ -216,7 +216,7 @@ pub fn solve_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     })
 }
 
-fn check_memory(grid: GridSize, nodes: usize, memory: MemReq) -> Result<(), SolveError> {
+pub(crate) fn check_memory(grid: GridSize, nodes: usize, memory: MemReq) -> Result<(), SolveError> {
     // pressure, void fraction, gap, asperity pressure + scratch scalars (f64),
     // indices (usize) and flags (u8).
     let scalars = (4 * nodes as u128) + memory.reals as u128;

@@ -60,6 +60,10 @@ pub trait BorderedFilm<T: Real> {
     /// The current border `x = e/c`.
     fn border(&self) -> [T; 2];
 
+    /// How far `|x|` may still grow before the film closes (`1 − |x|` for a
+    /// rigid bore), `None` when a deforming contact keeps it open.
+    fn room(&self) -> Option<T>;
+
     /// Moves the border to `x`, refilling the gap and what depends on it.
     ///
     /// # Errors
@@ -118,9 +122,12 @@ pub fn norm2<T: Real>(v: [T; 2]) -> T {
 }
 
 /// Largest step multiplier `λ ≤ 1` that keeps `|x + λ δx|` within three
-/// quarters of the remaining room to the wall `|x| = 1`.
-pub fn wall_cap<T: Real>(x: [T; 2], dx: [T; 2]) -> T {
-    let room = (T::one() - norm2(x)) * cst::<T>(0.75);
+/// quarters of the remaining `room` to the wall (no limit without a wall).
+pub fn wall_cap<T: Real>(x: [T; 2], dx: [T; 2], room: Option<T>) -> T {
+    let Some(room) = room else {
+        return T::one();
+    };
+    let room = room * cst::<T>(0.75);
     let grow = norm2([x[0] + dx[0], x[1] + dx[1]]) - norm2(x);
     if grow > room && grow > T::zero() {
         room / grow
@@ -206,7 +213,7 @@ pub fn solve_outer<T: Real, C: CavitationModel<T>, B: BorderedFilm<T>>(
             residual: to_f64(norm2(f) / scale),
         };
         let step = solve2(jac, [-f[0], -f[1]]).ok_or(not_converged(iteration, f))?;
-        let mut lambda = wall_cap(x, step);
+        let mut lambda = wall_cap(x, step, border.room());
         let mut accepted = false;
         for _ in 0..30 {
             let trial = [x[0] + lambda * step[0], x[1] + lambda * step[1]];

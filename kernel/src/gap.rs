@@ -165,6 +165,10 @@ pub struct GapInputs<'a, T> {
     pub profile: &'a BoreProfile<T>,
     /// Elastic radial displacement per node, m (positive opens the gap); `None` for rigid surfaces.
     pub elastic: Option<&'a [T]>,
+    /// Whether the gap may close (`H ≤ 0`): a deforming contact keeps the
+    /// film open ([`crate::models::AsperityModel::film_gap_floor`]), so only
+    /// non-finite values are errors.
+    pub may_close: bool,
 }
 
 /// Fills `out` with the dimensionless gap `H = h/c_op` at every node.
@@ -172,7 +176,7 @@ pub struct GapInputs<'a, T> {
 /// # Errors
 /// [`KernelError::BufferTooSmall`] if `out` (or the elastic field) is shorter
 /// than the grid; [`KernelError::FilmCollapse`] naming the first node where
-/// `H ≤ 0` (or is not finite).
+/// `H ≤ 0` (unless `inputs.may_close`) or is not finite.
 pub fn fill_gap<T: Real>(
     grid: &Grid<T>,
     inputs: &GapInputs<'_, T>,
@@ -194,7 +198,7 @@ pub fn fill_gap<T: Real>(
             let k = grid.index(i, j);
             let el = inputs.elastic.map_or(T::zero(), |e| e[k] * inv_c);
             let h = rigid + el;
-            if !(h > T::zero() && h.is_finite()) {
+            if !(h.is_finite() && (inputs.may_close || h > T::zero())) {
                 return Err(KernelError::FilmCollapse { node: k });
             }
             out[k] = h;
@@ -306,6 +310,7 @@ mod tests {
             displacement: [20e-6, 10e-6],
             profile: &profile,
             elastic: Some(&el),
+            may_close: false,
         };
         let mut h = [0.0; 24];
         fill_gap(&g, &inputs, &mut h).unwrap();
@@ -322,6 +327,13 @@ mod tests {
             fill_gap(&g, &touching, &mut h),
             Err(KernelError::FilmCollapse { node: 0 })
         );
+        // A deforming contact lets the rigid gap close: (50 − 60)/50 at θ = 0.
+        let pressed = GapInputs {
+            may_close: true,
+            ..touching
+        };
+        fill_gap(&g, &pressed, &mut h).unwrap();
+        assert!((h[g.index(0, 1)] + 0.2).abs() < 1e-12);
         assert!(matches!(
             fill_gap(&g, &inputs, &mut h[..5]),
             Err(KernelError::BufferTooSmall { .. })

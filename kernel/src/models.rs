@@ -104,6 +104,15 @@ pub trait AsperityModel<T: Real> {
     fn contact_area_ratio(&self, _h: T, _pressure: T) -> T {
         T::zero()
     }
+
+    /// The smallest gap the film can see (m), when the contact keeps the
+    /// film open by deforming (`deformed_gap(h) ≥ floor > 0` for every rigid
+    /// gap `h`, however negative): then the journal may press into the
+    /// contact layer beyond the rigid bore (`|e| ≥ c`). `None` (the default)
+    /// for rigid surfaces, where the film closes at `h = 0`.
+    fn film_gap_floor(&self) -> Option<T> {
+        None
+    }
 }
 
 /// Smooth surfaces: no asperity contact.

@@ -39,14 +39,26 @@ pub(crate) struct GapLaw<'a, T, A> {
 }
 
 impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
-    /// Checks that border `x` leaves a positive rigid gap at every node (the
-    /// gap is uniform along z, so one node per column).
+    /// Checks that border `x` leaves a positive film gap at every node: a
+    /// positive rigid gap (uniform along z, so one node per column), unless
+    /// the contact model keeps the film open by itself
+    /// ([`AsperityModel::film_gap_floor`]).
     ///
     /// # Errors
-    /// [`InputField::Eccentricity`] for `|x| ≥ 1` or a non-finite `x`,
-    /// [`KernelError::FilmCollapse`] where the profile cannot keep the gap open.
+    /// [`InputField::Eccentricity`] for `|x| ≥ 1` (rigid surfaces) or a
+    /// non-finite `x`, [`KernelError::FilmCollapse`] where the profile cannot
+    /// keep the gap open.
     fn check(&self, x: [T; 2]) -> Result<(), KernelError> {
-        if !(norm2(x) < T::one() && x[0].is_finite() && x[1].is_finite()) {
+        if !(x[0].is_finite() && x[1].is_finite()) {
+            return Err(KernelError::InvalidInput {
+                field: InputField::Eccentricity,
+            });
+        }
+        if self.asperity.film_gap_floor().is_some() {
+            // The contact keeps the film open wherever the journal is.
+            return Ok(());
+        }
+        if norm2(x) >= T::one() {
             return Err(KernelError::InvalidInput {
                 field: InputField::Eccentricity,
             });
@@ -83,6 +95,7 @@ impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
             displacement: [x[0] * self.clearance, x[1] * self.clearance],
             profile: self.profile,
             elastic: None,
+            may_close: self.asperity.film_gap_floor().is_some(),
         };
         fill_gap(self.grid, &inputs, gap)?;
         let g = self.grid;
@@ -271,6 +284,13 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
 
     fn border(&self) -> [T; 2] {
         self.x
+    }
+
+    fn room(&self) -> Option<T> {
+        match self.ctx.law.asperity.film_gap_floor() {
+            Some(_) => None,
+            None => Some(T::one() - norm2(self.x)),
+        }
     }
 
     fn set_border(&mut self, x: [T; 2]) -> Result<(), KernelError> {

@@ -1,0 +1,486 @@
+//! Running a cycle case: the engine cycle stepped crank angle by crank
+//! angle with the kernel's [`Stepper`], until the journal orbit repeats.
+//!
+//! Per step (`cycle.step_deg`), at the end crank angle φ: the bearing load
+//! and `ω_rel` from the case ([`CycleInput::load_at`]), the crankpin holes
+//! moved to `θ_h0 + φ + β(φ)`, `Δt = Δφ/ω`, and one implicit step of film,
+//! contact and load balance. A step that fails is retried as two half steps,
+//! down to `cycle.max_step_halvings` levels; then the run stops with an error
+//! naming the crank angle, the iterations and the residual.
+//!
+//! The run starts with the journal at the bore centre and a flooded film
+//! and repeats cycles until the largest change of the journal position at
+//! the same crank angle between two consecutive cycles is below
+//! `cycle.periodicity_tolerance · c` (or `cycle.max_cycles` is reached).
+//! The time series and the cycle-averaged pressure maps are those of the
+//! last cycle. `ω_ref` is the crank speed for the whole run.
+
+use core::time::Duration;
+use std::io::IsTerminal as _;
+use std::path::Path;
+use std::time::Instant;
+
+use bigend_formulations::{Complementarity, PTheta};
+use bigend_kernel::KernelError;
+use bigend_kernel::bearing::{Bearing, SupplySpec};
+use bigend_kernel::models::{AsperityModel, CavitationModel};
+use bigend_kernel::stepper::{self, StepInputs, StepReport, StepState, StepTarget, Stepper};
+use bigend_kernel::workspace::Workspace;
+use serde::Serialize;
+
+use crate::case::{
+    Asperity, Case, Cavitation, CycleInput, FlowFactorModel, GridSize, Integrator, SupplyKind,
+};
+
+use crate::error::Error;
+use crate::setup::{self, Contact};
+use crate::solve::{SolveError, check_memory};
+
+/// One row of `timeseries.csv`: the state at the end of one crank-angle step.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CycleRow {
+    /// Crank angle, degrees in `(0, 720]`.
+    pub crank_deg: f64,
+    /// Bearing load, rod frame, N.
+    pub wx_n: f64,
+    /// Bearing load, rod frame, N.
+    pub wy_n: f64,
+    /// Journal displacement, rod frame, m.
+    pub ex_m: f64,
+    /// Journal displacement, rod frame, m.
+    pub ey_m: f64,
+    /// `|e|/c_op`.
+    pub eccentricity_ratio: f64,
+    /// Minimum film thickness, m.
+    pub min_film_m: f64,
+    /// Its shell angle, degrees.
+    pub min_film_angle_deg: f64,
+    /// Peak film pressure, Pa.
+    pub max_pressure_pa: f64,
+    /// Its shell angle, degrees.
+    pub max_pressure_angle_deg: f64,
+    /// Peak asperity contact pressure, Pa.
+    pub max_asperity_pressure_pa: f64,
+    /// Share of the load carried by asperity contact.
+    pub asperity_load_share: f64,
+    /// Friction power, W.
+    pub friction_power_w: f64,
+    /// Side leakage, m³/s.
+    pub side_flow_m3s: f64,
+    /// Net supply inflow, m³/s.
+    pub supply_flow_m3s: f64,
+    /// Cavitated area fraction.
+    pub cavitated_fraction: f64,
+    /// Film iterations of the step (Newton iterations or sweeps, over its sub-steps).
+    pub newton_iterations: u32,
+}
+
+/// Cycle-averaged pressure maps on the film grid (last cycle), Pa.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PressureMaps {
+    /// Shell angle of each node column, degrees.
+    pub theta_deg: Vec<f64>,
+    /// Axial position of each node row, m.
+    pub z_m: Vec<f64>,
+    /// Mean film pressure per node (axial fastest), Pa.
+    pub film: Vec<f64>,
+    /// Mean asperity pressure per node, Pa.
+    pub asperity: Vec<f64>,
+}
+
+/// A solved cycle case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CycleOutcome {
+    /// The grid solved on.
+    pub grid: GridSize,
+    /// The formulation used.
+    pub cavitation: Cavitation,
+    /// The asperity model used.
+    pub asperity: Asperity,
+    /// The average-flow model used.
+    pub flow_factors: FlowFactorModel,
+    /// Operating radial clearance, m.
+    pub clearance: f64,
+    /// The last cycle, one row per step.
+    pub rows: Vec<CycleRow>,
+    /// Cycle-averaged pressure maps of the last cycle.
+    pub maps: PressureMaps,
+    /// Cycles run.
+    pub cycles_run: u32,
+    /// Largest `|e(φ) − e(φ − 720°)|/c` between the last two cycles (infinite after one cycle).
+    pub periodicity_error: f64,
+    /// Whether the periodicity tolerance was met.
+    pub periodic: bool,
+    /// Film iterations over all steps of all cycles.
+    pub total_newton_iterations: u64,
+    /// Film-Jacobian factorisations over all steps of all cycles.
+    pub total_factorizations: u64,
+    /// Film solves over all steps (1 per step for the monolithic balance).
+    pub total_film_solves: u64,
+    /// Steps retried as two half steps.
+    pub step_halvings: u32,
+    /// Wall time of setup and all cycles.
+    pub wall_time: Duration,
+}
+
+/// Where a cycle run failed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct StepFailure {
+    crank_deg: f64,
+    cycle: u32,
+    error: KernelError,
+}
+
+/// Solves the cycle case `case` on `grid` with its formulations (one match
+/// level per plug-in axis, as [`crate::solve`]).
+///
+/// # Errors
+/// [`Error::Solve`] naming the case key, and the crank angle where a step failed.
+pub fn run_cycle(
+    case: &Case,
+    file: &Path,
+    grid: GridSize,
+    context: &str,
+) -> Result<CycleOutcome, Error> {
+    let fail = |key: String, extra: String, source: SolveError| Error::Solve {
+        file: file.to_path_buf(),
+        key,
+        context: format!("{extra}{context}"),
+        source,
+    };
+    let Some(cycle) = &case.cycle else {
+        return Err(fail(
+            "case.kind".into(),
+            String::new(),
+            SolveError::NotSteady(case.kind),
+        ));
+    };
+    let result = Contact::of(case)
+        .map_err(SolveError::from)
+        .and_then(|contact| {
+            setup::average_flow(case)?;
+            Ok(contact)
+        })
+        .map_err(|e| fail("surface".into(), String::new(), e))?;
+    let outcome = match case.cavitation {
+        Cavitation::Complementarity => with_contact(case, cycle, grid, Complementarity, result),
+        Cavitation::PTheta => with_contact(case, cycle, grid, PTheta::default(), result),
+    };
+    outcome.map_err(|(failure, source)| match failure {
+        Some(f) => fail(
+            "cycle".into(),
+            format!(" at crank angle {:.3}° (cycle {})", f.crank_deg, f.cycle),
+            SolveError::Kernel(f.error),
+        ),
+        None => fail(
+            match &source {
+                SolveError::Kernel(k) => setup::kernel_key(k, case),
+                SolveError::TooLarge { .. } => "grid".into(),
+                _ => "surface".into(),
+            },
+            String::new(),
+            source,
+        ),
+    })
+}
+
+type RunResult = Result<CycleOutcome, (Option<StepFailure>, SolveError)>;
+
+fn with_contact<C: CavitationModel<f64>>(
+    case: &Case,
+    cycle: &CycleInput,
+    grid: GridSize,
+    cavitation: C,
+    contact: Contact,
+) -> RunResult {
+    match contact {
+        Contact::None(a) => run_with(case, cycle, grid, cavitation, a),
+        Contact::GreenwoodTripp(a) => run_with(case, cycle, grid, cavitation, a),
+        Contact::Linear(a) => run_with(case, cycle, grid, cavitation, a),
+    }
+}
+
+/// The kernel's integrator for the case's.
+fn integrator(i: Integrator) -> stepper::Integrator {
+    match i {
+        Integrator::Bdf2 => stepper::Integrator::Bdf2,
+        Integrator::BackwardEuler => stepper::Integrator::BackwardEuler,
+    }
+}
+
+/// Writes the supplies of crank angle `crank_deg` into `out`: fixed grooves
+/// and shell holes as they are, crankpin holes moved with the crank.
+fn supplies_at(case: &Case, cycle: &CycleInput, crank_deg: f64, out: &mut Vec<SupplySpec<f64>>) {
+    out.clear();
+    out.extend(
+        case.supplies
+            .iter()
+            .zip(setup::supply_specs(case))
+            .map(|(input, spec)| match (input.kind, spec) {
+                (
+                    SupplyKind::CrankpinHole { .. },
+                    SupplySpec::Hole {
+                        z,
+                        diameter,
+                        pressure,
+                        ..
+                    },
+                ) => {
+                    let angle = cycle
+                        .crankpin_hole_angle(input.angle_deg.to_radians(), crank_deg)
+                        .unwrap_or(input.angle_deg.to_radians());
+                    SupplySpec::Hole {
+                        angle,
+                        z,
+                        diameter,
+                        pressure,
+                    }
+                }
+                (_, spec) => spec,
+            }),
+    );
+}
+
+/// The stepper's world: bearing, case, and the reusable supply buffer.
+struct Drive<'a, C, A> {
+    bearing: &'a Bearing<f64, C, A>,
+    case: &'a Case,
+    cycle: &'a CycleInput,
+    supplies: Vec<SupplySpec<f64>>,
+    max_depth: u32,
+    halvings: u32,
+}
+
+/// Counts of one (possibly subdivided) step.
+#[derive(Debug, Clone, Copy, Default)]
+struct Counts {
+    iterations: u64,
+    factorizations: u64,
+    film_solves: u64,
+}
+
+impl<C: CavitationModel<f64>, A: AsperityModel<f64>> Drive<'_, C, A> {
+    /// Steps from crank angle `from` to `to` (degrees), halving on failure.
+    fn advance(
+        &mut self,
+        stepper: &mut Stepper<'_, f64>,
+        state: &mut StepState<'_, f64>,
+        from: f64,
+        to: f64,
+        depth: u32,
+        counts: &mut Counts,
+    ) -> Result<StepReport<f64>, KernelError> {
+        let (load, omega_rel) = self.cycle.load_at(to);
+        supplies_at(self.case, self.cycle, to, &mut self.supplies);
+        let inputs = StepInputs {
+            target: StepTarget::Load(load),
+            journal_speed: omega_rel,
+            dt: (to - from).to_radians() / self.cycle.omega(),
+            supplies: &self.supplies,
+        };
+        match stepper.step(self.bearing, &inputs, state) {
+            Ok(report) => {
+                if std::env::var_os("BIGEND_DEBUG").is_some() {
+                    eprintln!(
+                        "{to:.3} eps {:.5} W {:?} it {} fs {}",
+                        report.solution.eccentricity_ratio,
+                        load,
+                        report.balance.film_iterations,
+                        report.balance.film_solves
+                    );
+                }
+                stepper.commit(self.bearing, state);
+                counts.iterations += u64::from(report.balance.film_iterations);
+                counts.factorizations += u64::from(report.balance.factorizations);
+                counts.film_solves += u64::from(report.balance.film_solves);
+                Ok(report)
+            }
+            Err(e) if depth < self.max_depth => {
+                if std::env::var_os("BIGEND_DEBUG").is_some() {
+                    eprintln!("{to:.3} failed {e}");
+                }
+                self.halvings += 1;
+                let mid = 0.5 * (from + to);
+                self.advance(stepper, state, from, mid, depth + 1, counts)?;
+                self.advance(stepper, state, mid, to, depth + 1, counts)
+            }
+            Err(e) => Err(e),
+        }
+    }
+}
+
+fn row(crank_deg: f64, report: &StepReport<f64>, iterations: u64) -> CycleRow {
+    let s = &report.solution;
+    let asp = s.asperity_load[0].hypot(s.asperity_load[1]);
+    CycleRow {
+        crank_deg,
+        wx_n: s.load[0],
+        wy_n: s.load[1],
+        ex_m: s.displacement[0],
+        ey_m: s.displacement[1],
+        eccentricity_ratio: s.eccentricity_ratio,
+        min_film_m: s.min_film,
+        min_film_angle_deg: s.min_film_at[0].to_degrees().rem_euclid(360.0),
+        max_pressure_pa: s.max_pressure,
+        max_pressure_angle_deg: s.max_pressure_at[0].to_degrees().rem_euclid(360.0),
+        max_asperity_pressure_pa: s.max_asperity_pressure,
+        asperity_load_share: if s.load_magnitude > 0.0 {
+            asp / s.load_magnitude
+        } else {
+            0.0
+        },
+        friction_power_w: s.friction_power,
+        side_flow_m3s: s.side_flow,
+        supply_flow_m3s: s.supply_flow,
+        cavitated_fraction: s.cavitated_fraction,
+        newton_iterations: u32::try_from(iterations).unwrap_or(u32::MAX),
+    }
+}
+
+/// Runs the cycle with cavitation model `cavitation` and asperity model `asperity`.
+fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
+    case: &Case,
+    cycle: &CycleInput,
+    grid: GridSize,
+    cavitation: C,
+    asperity: A,
+) -> RunResult {
+    let start = Instant::now();
+    let bearing = setup::build_bearing(case, grid, cavitation, asperity).map_err(|e| (None, e))?;
+    let n = bearing.grid().len();
+    let need = Stepper::memory(&bearing);
+    check_memory(grid, n, need).map_err(|e| (None, e))?;
+    let mut ws = Workspace::with_memory(n, need);
+    let (film, memory) = ws.split();
+    let omega = cycle.omega();
+    let kernel = |e: KernelError| (None, SolveError::Kernel(e));
+    let mut stepper =
+        Stepper::new(&bearing, integrator(cycle.integrator), omega, memory).map_err(kernel)?;
+    let mut state = StepState {
+        film,
+        displacement: [0.0, 0.0],
+    };
+    let mut drive = Drive {
+        bearing: &bearing,
+        case,
+        cycle,
+        supplies: Vec::new(),
+        max_depth: cycle.max_step_halvings,
+        halvings: 0,
+    };
+    supplies_at(case, cycle, 0.0, &mut drive.supplies);
+    let initial = drive.supplies.clone();
+    stepper
+        .start(&bearing, &initial, &mut state)
+        .map_err(kernel)?;
+    let steps = cycle.steps_per_cycle;
+    let c = bearing.clearance();
+    let p_ref = bearing.pressure_scale(&bigend_kernel::bearing::OperatingPoint {
+        journal_speed: omega,
+        reference_speed: omega,
+    });
+    let g = bearing.grid();
+    let progress = progress_bar(steps as u64);
+    let mut previous: Vec<[f64; 2]> = Vec::new();
+    let mut rows = Vec::with_capacity(steps);
+    let mut film_sum = vec![0.0; n];
+    let mut asperity_sum = vec![0.0; n];
+    let mut totals = Counts::default();
+    let (mut cycles_run, mut periodicity_error) = (0u32, f64::INFINITY);
+    while cycles_run < cycle.max_cycles {
+        cycles_run += 1;
+        if let Some(bar) = &progress {
+            bar.reset();
+            bar.set_message(format!("cycle {cycles_run}"));
+        }
+        rows.clear();
+        film_sum.fill(0.0);
+        asperity_sum.fill(0.0);
+        for k in 0..steps {
+            let from = k as f64 * cycle.step_deg;
+            let to = (k + 1) as f64 * cycle.step_deg;
+            let mut counts = Counts::default();
+            let report = drive
+                .advance(&mut stepper, &mut state, from, to, 0, &mut counts)
+                .map_err(|error| {
+                    (
+                        Some(StepFailure {
+                            crank_deg: to,
+                            cycle: cycles_run,
+                            error,
+                        }),
+                        SolveError::Kernel(error),
+                    )
+                })?;
+            totals.iterations += counts.iterations;
+            totals.factorizations += counts.factorizations;
+            totals.film_solves += counts.film_solves;
+            rows.push(row(to, &report, counts.iterations));
+            for (sum, p) in film_sum.iter_mut().zip(state.film.pressure.iter()) {
+                *sum += p * p_ref;
+            }
+            for (sum, p) in asperity_sum
+                .iter_mut()
+                .zip(state.film.asperity_pressure.iter())
+            {
+                *sum += p;
+            }
+            if let Some(bar) = &progress {
+                bar.inc(1);
+            }
+        }
+        let orbit: Vec<[f64; 2]> = rows.iter().map(|r| [r.ex_m, r.ey_m]).collect();
+        if previous.len() == orbit.len() {
+            periodicity_error = orbit
+                .iter()
+                .zip(&previous)
+                .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]) / c)
+                .fold(0.0, f64::max);
+        }
+        previous = orbit;
+        if periodicity_error <= cycle.periodicity_tolerance {
+            break;
+        }
+    }
+    if let Some(bar) = progress {
+        bar.finish_and_clear();
+    }
+    let mean = |v: Vec<f64>| v.into_iter().map(|x| x / steps as f64).collect();
+    let maps = PressureMaps {
+        theta_deg: (0..g.n_theta()).map(|i| g.theta(i).to_degrees()).collect(),
+        z_m: (0..g.n_z()).map(|j| g.zeta(j) * bearing.radius()).collect(),
+        film: mean(film_sum),
+        asperity: mean(asperity_sum),
+    };
+    Ok(CycleOutcome {
+        grid,
+        cavitation: case.cavitation,
+        asperity: case.asperity,
+        flow_factors: case.flow_factors,
+        clearance: c,
+        rows,
+        maps,
+        cycles_run,
+        periodicity_error,
+        periodic: periodicity_error <= cycle.periodicity_tolerance,
+        total_newton_iterations: totals.iterations,
+        total_factorizations: totals.factorizations,
+        total_film_solves: totals.film_solves,
+        step_halvings: drive.halvings,
+        wall_time: start.elapsed(),
+    })
+}
+
+/// A per-cycle progress bar on stderr, only when stderr is a terminal.
+fn progress_bar(steps: u64) -> Option<indicatif::ProgressBar> {
+    if !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let bar = indicatif::ProgressBar::new(steps);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} steps ({eta})")
+    {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    Some(bar)
+}

@@ -1,0 +1,277 @@
+//! What a cycle run writes: `summary.json` (the figures bearing engineers
+//! look at first), `timeseries.csv` (one row per crank-angle step of the
+//! last cycle) and `pressure_mean.csv` (the cycle-averaged film, asperity
+//! and total pressure on the grid, the averages seed 000 compares with
+//! EXCITE).
+
+use core::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::case::{Case, couette_name};
+use crate::cycle::{CycleOutcome, CycleRow};
+use crate::error::Error;
+use crate::report::create_dir;
+
+/// The content of `summary.json` for one cycle run (SI units unless the key
+/// says otherwise; crank angles in degrees of the 720° cycle).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CycleSummary {
+    /// Case name.
+    pub case: String,
+    /// Path of the case file.
+    pub case_file: String,
+    /// Case kind (`"cycle"`).
+    pub kind: &'static str,
+    /// Cavitation formulation.
+    pub cavitation: &'static str,
+    /// Asperity contact model.
+    pub asperity: &'static str,
+    /// Average-flow model.
+    pub flow_factors: &'static str,
+    /// Couette scheme.
+    pub couette: &'static str,
+    /// Time integrator.
+    pub integrator: &'static str,
+    /// Grid `[circumferential, axial]`.
+    pub grid: [usize; 2],
+    /// Crank speed, rpm.
+    pub speed_rpm: f64,
+    /// Crank-angle step, degrees.
+    pub step_deg: f64,
+    /// Operating radial clearance, m.
+    pub clearance_m: f64,
+    /// Minimum oil film thickness over the last cycle (MOFT), m.
+    pub min_film_m: f64,
+    /// Crank angle of the MOFT, degrees.
+    pub min_film_crank_deg: f64,
+    /// Shell angle of the MOFT, degrees.
+    pub min_film_angle_deg: f64,
+    /// Peak oil-film pressure over the last cycle (POFP), Pa.
+    pub max_pressure_pa: f64,
+    /// Crank angle of the POFP, degrees.
+    pub max_pressure_crank_deg: f64,
+    /// Peak asperity contact pressure over the last cycle (PACP), Pa.
+    pub max_asperity_pressure_pa: f64,
+    /// Crank angle of the PACP, degrees.
+    pub max_asperity_pressure_crank_deg: f64,
+    /// Largest eccentricity ratio over the last cycle.
+    pub max_eccentricity_ratio: f64,
+    /// Cycle-mean friction power, W.
+    pub mean_friction_power_w: f64,
+    /// Largest friction power, W.
+    pub max_friction_power_w: f64,
+    /// Cycles run.
+    pub cycles_run: u32,
+    /// Largest `|e(φ) − e(φ − 720°)|/c` between the last two cycles (`null` after one cycle).
+    pub periodicity_error: Option<f64>,
+    /// Whether `cycle.periodicity_tolerance` was met.
+    pub periodic: bool,
+    /// Film iterations (Newton iterations or p-θ sweeps) over all steps.
+    pub total_newton_iterations: u64,
+    /// Film-Jacobian factorisations over all steps.
+    pub total_factorizations: u64,
+    /// Film solves over all steps (one per step for the monolithic balance).
+    pub total_film_solves: u64,
+    /// Steps retried as two half steps.
+    pub step_halvings: u32,
+    /// Wall time of setup and all cycles, s.
+    pub wall_time_s: f64,
+}
+
+/// The row of `rows` with the largest `key` (the first on ties).
+fn arg_max(rows: &[CycleRow], key: impl Fn(&CycleRow) -> f64) -> Option<&CycleRow> {
+    rows.iter()
+        .fold(None, |best: Option<&CycleRow>, r| match best {
+            Some(b) if key(b) >= key(r) => Some(b),
+            _ => Some(r),
+        })
+}
+
+impl CycleSummary {
+    /// The summary of `outcome`, a run of `case` read from `file`.
+    pub fn new(case: &Case, file: &Path, outcome: &CycleOutcome) -> Self {
+        let cycle = case.cycle.as_ref();
+        let rows = &outcome.rows;
+        let nan = f64::NAN;
+        let moft = arg_max(rows, |r| -r.min_film_m);
+        let pofp = arg_max(rows, |r| r.max_pressure_pa);
+        let pacp = arg_max(rows, |r| r.max_asperity_pressure_pa);
+        let powers = rows.iter().map(|r| r.friction_power_w);
+        Self {
+            case: case.name.clone(),
+            case_file: file.display().to_string(),
+            kind: case.kind.name(),
+            cavitation: outcome.cavitation.name(),
+            asperity: outcome.asperity.name(),
+            flow_factors: outcome.flow_factors.name(),
+            couette: couette_name(case.solver.couette),
+            integrator: cycle.map_or("", |c| c.integrator.name()),
+            grid: [outcome.grid.circumferential, outcome.grid.axial],
+            speed_rpm: cycle.map_or(nan, |c| c.engine.speed_rpm),
+            step_deg: cycle.map_or(nan, |c| c.step_deg),
+            clearance_m: outcome.clearance,
+            min_film_m: moft.map_or(nan, |r| r.min_film_m),
+            min_film_crank_deg: moft.map_or(nan, |r| r.crank_deg),
+            min_film_angle_deg: moft.map_or(nan, |r| r.min_film_angle_deg),
+            max_pressure_pa: pofp.map_or(nan, |r| r.max_pressure_pa),
+            max_pressure_crank_deg: pofp.map_or(nan, |r| r.crank_deg),
+            max_asperity_pressure_pa: pacp.map_or(nan, |r| r.max_asperity_pressure_pa),
+            max_asperity_pressure_crank_deg: pacp.map_or(nan, |r| r.crank_deg),
+            max_eccentricity_ratio: rows
+                .iter()
+                .map(|r| r.eccentricity_ratio)
+                .fold(0.0, f64::max),
+            mean_friction_power_w: powers.clone().sum::<f64>() / rows.len().max(1) as f64,
+            max_friction_power_w: powers.fold(f64::NEG_INFINITY, f64::max),
+            cycles_run: outcome.cycles_run,
+            periodicity_error: outcome
+                .periodicity_error
+                .is_finite()
+                .then_some(outcome.periodicity_error),
+            periodic: outcome.periodic,
+            total_newton_iterations: outcome.total_newton_iterations,
+            total_factorizations: outcome.total_factorizations,
+            total_film_solves: outcome.total_film_solves,
+            step_halvings: outcome.step_halvings,
+            wall_time_s: outcome.wall_time.as_secs_f64(),
+        }
+    }
+
+    /// The fixed-width result table printed by `bigend run`.
+    pub fn table(&self) -> String {
+        let mut t = String::new();
+        let mut line = |label: &str, value: String| {
+            let _ = writeln!(t, "  {label:<34} {value}");
+        };
+        line(
+            "minimum film (MOFT)",
+            format!(
+                "{:.4} µm at {:.1}° crank, {:.1}° shell",
+                self.min_film_m * 1e6,
+                self.min_film_crank_deg,
+                self.min_film_angle_deg
+            ),
+        );
+        line(
+            "peak film pressure (POFP)",
+            format!(
+                "{:.3} MPa at {:.1}° crank",
+                self.max_pressure_pa * 1e-6,
+                self.max_pressure_crank_deg
+            ),
+        );
+        line(
+            "peak asperity pressure (PACP)",
+            format!(
+                "{:.3} MPa at {:.1}° crank",
+                self.max_asperity_pressure_pa * 1e-6,
+                self.max_asperity_pressure_crank_deg
+            ),
+        );
+        line(
+            "largest eccentricity ratio",
+            format!("{:.5}", self.max_eccentricity_ratio),
+        );
+        line(
+            "friction power mean / max",
+            format!(
+                "{:.2} / {:.2} W",
+                self.mean_friction_power_w, self.max_friction_power_w
+            ),
+        );
+        line(
+            "cycles run / periodicity error",
+            format!(
+                "{} / {}{}",
+                self.cycles_run,
+                self.periodicity_error
+                    .map_or("-".to_owned(), |e| format!("{e:.3e}")),
+                if self.periodic { "" } else { " (not periodic)" }
+            ),
+        );
+        line(
+            "film iterations / factorisations",
+            format!(
+                "{} / {}",
+                self.total_newton_iterations, self.total_factorizations
+            ),
+        );
+        line("step halvings", self.step_halvings.to_string());
+        line("wall time", format!("{:.3} s", self.wall_time_s));
+        format!(
+            "{} (cycle, {}, asperity {}, flow factors {}, {} {}°, {:.0} rpm)\n{t}",
+            self.case,
+            self.cavitation,
+            self.asperity,
+            self.flow_factors,
+            self.integrator,
+            self.step_deg,
+            self.speed_rpm
+        )
+    }
+}
+
+/// Writes `timeseries.csv` (the last cycle) to `dir`.
+///
+/// # Errors
+/// [`Error::Write`].
+pub fn write_timeseries(dir: &Path, rows: &[CycleRow]) -> Result<PathBuf, Error> {
+    let path = dir.join("timeseries.csv");
+    write_csv(&path, |w| rows.iter().try_for_each(|r| w.serialize(r)))?;
+    Ok(path)
+}
+
+/// One row of `pressure_mean.csv`.
+#[derive(Debug, Clone, Copy, Serialize)]
+struct MapRow {
+    theta_deg: f64,
+    z_m: f64,
+    film_pressure_pa: f64,
+    asperity_pressure_pa: f64,
+    total_pressure_pa: f64,
+}
+
+/// Writes `pressure_mean.csv` (cycle-averaged pressures per node) to `dir`.
+///
+/// # Errors
+/// [`Error::Write`].
+pub fn write_pressure_maps(dir: &Path, outcome: &CycleOutcome) -> Result<PathBuf, Error> {
+    let path = dir.join("pressure_mean.csv");
+    let m = &outcome.maps;
+    let nz = m.z_m.len();
+    write_csv(&path, |w| {
+        for (k, (film, asperity)) in m.film.iter().zip(&m.asperity).enumerate() {
+            w.serialize(MapRow {
+                theta_deg: m.theta_deg[k / nz],
+                z_m: m.z_m[k % nz],
+                film_pressure_pa: *film,
+                asperity_pressure_pa: *asperity,
+                total_pressure_pa: film + asperity,
+            })?;
+        }
+        Ok(())
+    })?;
+    Ok(path)
+}
+
+/// Writes a CSV file through `fill`, creating its folder.
+fn write_csv(
+    path: &Path,
+    fill: impl FnOnce(&mut csv::Writer<std::fs::File>) -> Result<(), csv::Error>,
+) -> Result<(), Error> {
+    let err = |e: csv::Error| Error::Write {
+        path: path.to_path_buf(),
+        source: std::io::Error::other(e),
+    };
+    if let Some(dir) = path.parent() {
+        create_dir(dir)?;
+    }
+    let mut w = csv::Writer::from_path(path).map_err(err)?;
+    fill(&mut w).map_err(err)?;
+    w.flush().map_err(|source| Error::Write {
+        path: path.to_path_buf(),
+        source,
+    })
+}
