@@ -45,7 +45,8 @@
 //! every trial (the step is capped at three quarters of the way to the bore
 //! wall). The border joins once the
 //! film at the start position has settled (scaled residuals below
-//! `COUPLING_THRESHOLD`); if a bordered line search still stalls (far from
+//! `COUPLING_THRESHOLD`; a warm start, a step from the last converged
+//! one, is coupled at once); if a bordered line search still stalls (far from
 //! a heavy load's position on a cold start, where the load map is strongly
 //! nonlinear), the solve goes on with the outer iteration
 //! ([`bigend_kernel::coupled::solve_outer`]) from the start position.
@@ -80,9 +81,10 @@ use bigend_kernel::supply::NodeCondition;
 pub struct Complementarity;
 
 /// Film residual (scaled mass and pair residuals) below which the load
-/// balance joins the Newton system of a bordered solve: until then the
-/// film's own Newton runs at the start position, whose linearisation is
-/// far off (a cold start) and would mislead the position.
+/// balance joins the Newton system of a bordered steady solve: until then
+/// the film's own Newton runs at the start position, whose linearisation is
+/// far off (a cold start) and would mislead the position. (A warm start,
+/// [`BorderedFilm::warm`], is coupled from its first iteration.)
 const COUPLING_THRESHOLD: f64 = 1e-2;
 
 /// Line-search halvings after which a bordered Newton step counts as
@@ -149,6 +151,9 @@ impl<T: Real> BorderedFilm<T> for Unbordered<'_, T> {
     }
     fn room(&self) -> Option<T> {
         None
+    }
+    fn warm(&self) -> bool {
+        false
     }
     fn set_border(&mut self, _x: [T; 2]) -> Result<(), KernelError> {
         Ok(())
@@ -394,9 +399,10 @@ fn newton<T: Real, B: BorderedFilm<T>>(
     // The load residual relative to the load: O(1) at the start like the
     // film residuals, and ≤ load_tolerance at convergence.
     let load_weight = T::one() / border.load_magnitude().max(tol_load);
-    // The border joins once the film at the start position has settled.
-    let mut coupled = false;
-    let mut weight = T::zero();
+    // A cold start: the border joins once the film at the start position
+    // has settled. A warm start (the last converged step): coupled at once.
+    let mut coupled = bordered && border.warm();
+    let mut weight = if coupled { load_weight } else { T::zero() };
     let mut now = merit(border, p, r, weight);
     let mut iterations = 0u32;
     let converged = |m: &Merit<T>, coupled: bool| {

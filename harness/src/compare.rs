@@ -1034,10 +1034,39 @@ mod tests {
         let outcome = crate::solve::solve_steady(&case, case.grid).unwrap();
         let summary = Summary::new(&case, Path::new("c.toml"), &outcome);
         let leaves = numeric_leaves(&summary).unwrap();
+        // The cycle summary's keys, from an (empty) outcome.
+        let cycle = crate::cycle::CycleOutcome {
+            grid: case.grid,
+            cavitation: case.cavitation,
+            asperity: case.asperity,
+            flow_factors: case.flow_factors,
+            clearance: 1e-5,
+            rows: Vec::new(),
+            maps: crate::cycle::PressureMaps {
+                theta_deg: Vec::new(),
+                z_m: Vec::new(),
+                film: Vec::new(),
+                asperity: Vec::new(),
+            },
+            cycles_run: 1,
+            periodicity_error: f64::INFINITY,
+            periodic: false,
+            total_newton_iterations: 1,
+            total_factorizations: 1,
+            total_film_solves: 1,
+            step_halvings: 0,
+            wall_time: core::time::Duration::ZERO,
+        };
+        let cycle_summary =
+            crate::cycle_report::CycleSummary::new(&case, Path::new("c.toml"), &cycle);
+        let cycle_leaves = numeric_leaves(&cycle_summary).unwrap();
         for (key, _) in COST_KEYS {
+            let has = |leaves: &[(String, Option<f64>)]| {
+                leaves.iter().any(|(k, v)| k == key && v.is_some())
+            };
             assert!(
-                leaves.iter().any(|(k, v)| k == key && v.is_some()),
-                "summary has no number {key}"
+                has(&leaves) || has(&cycle_leaves),
+                "neither summary has a number {key}"
             );
         }
     }

@@ -64,6 +64,11 @@ pub trait BorderedFilm<T: Real> {
     /// rigid bore), `None` when a deforming contact keeps it open.
     fn room(&self) -> Option<T>;
 
+    /// Whether the fields and border start from the converged solution of a
+    /// nearby problem (the last step of a stepper), so that a Newton-type
+    /// model may couple the border from its first iteration.
+    fn warm(&self) -> bool;
+
     /// Moves the border to `x`, refilling the gap and what depends on it.
     ///
     /// # Errors

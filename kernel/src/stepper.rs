@@ -245,12 +245,15 @@ impl<'m, T: Real> Stepper<'m, T> {
             lead,
             history: self.history,
         };
+        // From the second step on the fields are the last converged step's.
+        let warm = self.levels >= 2;
         let result = bearing.solve_film(
             &op,
             &regions,
             time,
             x,
             load,
+            warm,
             &mut state.film,
             &mut self.memory,
         );

@@ -1,7 +1,7 @@
 //! Bad inputs of cycle cases (`case.kind = "cycle"`): the `[engine]`,
 //! `[load]` and `[cycle]` tables, the CSV curves and the supply holes. Each
 //! is rejected by `bigend run` with the one-line error of `bad_input`, before
-//! any run; a valid cycle case is refused as not runnable yet.
+//! any run. A valid cycle case runs and writes its outputs.
 
 use super::TempDir;
 use super::bad_input::check_error;
@@ -33,15 +33,52 @@ fn rejects(label: &str, text: &str, csv: Option<&str>, key: &str, what: &str) ->
     check_error(&out, &file_s, key, what)
 }
 
+/// A coarse run of the valid case (4° steps, at most 3 cycles): exit 0,
+/// one time-series row per step, the pressure maps on the grid, and the
+/// summary figures of the issue, all finite.
 #[test]
-fn valid_cycle_case_is_not_runnable_yet() {
-    rejects(
-        "cycle-ok",
-        CYCLE,
-        Some(PRESSURE),
-        "case.kind: ",
-        "cycle runs are not implemented in this build",
+fn valid_cycle_case_runs_and_writes_its_outputs() {
+    let dir = TempDir::new("cycle-ok");
+    let text = cycle_with("step_deg = 1.0", "step_deg = 4.0\nmax_cycles = 3");
+    let file = dir.write("cycle-ok.toml", &text);
+    dir.write("cycle-pressure.csv", PRESSURE);
+    let out_dir = dir.path().join("out");
+    let out = bigend_to(&["run", &file.display().to_string()], &out_dir);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let series = std::fs::read_to_string(out_dir.join("timeseries.csv")).expect("timeseries");
+    let mut lines = series.lines();
+    let header = lines.next().expect("header");
+    assert!(header.starts_with("crank_deg,wx_n,wy_n,ex_m,ey_m,eccentricity_ratio,min_film_m"));
+    assert!(
+        header.ends_with("cavitated_fraction,newton_iterations"),
+        "{header}"
     );
+    assert_eq!(lines.count(), 180, "one row per 4° step");
+    let maps = std::fs::read_to_string(out_dir.join("pressure_mean.csv")).expect("maps");
+    assert_eq!(maps.lines().count(), 1 + 48 * 9);
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out_dir.join("summary.json")).expect("summary"),
+    )
+    .expect("json");
+    for key in [
+        "min_film_m",
+        "min_film_crank_deg",
+        "max_pressure_pa",
+        "max_pressure_crank_deg",
+        "max_asperity_pressure_pa",
+        "max_asperity_pressure_crank_deg",
+        "mean_friction_power_w",
+        "max_friction_power_w",
+        "cycles_run",
+        "periodicity_error",
+        "total_newton_iterations",
+        "wall_time_s",
+    ] {
+        let v = summary[key].as_f64().unwrap_or(f64::NAN);
+        assert!(v.is_finite(), "{key}: {}", summary[key]);
+    }
+    assert!(summary["min_film_m"].as_f64().unwrap() > 0.0);
 }
 
 #[test]

@@ -164,6 +164,7 @@ pub(crate) struct FilmSetup<'a, T, A> {
     /// A perturbed gap (Jacobian columns).
     work: &'a mut [T],
     x: [T; 2],
+    warm: bool,
     asperity_force: [T; 2],
     /// Prescribed load, in `p_ref R²`.
     target: [T; 2],
@@ -178,6 +179,8 @@ pub(crate) struct SetupBuffers<'a, T> {
     pub(crate) face_cache: &'a mut [T],
     pub(crate) work: &'a mut [T],
     pub(crate) conditions: &'a [u8],
+    /// The fields are the last step's converged film ([`BorderedFilm::warm`]).
+    pub(crate) warm: bool,
 }
 
 impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Bearing<T, C, A, D> {
@@ -261,6 +264,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
             face_cache: buffers.face_cache,
             work: buffers.work,
             x,
+            warm: buffers.warm,
             asperity_force: [T::zero(); 2],
             target,
             tolerance,
@@ -284,6 +288,10 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
 
     fn border(&self) -> [T; 2] {
         self.x
+    }
+
+    fn warm(&self) -> bool {
+        self.warm
     }
 
     fn room(&self) -> Option<T> {

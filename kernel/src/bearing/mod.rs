@@ -417,12 +417,14 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
         op.validate()?;
         let x = self.border_of(displacement);
         let supplies = self.supplies(op);
-        self.solve_film(op, &supplies, TimeTerm::Steady, x, load, state, memory)
+        let time = TimeTerm::Steady;
+        self.solve_film(op, &supplies, time, x, load, false, state, memory)
     }
 
     /// One film solve (steady or one transient step) at border `x` with
     /// supplies `supplies` (dimensionless), for a prescribed position
-    /// (`load = None`) or a prescribed load (N, then `x` is the start).
+    /// (`load = None`) or a prescribed load (N, then `x` is the start);
+    /// `warm`: the fields are the last step's converged film.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn solve_film(
         &self,
@@ -431,6 +433,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
         time: TimeTerm<'_, T>,
         x: [T; 2],
         load: Option<[T; 2]>,
+        warm: bool,
         state: &mut FilmState<'_, T>,
         memory: &mut Memory<'_, T>,
     ) -> Result<Equilibrium<T>, KernelError> {
@@ -446,6 +449,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
             face_cache: mem.take_reals(FACE_CACHE_PER_NODE * n)?,
             work: mem.take_reals(n)?,
             conditions,
+            warm,
         };
         let mut setup = self.film_setup(op, supplies, time, x, load, buffers)?;
         let mut fields = FilmFields {
