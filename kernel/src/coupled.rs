@@ -49,6 +49,13 @@ pub const BORDER_FD_STEP: f64 = 1e-6;
 /// first for Newton, the wider ones after a failed line search.
 const OUTER_SECANT_STEPS: [f64; 3] = [1e-6, 1e-4, 1e-2];
 
+/// Factor on the film tolerance of the outer iteration's film solves: the
+/// load residual of a film solved to the tolerance scatters by about the
+/// film-precision floor of the load tolerance, so without margin the
+/// backtracking stalls just above it (seen at 1.06e-9 against 1e-9 in a
+/// transient step); a film ten times tighter takes that noise below it.
+const OUTER_FILM_TIGHTENING: f64 = 0.1;
+
 /// Iteration limit of the outer load balance.
 const OUTER_MAX_ITERATIONS: u32 = 60;
 
@@ -168,7 +175,9 @@ pub fn solve_outer<T: Real, C: CavitationModel<T>, B: BorderedFilm<T>>(
                           fields: &mut FilmFields<'_, T>,
                           mem: &mut Memory<'_, T>|
      -> Result<([T; 2], FilmReport<T>), KernelError> {
-        let report = model.solve(&border.problem(), fields, mem.reborrow())?;
+        let mut problem = border.problem();
+        problem.settings.tolerance *= cst::<T>(OUTER_FILM_TIGHTENING);
+        let report = model.solve(&problem, fields, mem.reborrow())?;
         totals.0 += 1;
         totals.1 += report.iterations;
         totals.2 += report.factorizations;

@@ -39,25 +39,72 @@ fn check<C: CavitationModel<f64>>(model: C) {
     conserves_mass(&b, Integrator::Bdf2);
 }
 
-/// Runs the whirl and asserts the volume balance (and that the film reformed).
+/// The whirl: a prescribed journal path, half-speed whirl while the
+/// eccentricity breathes 0.3 ↔ 0.8 (two journal revolutions).
+fn whirl(t: f64) -> [f64; 2] {
+    let eps = 0.55 + 0.25 * (OMEGA * t).sin();
+    let a = 0.5 * OMEGA * t;
+    [eps * CLEARANCE * a.cos(), eps * CLEARANCE * a.sin()]
+}
+
+/// Conservation through rupture and reformation on the whirl of [`whirl`]
+/// (prescribed positions), for either integrator.
+pub fn conserves_mass<C: CavitationModel<f64>>(b: &Bearing<f64, C>, integrator: Integrator) {
+    let target = |t: f64| StepTarget::Displacement(whirl(t));
+    conserves_mass_along(b, integrator, &target, 1e-9);
+}
+
+/// An engine-like load cycle (two journal revolutions, the "720°"): a load
+/// whose magnitude swings 0.4–1.6 kN twice while it turns at 0.3 of the
+/// journal speed, with the position found by the load balance at every step.
+fn load_cycle(t: f64) -> StepTarget<f64> {
+    let a = 0.3 * OMEGA * t;
+    let w = 1000.0 * (1.0 + 0.6 * (OMEGA * t).cos());
+    StepTarget::Load([w * a.cos(), w * a.sin()])
+}
+
+/// Issue item: mass balance over a whole load cycle with cavitation,
+/// relative ≤ 1e-8 of the film volume (the film tolerance 1e-10 over 200
+/// steps leaves far less).
+fn conserves_mass_over_a_load_cycle<C: CavitationModel<f64>>(model: C) {
+    let b = whirling_bearing(model);
+    for integrator in [Integrator::BackwardEuler, Integrator::Bdf2] {
+        conserves_mass_along(&b, integrator, &load_cycle, 1e-8);
+    }
+}
+
+#[test]
+fn complementarity_conserves_mass_over_a_load_cycle() {
+    conserves_mass_over_a_load_cycle(Complementarity);
+}
+
+#[test]
+fn p_theta_conserves_mass_over_a_load_cycle() {
+    conserves_mass_over_a_load_cycle(PTheta::default());
+}
+
+/// Runs 200 steps over two journal revolutions from the steady film at the
+/// whirl's start position, towards `target(t)` (a position or a load), and
+/// asserts the volume balance to `tolerance` of the film volume, and that
+/// the film ruptured and reformed.
 ///
 /// Summing the discrete mass balance over the free nodes, the internal
 /// fluxes cancel and each step gives `(a₀ V_{n+1} − V_hist)/Δt = Q_{n+1}`
 /// with `Q` the net boundary inflow. Backward Euler telescopes to
 /// `V_N − V_0 = Σ Δt Q`; BDF2 (constant steps, first step backward Euler)
 /// to `(3/2 V_N − ½ V_{N−1}) − (3/2 V_1 − ½ V_0) + (V_1 − V_0) = Σ Δt Q`.
-pub fn conserves_mass<C: CavitationModel<f64>>(b: &Bearing<f64, C>, integrator: Integrator) {
+fn conserves_mass_along<C: CavitationModel<f64>>(
+    b: &Bearing<f64, C>,
+    integrator: Integrator,
+    target: &dyn Fn(f64) -> StepTarget<f64>,
+    tolerance: f64,
+) {
     let n = b.grid().len();
     let mut ws = Workspace::with_memory(n, Stepper::memory(b));
     let steps = 200;
     let period = 2.0 * core::f64::consts::PI / OMEGA;
     let dt = 2.0 * period / steps as f64;
-    // Journal whirling at half speed while its eccentricity breathes 0.3 ↔ 0.8.
-    let position = |t: f64| {
-        let eps = 0.55 + 0.25 * (OMEGA * t).sin();
-        let a = 0.5 * OMEGA * t;
-        [eps * CLEARANCE * a.cos(), eps * CLEARANCE * a.sin()]
-    };
+    let position = whirl;
     let supplies = [SupplySpec::AxialGroove {
         angle: GROOVE_ANGLE,
         pressure: 0.0,
@@ -89,7 +136,7 @@ pub fn conserves_mass<C: CavitationModel<f64>>(b: &Bearing<f64, C>, integrator: 
             *w = *r > 1e-6;
         }
         let inputs = StepInputs {
-            target: StepTarget::Displacement(position(step as f64 * dt)),
+            target: target(step as f64 * dt),
             journal_speed: OMEGA,
             dt,
             supplies: &supplies,
@@ -120,7 +167,7 @@ pub fn conserves_mass<C: CavitationModel<f64>>(b: &Bearing<f64, C>, integrator: 
         C::NAME
     );
     assert!(reformations > 0, "the run must reform cavitated film");
-    assert!(err <= 1e-9, "mass balance error {err}");
+    assert!(err <= tolerance, "mass balance error {err}");
 }
 
 #[test]
