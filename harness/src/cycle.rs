@@ -280,25 +280,13 @@ impl<C: CavitationModel<f64>, A: AsperityModel<f64>> Drive<'_, C, A> {
         };
         match stepper.step(self.bearing, &inputs, state) {
             Ok(report) => {
-                if std::env::var_os("BIGEND_DEBUG").is_some() {
-                    eprintln!(
-                        "{to:.3} eps {:.5} W {:?} it {} fs {}",
-                        report.solution.eccentricity_ratio,
-                        load,
-                        report.balance.film_iterations,
-                        report.balance.film_solves
-                    );
-                }
                 stepper.commit(self.bearing, state);
                 counts.iterations += u64::from(report.balance.film_iterations);
                 counts.factorizations += u64::from(report.balance.factorizations);
                 counts.film_solves += u64::from(report.balance.film_solves);
                 Ok(report)
             }
-            Err(e) if depth < self.max_depth => {
-                if std::env::var_os("BIGEND_DEBUG").is_some() {
-                    eprintln!("{to:.3} failed {e}");
-                }
+            Err(_) if depth < self.max_depth => {
                 self.halvings += 1;
                 let mid = 0.5 * (from + to);
                 self.advance(stepper, state, from, mid, depth + 1, counts)?;

@@ -217,3 +217,27 @@ fn steady_table_in_a_cycle_case() {
         "only applies to case.kind = \"steady\"",
     );
 }
+
+/// A step that cannot converge (one Newton iteration allowed) is halved
+/// `cycle.max_step_halvings` times, then the run stops with one error line
+/// naming the case key, the crank angle, the cycle, the iterations and the
+/// residual, and writes no results.
+#[test]
+fn failed_step_names_the_crank_angle() {
+    let dir = TempDir::new("cycle-fail");
+    let text = cycle_with("step_deg = 1.0", "step_deg = 4.0\nmax_step_halvings = 2")
+        .replace("[model]", "[solver]\nmax_iterations = 1\n[model]");
+    let file = dir.write("cycle-fail.toml", &text);
+    dir.write("cycle-pressure.csv", PRESSURE);
+    let file_s = file.display().to_string();
+    let out_dir = dir.path().join("out");
+    let out = bigend_to(&["run", &file_s], &out_dir);
+    let line = check_error(
+        &out,
+        &file_s,
+        "cycle at crank angle 4.000° (cycle 1): ",
+        "did not converge in",
+    );
+    assert!(line.contains("(residual "), "{line}");
+    assert!(!out_dir.join("summary.json").exists());
+}
