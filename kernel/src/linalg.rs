@@ -437,27 +437,37 @@ pub fn lu_solve_multi_in_place<T: RealField + Copy>(
     lu_substitute(a, m, b, nrhs);
 }
 
-/// Length checks shared by [`factor_block_cyclic`] and [`BlockCyclicLu::solve`].
-/// `exact` slices must have exactly the needed length, the others at least it.
+/// Length checks shared by [`factor_block_cyclic`] and [`BlockCyclicLu::solve`]:
+/// `lower`, `diag`, `upper` exactly, `factors` and `pivots` at least their
+/// needed lengths. Returns `[n m, m², factor length]`.
 fn check_lengths(
     n: usize,
-    exact: &[(&'static str, usize, usize)],
-    at_least: &[(&'static str, usize, usize)],
-) -> Result<(), LinalgError> {
+    m: usize,
+    [lower, diag, upper]: [usize; 3],
+    [factors, pivots]: [usize; 2],
+) -> Result<[usize; 3], LinalgError> {
     if n < 3 {
         return Err(LinalgError::TooFewBlocks { n });
     }
-    for &(which, needed, got) in exact {
+    let nm = n.saturating_mul(m);
+    let mm = m.saturating_mul(m);
+    let need = block_cyclic_factor_len(n, m);
+    let exact = [
+        ("diag", n.saturating_mul(mm), diag),
+        ("lower", nm, lower),
+        ("upper", nm, upper),
+    ];
+    for (which, needed, got) in exact {
         if got != needed {
             return Err(LinalgError::BadLength { which, needed, got });
         }
     }
-    for &(which, needed, got) in at_least {
+    for (which, needed, got) in [("factors", need, factors), ("pivots", nm, pivots)] {
         if got < needed {
             return Err(LinalgError::BadLength { which, needed, got });
         }
     }
-    Ok(())
+    Ok([nm, mm, need])
 }
 
 /// Factors the cyclic block-tridiagonal matrix `(lower, diag, upper)` (see
@@ -493,20 +503,11 @@ pub fn factor_block_cyclic<T: RealField + Copy>(
     factors: &mut [T],
     pivots: &mut [usize],
 ) -> Result<(), LinalgError> {
-    let nm = n.saturating_mul(m);
-    let mm = m.saturating_mul(m);
-    let need = block_cyclic_factor_len(n, m);
-    check_lengths(
+    let [nm, mm, need] = check_lengths(
         n,
-        &[
-            ("diag", n.saturating_mul(mm), diag.len()),
-            ("lower", nm, lower.len()),
-            ("upper", nm, upper.len()),
-        ],
-        &[
-            ("factors", need, factors.len()),
-            ("pivots", nm, pivots.len()),
-        ],
+        m,
+        [lower.len(), diag.len(), upper.len()],
+        [factors.len(), pivots.len()],
     )?;
     if m == 0 {
         return Ok(());
@@ -628,22 +629,19 @@ fn solve_factored<T: RealField + Copy>(
         factors,
         pivots,
     } = *lu;
-    let nm = n.saturating_mul(m);
-    let mm = m.saturating_mul(m);
-    let need = block_cyclic_factor_len(n, m);
-    check_lengths(
+    let [nm, mm, need] = check_lengths(
         n,
-        &[
-            ("diag", n.saturating_mul(mm), diag.len()),
-            ("lower", nm, lower.len()),
-            ("upper", nm, upper.len()),
-            ("rhs", nm, rhs.len()),
-        ],
-        &[
-            ("factors", need, factors.len()),
-            ("pivots", nm, pivots.len()),
-        ],
+        m,
+        [lower.len(), diag.len(), upper.len()],
+        [factors.len(), pivots.len()],
     )?;
+    if rhs.len() != nm {
+        return Err(LinalgError::BadLength {
+            which: "rhs",
+            needed: nm,
+            got: rhs.len(),
+        });
+    }
     if m == 0 {
         return Ok(());
     }

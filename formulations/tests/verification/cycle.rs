@@ -182,16 +182,19 @@ fn rotating_load<C: CavitationModel<f64> + Copy>(model: C) {
             [w0 * a.cos(), w0 * a.sin()]
         }
     };
-    let synchronous = run(
-        &b,
-        Integrator::Bdf2,
-        &[],
-        OMEGA,
-        OMEGA,
-        dt,
-        per_rev * revolutions,
-        rotating(OMEGA),
-    );
+    let orbit = |load_speed: f64| {
+        run(
+            &b,
+            Integrator::Bdf2,
+            &[],
+            OMEGA,
+            OMEGA,
+            dt,
+            per_rev * revolutions,
+            rotating(load_speed),
+        )
+    };
+    let synchronous = orbit(OMEGA);
     let last = synchronous
         .last()
         .copied()
@@ -206,16 +209,7 @@ fn rotating_load<C: CavitationModel<f64> + Copy>(model: C) {
         rel(last, steady) < 0.01,
         "synchronous {last} vs static {steady}"
     );
-    let half = run(
-        &b,
-        Integrator::Bdf2,
-        &[],
-        OMEGA,
-        OMEGA,
-        dt,
-        per_rev * revolutions,
-        rotating(0.5 * OMEGA),
-    );
+    let half = orbit(0.5 * OMEGA);
     let reached: Vec<f64> = half.iter().flatten().copied().collect();
     let top = reached.iter().fold(0.0f64, |a, e| a.max(*e));
     eprintln!(
