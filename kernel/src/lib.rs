@@ -19,10 +19,18 @@
 //!   implementations.
 //! * [`bearing`]: the steady solve entry points (prescribed position and
 //!   prescribed load) and the film integrals engineers look at.
+//! * [`coupled`]: the film bordered by the journal position (the load
+//!   balance), the trait a formulation solves it through, and the outer
+//!   iteration for models without a Jacobian.
+//! * [`stepper`]: the engine-cycle time stepper (backward Euler, BDF2) with
+//!   its history and an explicit commit.
 //! * [`kinematics`]: crank-slider kinematics of the engine cycle (rod angle,
 //!   piston motion, relative crankpin speed, crankpin oil-hole angle) and the
 //!   two-mass bearing load.
-//! * [`linalg`]: the block-cyclic tridiagonal direct solver on caller scratch.
+//! * [`linalg`]: the block-cyclic tridiagonal direct solver on caller
+//!   scratch, factor and solve apart (several right-hand sides).
+//! * [`memory`]: typed memory requirements (scalars, indices, flags) and the
+//!   caller memory the kernel carves.
 //!
 //! ## Non-dimensionalisation
 //!
@@ -46,9 +54,10 @@
 //! ## Memory
 //!
 //! The caller owns every field (pressure, void fraction, journal position).
-//! Every solve entry point has a companion `*_scratch_len` function telling the
-//! caller how many scalars of scratch it needs; the solve itself never
-//! allocates. With the `alloc` feature, [`workspace`] offers owned buffers for
+//! Every solve entry point has a companion requirement
+//! ([`bearing::Bearing::memory`], [`stepper::Stepper::memory`]: a
+//! [`memory::MemReq`] of scalars, indices and flags) telling the caller what
+//! memory it needs; the solve itself never allocates. With the `alloc` feature, [`workspace`] offers owned buffers for
 //! convenience.
 #![no_std]
 #![deny(missing_docs)]
