@@ -90,8 +90,10 @@ const COUPLING_THRESHOLD: f64 = 1e-2;
 /// Line-search halvings after which a bordered Newton step counts as
 /// stalled: the load map is too nonlinear for its linearisation here (a cold
 /// start far from a heavy load's position), and the solve falls back to the
-/// outer iteration, which re-solves the film at every trial position.
-const STALL_HALVINGS: u32 = 6;
+/// outer iteration, which re-solves the film at every trial position. (At 6
+/// a tenth of the steps of an hp cycle in contact fell back, for 1.65× the
+/// factorisations of a cycle at 12, where none does.)
+const STALL_HALVINGS: u32 = 12;
 
 /// Line-search halvings after which a step is taken regardless.
 const MAX_STEP_HALVINGS: u32 = 30;
