@@ -24,13 +24,11 @@ use bigend_formulations::{Complementarity, PTheta};
 use bigend_kernel::KernelError;
 use bigend_kernel::bearing::{Bearing, SupplySpec};
 use bigend_kernel::models::{AsperityModel, CavitationModel};
-use bigend_kernel::stepper::{self, StepInputs, StepReport, StepState, StepTarget, Stepper};
+use bigend_kernel::stepper::{StepInputs, StepReport, StepState, StepTarget, Stepper};
 use bigend_kernel::workspace::Workspace;
 use serde::Serialize;
 
-use crate::case::{
-    Asperity, Case, Cavitation, CycleInput, FlowFactorModel, GridSize, Integrator, SupplyKind,
-};
+use crate::case::{Asperity, Case, Cavitation, CycleInput, FlowFactorModel, GridSize, SupplyKind};
 
 use crate::error::Error;
 use crate::setup::{self, Contact};
@@ -200,14 +198,6 @@ fn with_contact<C: CavitationModel<f64>>(
     }
 }
 
-/// The kernel's integrator for the case's.
-fn integrator(i: Integrator) -> stepper::Integrator {
-    match i {
-        Integrator::Bdf2 => stepper::Integrator::Bdf2,
-        Integrator::BackwardEuler => stepper::Integrator::BackwardEuler,
-    }
-}
-
 /// Writes the supplies of crank angle `crank_deg` into `out`: fixed grooves
 /// and shell holes as they are, crankpin holes moved with the crank.
 fn supplies_at(case: &Case, cycle: &CycleInput, crank_deg: f64, out: &mut Vec<SupplySpec<f64>>) {
@@ -342,8 +332,7 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     let (film, memory) = ws.split();
     let omega = cycle.omega();
     let kernel = |e: KernelError| (None, SolveError::Kernel(e));
-    let mut stepper =
-        Stepper::new(&bearing, integrator(cycle.integrator), omega, memory).map_err(kernel)?;
+    let mut stepper = Stepper::new(&bearing, cycle.integrator, omega, memory).map_err(kernel)?;
     let mut state = StepState {
         film,
         displacement: [0.0, 0.0],

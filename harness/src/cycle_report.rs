@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::case::{Case, couette_name};
+use crate::case::{Case, couette_name, integrator_name};
 use crate::cycle::{CycleOutcome, CycleRow};
 use crate::error::Error;
 use crate::report::create_dir;
@@ -107,7 +107,7 @@ impl CycleSummary {
             asperity: outcome.asperity.name(),
             flow_factors: outcome.flow_factors.name(),
             couette: couette_name(case.solver.couette),
-            integrator: cycle.map_or("", |c| c.integrator.name()),
+            integrator: cycle.map_or("", |c| integrator_name(c.integrator)),
             grid: [outcome.grid.circumferential, outcome.grid.axial],
             speed_rpm: cycle.map_or(nan, |c| c.engine.speed_rpm),
             step_deg: cycle.map_or(nan, |c| c.step_deg),

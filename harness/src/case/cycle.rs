@@ -6,10 +6,12 @@
 use std::path::{Path, PathBuf};
 
 use bigend_kernel::kinematics::CrankSlider;
+pub use bigend_kernel::stepper::Integrator;
 
 use super::checks::{count, non_negative, positive, required};
 use super::curve::{CYCLE_DEG, CurveIssue, CycleCurve, Table, read_table};
 use super::issue::{CaseIssue, fmt_number};
+use super::plugins::parse_choice;
 use super::raw::{RawCycle, RawEngine, RawLoad};
 
 /// Largest number of crank-angle steps per cycle (`720 / cycle.step_deg`).
@@ -29,40 +31,17 @@ pub const DIAGRAM_COLUMNS: [&str; 3] = ["crank_deg", "wx_n", "wy_n"];
 /// Optional fourth column of a load diagram: `ω_rel`, rad/s.
 pub const OMEGA_REL_COLUMN: &str = "omega_rel_rad_s";
 
-/// Time integrator of the cycle (`cycle.integrator`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Integrator {
-    /// Second-order backward differentiation (the default).
-    Bdf2,
-    /// First-order backward Euler.
-    BackwardEuler,
-}
+/// The time integrators (`cycle.integrator`) with their case-file names.
+pub const INTEGRATORS: [(Integrator, &str); 2] = [
+    (Integrator::Bdf2, "bdf2"),
+    (Integrator::BackwardEuler, "backward-euler"),
+];
 
-/// The names of the integrators, in case-file spelling.
-pub const INTEGRATOR_CHOICES: [&str; 2] = ["bdf2", "backward-euler"];
-
-impl Integrator {
-    /// The name used in case files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Bdf2 => "bdf2",
-            Self::BackwardEuler => "backward-euler",
-        }
-    }
-
-    /// The integrator named `name`.
-    ///
-    /// # Errors
-    /// The message for an unknown name, listing the known ones.
-    pub fn parse(name: &str) -> Result<Self, String> {
-        match name {
-            "bdf2" => Ok(Self::Bdf2),
-            "backward-euler" => Ok(Self::BackwardEuler),
-            other => Err(format!(
-                "unknown integrator {other:?} (known: {})",
-                INTEGRATOR_CHOICES.join(", ")
-            )),
-        }
+/// The case-file name of integrator `i`.
+pub fn integrator_name(i: Integrator) -> &'static str {
+    match i {
+        Integrator::Bdf2 => "bdf2",
+        Integrator::BackwardEuler => "backward-euler",
     }
 }
 
@@ -371,7 +350,7 @@ pub(super) fn validate_cycle(
     let steps_per_cycle = steps as usize;
     let integrator = match c.integrator {
         None => Integrator::Bdf2,
-        Some(name) => Integrator::parse(&name)
+        Some(name) => parse_choice(&INTEGRATORS, "integrator", &name)
             .map_err(|message| CaseIssue::new("cycle.integrator", message))?,
     };
     let periodicity_tolerance = positive(

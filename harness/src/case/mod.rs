@@ -35,9 +35,9 @@ use std::path::Path;
 
 pub use curve::{CYCLE_DEG, CurveIssue, CycleCurve};
 pub use cycle::{
-    CycleInput, DIAGRAM_COLUMNS, EngineInput, INTEGRATOR_CHOICES, Integrator, LoadInput,
-    MAX_CYCLES, MAX_STEP_HALVINGS, MAX_STEPS_PER_CYCLE, OMEGA_REL_COLUMN, PRESSURE_COLUMNS,
-    RelativeSpeed,
+    CycleInput, DIAGRAM_COLUMNS, EngineInput, INTEGRATORS, Integrator, LoadInput, MAX_CYCLES,
+    MAX_STEP_HALVINGS, MAX_STEPS_PER_CYCLE, OMEGA_REL_COLUMN, PRESSURE_COLUMNS, RelativeSpeed,
+    integrator_name,
 };
 pub use input::{
     BearingInput, CaseKind, GridSize, MAX_AXIAL, MAX_CIRCUMFERENTIAL, Profile, SolverInput,
