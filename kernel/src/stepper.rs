@@ -34,8 +34,10 @@
 //! step is a good warm start. The start guess of the position is the linear
 //! extrapolation of the last two committed positions.
 //!
-//! A failed step leaves the state as it was at the last commit (fields and
-//! position), so the caller can retry, for example with a shorter step.
+//! A failed step puts the state's pressure, void fraction and position back
+//! as they were at the last commit (the gap and contact pressure are
+//! refilled by the next solve), so the caller can retry, for example with a
+//! shorter step.
 //! Nothing here allocates: the stepper carves all it needs from the
 //! [`Memory`] given to [`Stepper::new`] ([`Stepper::memory`] says how much).
 

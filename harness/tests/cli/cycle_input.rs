@@ -241,3 +241,37 @@ fn failed_step_names_the_crank_angle() {
     assert!(line.contains("(residual "), "{line}");
     assert!(!out_dir.join("summary.json").exists());
 }
+
+/// `bigend compare` runs cycle cases: both formulations on the coarse case
+/// agree on the cycle figures to the solver tolerance (same discretisation;
+/// 1e-6 relative leaves room for the load-balance tolerance 1e-9 over 540
+/// steps), and each run writes its time series.
+#[test]
+fn compare_runs_cycle_cases() {
+    let dir = TempDir::new("cycle-compare");
+    let text = cycle_with("step_deg = 1.0", "step_deg = 4.0\nmax_cycles = 3");
+    let file = dir.write("cycle-compare.toml", &text);
+    dir.write("cycle-pressure.csv", PRESSURE);
+    let out_dir = dir.path().join("out");
+    let out = bigend_to(
+        &[
+            "compare",
+            &file.display().to_string(),
+            "--cavitation",
+            "complementarity,p-theta",
+        ],
+        &out_dir,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(out_dir.join("comparison.json")).expect("comparison");
+    let c: serde_json::Value = serde_json::from_str(&text).expect("json");
+    for key in ["min_film_m", "max_pressure_pa", "mean_friction_power_w"] {
+        let rel = c["differences"][key][0]["rel"].as_f64().expect(key);
+        assert!(rel.abs() < 1e-6, "{key}: {rel}");
+    }
+    assert!(out_dir.join("p-theta/timeseries.csv").exists());
+}
