@@ -337,13 +337,9 @@ impl<T: Real> CavitationModel<T> for Complementarity {
     }
 
     fn coupled_memory(&self, grid: &Grid<T>) -> MemReq {
-        let outer = bigend_kernel::coupled::outer_memory(self, grid);
+        // The bordered Newton, then (after a stall) the outer iteration.
         let bordered = film_memory(grid).and(MemReq::reals(2 * grid.len()));
-        MemReq {
-            reals: outer.reals.max(bordered.reals),
-            indices: outer.indices.max(bordered.indices),
-            flags: outer.flags.max(bordered.flags),
-        }
+        bordered.either(bigend_kernel::coupled::outer_memory(self, grid))
     }
 
     fn solve_coupled<B: BorderedFilm<T>>(

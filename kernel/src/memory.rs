@@ -66,6 +66,21 @@ impl MemReq {
     }
 }
 
+impl MemReq {
+    /// Room for either requirement (one at a time, in the same memory).
+    #[must_use]
+    pub const fn either(self, other: Self) -> Self {
+        const fn max(a: usize, b: usize) -> usize {
+            if a > b { a } else { b }
+        }
+        Self {
+            reals: max(self.reals, other.reals),
+            indices: max(self.indices, other.indices),
+            flags: max(self.flags, other.flags),
+        }
+    }
+}
+
 /// Caller-owned memory: three typed slices carved front to back.
 #[derive(Debug)]
 pub struct Memory<'a, T> {
@@ -147,6 +162,10 @@ mod tests {
         let mut mem = Memory::new(&mut r, &mut i, &mut f);
         assert!(mem.check(MemReq::reals(5).and(MemReq::indices(2))).is_ok());
         assert!(mem.check(MemReq::flags(4)).is_err());
+        assert_eq!(
+            MemReq::reals(5).either(MemReq::reals(2).and(MemReq::flags(3))),
+            MemReq::reals(5).and(MemReq::flags(3))
+        );
         let a = mem.take_reals(3).unwrap();
         a[0] = 1.0;
         assert_eq!(mem.take_reals(2).unwrap().len(), 2);
