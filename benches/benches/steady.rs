@@ -1,8 +1,17 @@
-//! Steady forward solve of an L/D = 1 journal bearing at ε = 0.6 (the default
-//! case: D = 50 mm, c = 50 µm, μ = 0.01 Pa s, 3000 rpm, flooded groove at the
-//! maximum gap), from a cold start, at 96 × 24 and 192 × 48 nodes, under
-//! both cavitation formulations at the same tolerance (the default 1e-10 on
-//! the scaled mass residual and the complementarity residual).
+//! Steady solves of an L/D = 1 journal bearing (the default case: D = 50 mm,
+//! c = 50 µm, μ = 0.01 Pa s, 3000 rpm, flooded groove at 180° at 0 Pa,
+//! ambient edges), from a cold start, at the default tolerances (1e-10 on
+//! the scaled mass residual and the complementarity residual, 1e-9 on the
+//! relative load residual):
+//!
+//! * `steady_forward`: prescribed position ε = 0.6, at 96 × 24 and
+//!   192 × 48 nodes, under both cavitation formulations;
+//! * `steady_asperity`: the cost of the contact models and flow factors;
+//! * `steady_load`: the prescribed load of the ROSS comparison case
+//!   (2583 N along +x, start ε = 0.5 at 45°), at 96 × 24 and 96 × 40:
+//!   complementarity with the monolithic load balance (film and journal
+//!   position in one bordered Newton system) and with the outer iteration
+//!   (`LoadBalance::Outer`), and p-θ, which always uses the outer iteration.
 //!
 //! Set `BIGEND_BENCH_QUICK=1` for a short run (CI smoke test).
 
@@ -12,7 +21,7 @@ use core::time::Duration;
 use bigend_formulations::greenwood_tripp::{F52, GreenwoodTripp, composite_modulus};
 use bigend_formulations::{Complementarity, LinearContact, PTheta};
 use bigend_kernel::bearing::{Bearing, BearingSpec, OperatingPoint, SupplySpec};
-use bigend_kernel::film::SolverSettings;
+use bigend_kernel::film::{LoadBalance, SolverSettings};
 use bigend_kernel::flow_factors::{FlowFactors, GammaRule};
 use bigend_kernel::gap::{BoreProfile, Clearance};
 use bigend_kernel::grid::AxialBoundary;
@@ -21,20 +30,27 @@ use bigend_kernel::workspace::Workspace;
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
 
+/// Radial clearance of the bench bearing, m.
+const CLEARANCE: f64 = 50e-6;
+
+/// Journal speed, rad/s (3000 rpm).
+const OMEGA: f64 = 3000.0 * core::f64::consts::PI / 30.0;
+
 fn bearing<C: CavitationModel<f64>>(model: C, nt: usize, nz: usize) -> Bearing<f64, C> {
-    bearing_with(model, NoContact, nt, nz)
+    bearing_with(model, NoContact, SolverSettings::default(), nt, nz)
 }
 
 fn bearing_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     model: C,
     asperity: A,
+    settings: SolverSettings<f64>,
     nt: usize,
     nz: usize,
 ) -> Bearing<f64, C, A> {
     let spec = BearingSpec {
         diameter: 0.05,
         length: 0.05,
-        clearance: Clearance::fixed(50e-6),
+        clearance: Clearance::fixed(CLEARANCE),
         profile: BoreProfile::default(),
         viscosity: 0.01,
         ambient_pressure: 0.0,
@@ -49,7 +65,7 @@ fn bearing_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         nz,
         AxialBoundary::Ambient,
         &groove,
-        SolverSettings::default(),
+        settings,
         model,
         asperity,
         NoDamage,
@@ -76,8 +92,8 @@ fn bench_cold_solve<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     b: &Bearing<f64, C, A>,
     eps: f64,
 ) {
-    let op = OperatingPoint::steady(3000.0 * core::f64::consts::PI / 30.0);
-    let e = [eps * 50e-6, 0.0];
+    let op = OperatingPoint::steady(OMEGA);
+    let e = [eps * CLEARANCE, 0.0];
     let mut ws = Workspace::new(b);
     group.bench_function(name, |bench| {
         bench.iter(|| {
@@ -121,25 +137,31 @@ fn steady_asperity(c: &mut Criterion) {
     bench_cold_solve(
         &mut group,
         "none",
-        &bearing_with(Complementarity, NoContact, 96, 24),
+        &bearing_with(
+            Complementarity,
+            NoContact,
+            SolverSettings::default(),
+            96,
+            24,
+        ),
         0.95,
     );
     bench_cold_solve(
         &mut group,
         "greenwood-tripp",
-        &bearing_with(Complementarity, gt, 96, 24),
+        &bearing_with(Complementarity, gt, SolverSettings::default(), 96, 24),
         0.95,
     );
     bench_cold_solve(
         &mut group,
         "linear",
-        &bearing_with(Complementarity, lc, 96, 24),
+        &bearing_with(Complementarity, lc, SolverSettings::default(), 96, 24),
         0.95,
     );
     bench_cold_solve(
         &mut group,
         "greenwood-tripp+patir-cheng",
-        &bearing_with(Complementarity, gt, 96, 24)
+        &bearing_with(Complementarity, gt, SolverSettings::default(), 96, 24)
             .with_average_flow(1.2e-6, factors)
             .expect("valid roughness"),
         0.95,
@@ -147,10 +169,57 @@ fn steady_asperity(c: &mut Criterion) {
     group.finish();
 }
 
+/// Benches a cold-start prescribed-load solve of the ROSS comparison case
+/// (2583 N along +x) with `model` and `load_balance` at 96 × 24 and 96 × 40.
+fn steady_load<C: CavitationModel<f64> + Copy>(
+    c: &mut Criterion,
+    model: C,
+    load_balance: LoadBalance,
+    label: &str,
+) {
+    let mut group = c.benchmark_group(format!("steady_load/{label}"));
+    configure(&mut group);
+    let op = OperatingPoint::steady(OMEGA);
+    let start = [0.5 * CLEARANCE * core::f64::consts::FRAC_1_SQRT_2; 2];
+    let settings = SolverSettings {
+        load_balance,
+        ..SolverSettings::default()
+    };
+    for (nt, nz) in [(96, 24), (96, 40)] {
+        let b = bearing_with(model, NoContact, settings, nt, nz);
+        let mut ws = Workspace::new(&b);
+        group.bench_function(format!("{nt}x{nz}"), |bench| {
+            bench.iter(|| {
+                ws.pressure.fill(0.0);
+                ws.void_fraction.fill(0.0);
+                let (mut state, mut memory) = ws.split();
+                black_box(
+                    b.solve_load(&op, [2583.0, 0.0], start, &mut state, &mut memory)
+                        .expect("equilibrium"),
+                )
+            })
+        });
+    }
+    group.finish();
+}
+
 fn benches(c: &mut Criterion) {
     steady_forward(c, Complementarity);
     steady_forward(c, PTheta::default());
     steady_asperity(c);
+    steady_load(
+        c,
+        Complementarity,
+        LoadBalance::Monolithic,
+        "complementarity+monolithic",
+    );
+    steady_load(
+        c,
+        Complementarity,
+        LoadBalance::Outer,
+        "complementarity+outer",
+    );
+    steady_load(c, PTheta::default(), LoadBalance::Outer, "p-theta+outer");
 }
 
 criterion_group!(steady, benches);
