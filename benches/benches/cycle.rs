@@ -7,11 +7,11 @@
 //! case with `cycle.max_cycles = 1`: setup, the journal at the bore centre
 //! with a flooded film, then 720 steps. Every iteration starts from the same
 //! state, so the samples are independent and comparable. On the 2-core
-//! development machine one cycle takes about 12–17 s with complementarity
-//! (monolithic load balance) and about 25 s with p-θ (outer iteration
-//! around whole p-θ solves), so the group uses criterion's smallest sample
-//! size (10) with flat sampling, one cycle per sample: about 3 and 4.5
-//! minutes with warm-up.
+//! development machine one cycle takes about 12–16 s with complementarity
+//! (monolithic load balance; median 15.6 s with the second core busy) and
+//! about 25 s with p-θ (outer iteration around whole p-θ solves; median
+//! 24.8 s), so the group uses criterion's smallest sample size (10) with
+//! flat sampling, one cycle per sample: about 3 and 5 minutes with warm-up.
 //!
 //! Set `BIGEND_BENCH_QUICK=1` for a smoke test: each formulation runs one
 //! cycle, timed once and printed, instead of ten samples. `--test` (what CI
@@ -35,7 +35,7 @@ const CASE_FILE: &str = concat!(
 
 /// Expected length of one cycle per formulation, s (sets the measurement time).
 const CYCLE_SECONDS: [(Cavitation, u64); 2] =
-    [(Cavitation::Complementarity, 15), (Cavitation::PTheta, 25)];
+    [(Cavitation::Complementarity, 16), (Cavitation::PTheta, 26)];
 
 /// The case with formulation `cavitation`, stopped after one cycle.
 fn one_cycle_case(file: &Path, cavitation: Cavitation) -> Case {
