@@ -71,9 +71,9 @@ pub enum SolveError {
     /// The case has no `[surface]` data for its asperity model.
     #[error(transparent)]
     MissingSurface(#[from] MissingSurface),
-    /// The case is not a steady case (a cycle case: its runner is not part
-    /// of this build).
-    #[error("{} runs are not implemented in this build", .0.name())]
+    /// The case is of the other kind than the run asked for (a steady run of
+    /// a cycle case, or a cycle run of a steady case).
+    #[error("a {} case cannot be run this way", .0.name())]
     NotSteady(CaseKind),
 }
 
