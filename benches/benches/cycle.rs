@@ -6,12 +6,11 @@
 //! Each measured iteration is one `bigend_harness::cycle::run_cycle` of the
 //! case with `cycle.max_cycles = 1`: setup, the journal at the bore centre
 //! with a flooded film, then 720 steps. Every iteration starts from the same
-//! state, so the samples are independent and comparable. On the 2-core
-//! development machine one cycle takes about 12–16 s with complementarity
-//! (monolithic load balance; median 15.6 s with the second core busy) and
-//! about 25 s with p-θ (outer iteration around whole p-θ solves; median
-//! 24.8 s), so the group uses criterion's smallest sample size (10) with
-//! flat sampling, one cycle per sample: about 3 and 5 minutes with warm-up.
+//! state, so the samples are independent and comparable. One cycle takes
+//! about 9 s with complementarity (monolithic load balance) and about 22 s
+//! with p-θ (outer iteration around whole p-θ solves) on the development
+//! machine, so the group uses criterion's smallest sample size (10) with
+//! flat sampling, one cycle per sample: about 3 and 7 minutes with warm-up.
 //!
 //! Set `BIGEND_BENCH_QUICK=1` for a smoke test: each formulation runs one
 //! cycle, timed once and printed, instead of ten samples. `--test` (what CI
