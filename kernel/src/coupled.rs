@@ -90,7 +90,7 @@ pub trait BorderedFilm<T: Real> {
     fn tolerance(&self) -> T;
 
     /// `|W|/(p_ref R²)`, the prescribed load in the residual's unit (for
-    /// relative residuals).
+    /// relative residuals), at least [`BorderedFilm::tolerance`].
     fn load_magnitude(&self) -> T;
 
     /// `∂F/∂P_k` of node `k`.

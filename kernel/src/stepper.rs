@@ -225,6 +225,8 @@ impl<'m, T: Real> Stepper<'m, T> {
         inputs: &StepInputs<'_, T>,
         state: &mut StepState<'_, T>,
     ) -> Result<StepReport<T>, KernelError> {
+        // A new step replaces any uncommitted one.
+        self.pending = None;
         let dt = inputs.dt * self.reference_speed;
         if self.levels == 0 || !(dt > T::zero() && dt.is_finite()) {
             return Err(KernelError::InvalidInput {
@@ -237,7 +239,12 @@ impl<'m, T: Real> Stepper<'m, T> {
         let lead = self.prepare_history(dt);
         let (x, load) = match inputs.target {
             StepTarget::Load(w) => {
-                crate::bearing::check_load(w)?;
+                // A cycle may pass through zero load: only finiteness is required.
+                if !(w[0].is_finite() && w[1].is_finite()) {
+                    return Err(KernelError::InvalidInput {
+                        field: InputField::Load,
+                    });
+                }
                 (self.predicted_position(dt), Some(w))
             }
             StepTarget::Displacement(e) => (bearing.border_of(e), None),

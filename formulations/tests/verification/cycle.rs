@@ -158,6 +158,22 @@ fn rotating_load<C: CavitationModel<f64> + Copy>(model: C) {
     )
     .expect("bearing");
     let w0 = 1500.0;
+    // A cycle may pass through zero load: the centred journal stays centred.
+    let period = 2.0 * core::f64::consts::PI / OMEGA;
+    let floating = run(
+        &b,
+        Integrator::Bdf2,
+        &[],
+        OMEGA,
+        OMEGA,
+        period / 72.0,
+        5,
+        |_| [0.0; 2],
+    );
+    assert!(
+        floating.iter().all(|e| e.is_some_and(|e| e < 1e-6)),
+        "zero load: {floating:?}"
+    );
     // The static reference.
     let mut ws = Workspace::new(&b);
     let (mut state, mut memory) = ws.split();
@@ -174,7 +190,6 @@ fn rotating_load<C: CavitationModel<f64> + Copy>(model: C) {
         .eccentricity_ratio;
     let per_rev = 72;
     let revolutions = 6;
-    let period = 2.0 * core::f64::consts::PI / OMEGA;
     let dt = period / per_rev as f64;
     let rotating = |speed: f64| {
         move |t: f64| {

@@ -335,7 +335,8 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
     }
 
     fn load_magnitude(&self) -> T {
-        norm2(self.target)
+        // Never below the tolerance, so a zero load gives finite relative residuals.
+        norm2(self.target).max(self.tolerance)
     }
 
     fn load_row(&self, k: usize) -> [T; 2] {

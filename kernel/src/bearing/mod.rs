@@ -541,7 +541,7 @@ pub(crate) const fn setup_memory(n: usize) -> MemReq {
 }
 
 /// Checks a prescribed load: finite and non-zero.
-pub(crate) fn check_load<T: Real>(load: [T; 2]) -> Result<(), KernelError> {
+fn check_load<T: Real>(load: [T; 2]) -> Result<(), KernelError> {
     let w = (load[0] * load[0] + load[1] * load[1]).sqrt();
     if w > T::zero() && w.is_finite() {
         Ok(())
