@@ -12,6 +12,7 @@ mod cycle;
 mod friction;
 mod inverse;
 mod mass_balance;
+mod no_alloc;
 mod ocvirk;
 mod oscillating_squeeze;
 mod raimondi_boyd;
