@@ -153,7 +153,7 @@ pub fn run_cycle(
             SolveError::NotSteady(case.kind),
         ));
     };
-    let result = Contact::of(case)
+    let contact = Contact::of(case)
         .map_err(SolveError::from)
         .and_then(|contact| {
             setup::average_flow(case)?;
@@ -161,8 +161,8 @@ pub fn run_cycle(
         })
         .map_err(|e| fail("surface".into(), String::new(), e))?;
     let outcome = match case.cavitation {
-        Cavitation::Complementarity => with_contact(case, cycle, grid, Complementarity, result),
-        Cavitation::PTheta => with_contact(case, cycle, grid, PTheta::default(), result),
+        Cavitation::Complementarity => with_contact(case, cycle, grid, Complementarity, contact),
+        Cavitation::PTheta => with_contact(case, cycle, grid, PTheta::default(), contact),
     };
     outcome.map_err(|(failure, source)| match failure {
         Some(f) => fail(
@@ -198,47 +198,59 @@ fn with_contact<C: CavitationModel<f64>>(
     }
 }
 
-/// Writes the supplies of crank angle `crank_deg` into `out`: fixed grooves
-/// and shell holes as they are, crankpin holes moved with the crank.
-fn supplies_at(case: &Case, cycle: &CycleInput, crank_deg: f64, out: &mut Vec<SupplySpec<f64>>) {
-    out.clear();
-    out.extend(
-        case.supplies
-            .iter()
-            .zip(setup::supply_specs(case))
-            .map(|(input, spec)| match (input.kind, spec) {
-                (
-                    SupplyKind::CrankpinHole { .. },
-                    SupplySpec::Hole {
-                        z,
-                        diameter,
-                        pressure,
-                        ..
-                    },
-                ) => {
-                    let angle = cycle
-                        .crankpin_hole_angle(input.angle_deg.to_radians(), crank_deg)
-                        .unwrap_or(input.angle_deg.to_radians());
-                    SupplySpec::Hole {
-                        angle,
-                        z,
-                        diameter,
-                        pressure,
-                    }
-                }
-                (_, spec) => spec,
-            }),
-    );
+/// The case's supplies, with the crank-fixed angle `θ_h0` (rad) of each
+/// crankpin hole, which moves with the crank; set up once per run.
+fn base_supplies(case: &Case) -> Vec<(SupplySpec<f64>, Option<f64>)> {
+    case.supplies
+        .iter()
+        .zip(setup::supply_specs(case))
+        .map(|(input, spec)| {
+            let crankpin = matches!(input.kind, SupplyKind::CrankpinHole { .. });
+            (spec, crankpin.then(|| input.angle_deg.to_radians()))
+        })
+        .collect()
 }
 
-/// The stepper's world: bearing, case, and the reusable supply buffer.
+/// The stepper's world: bearing, cycle, the case's supplies and the
+/// reusable buffer of this step's supplies.
 struct Drive<'a, C, A> {
     bearing: &'a Bearing<f64, C, A>,
-    case: &'a Case,
     cycle: &'a CycleInput,
+    base: Vec<(SupplySpec<f64>, Option<f64>)>,
     supplies: Vec<SupplySpec<f64>>,
     max_depth: u32,
     halvings: u32,
+}
+
+impl<C, A> Drive<'_, C, A> {
+    /// Writes the supplies of crank angle `crank_deg`: fixed grooves and
+    /// shell holes as they are, crankpin holes moved with the crank.
+    fn place_supplies(&mut self, crank_deg: f64) {
+        self.supplies.clear();
+        self.supplies
+            .extend(self.base.iter().map(|&(spec, theta_h0)| {
+                match (spec, theta_h0) {
+                    (
+                        SupplySpec::Hole {
+                            z,
+                            diameter,
+                            pressure,
+                            ..
+                        },
+                        Some(theta_h0),
+                    ) => SupplySpec::Hole {
+                        angle: self
+                            .cycle
+                            .crankpin_hole_angle(theta_h0, crank_deg)
+                            .unwrap_or(theta_h0),
+                        z,
+                        diameter,
+                        pressure,
+                    },
+                    (spec, _) => spec,
+                }
+            }));
+    }
 }
 
 /// Counts of one (possibly subdivided) step.
@@ -261,7 +273,7 @@ impl<C: CavitationModel<f64>, A: AsperityModel<f64>> Drive<'_, C, A> {
         counts: &mut Counts,
     ) -> Result<StepReport<f64>, KernelError> {
         let (load, omega_rel) = self.cycle.load_at(to);
-        supplies_at(self.case, self.cycle, to, &mut self.supplies);
+        self.place_supplies(to);
         let inputs = StepInputs {
             target: StepTarget::Load(load),
             journal_speed: omega_rel,
@@ -339,16 +351,15 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     };
     let mut drive = Drive {
         bearing: &bearing,
-        case,
         cycle,
+        base: base_supplies(case),
         supplies: Vec::new(),
         max_depth: cycle.max_step_halvings,
         halvings: 0,
     };
-    supplies_at(case, cycle, 0.0, &mut drive.supplies);
-    let initial = drive.supplies.clone();
+    drive.place_supplies(0.0);
     stepper
-        .start(&bearing, &initial, &mut state)
+        .start(&bearing, &drive.supplies, &mut state)
         .map_err(kernel)?;
     let steps = cycle.steps_per_cycle;
     let c = bearing.clearance();

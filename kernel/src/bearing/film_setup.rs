@@ -302,8 +302,8 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
     }
 
     fn set_border(&mut self, x: [T; 2]) -> Result<(), KernelError> {
-        // Check first, so a position at the wall leaves the setup unchanged.
-        self.ctx.law.check(x)?;
+        // `fill` checks `x` before it writes, so a position at the wall
+        // leaves the setup unchanged.
         self.asperity_force = self
             .ctx
             .law
