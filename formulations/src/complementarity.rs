@@ -115,10 +115,11 @@ struct Buffers<'s, T> {
     pivots: &'s mut [usize],
 }
 
-/// Memory of the film Newton on `grid` (the bordered one adds two columns).
-fn film_memory<G: Real>(grid: &Grid<G>) -> MemReq {
+/// Memory of the film Newton on `grid`; `bordered` adds the two border columns.
+fn film_memory<G: Real>(grid: &Grid<G>, bordered: bool) -> MemReq {
     let (n, nt, nz) = (grid.len(), grid.n_theta(), grid.n_z());
-    MemReq::reals(n * nz + 8 * n + block_cyclic_factor_len(nt, nz))
+    let columns = if bordered { 2 * n } else { 0 };
+    MemReq::reals(n * nz + 8 * n + columns + block_cyclic_factor_len(nt, nz))
         .and(MemReq::indices(block_cyclic_pivots_len(nt, nz)))
         .and(MemReq::flags(n))
 }
@@ -316,7 +317,7 @@ impl<T: Real> CavitationModel<T> for Complementarity {
     const NAME: &'static str = "complementarity";
 
     fn memory(&self, grid: &Grid<T>) -> MemReq {
-        film_memory(grid)
+        film_memory(grid, false)
     }
 
     fn solve(
@@ -338,8 +339,7 @@ impl<T: Real> CavitationModel<T> for Complementarity {
 
     fn coupled_memory(&self, grid: &Grid<T>) -> MemReq {
         // The bordered Newton, then (after a stall) the outer iteration.
-        let bordered = film_memory(grid).and(MemReq::reals(2 * grid.len()));
-        bordered.either(bigend_kernel::coupled::outer_memory(self, grid))
+        film_memory(grid, true).either(bigend_kernel::coupled::outer_memory(self, grid))
     }
 
     fn solve_coupled<B: BorderedFilm<T>>(
@@ -379,11 +379,7 @@ fn newton<T: Real, B: BorderedFilm<T>>(
         let g = problem.grid;
         (g.n_theta(), g.n_z(), g.len(), problem.settings)
     };
-    let need = if bordered {
-        film_memory(border.problem().grid).and(MemReq::reals(2 * n))
-    } else {
-        film_memory(border.problem().grid)
-    };
+    let need = film_memory(border.problem().grid, bordered);
     let (p, r) = prepare_fields(&border.problem(), fields, &mem, need)?;
     apply_dirichlet(&border.problem(), p, r);
     let mut buf = Buffers::carve(n, nt, nz, &mut mem)?;
