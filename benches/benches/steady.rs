@@ -138,7 +138,7 @@ fn steady_asperity(c: &mut Criterion) {
         &mut group,
         "none",
         &bearing_with(
-            Complementarity,
+            Complementarity::new(),
             NoContact,
             SolverSettings::default(),
             96,
@@ -149,21 +149,39 @@ fn steady_asperity(c: &mut Criterion) {
     bench_cold_solve(
         &mut group,
         "greenwood-tripp",
-        &bearing_with(Complementarity, gt, SolverSettings::default(), 96, 24),
+        &bearing_with(
+            Complementarity::new(),
+            gt,
+            SolverSettings::default(),
+            96,
+            24,
+        ),
         0.95,
     );
     bench_cold_solve(
         &mut group,
         "linear",
-        &bearing_with(Complementarity, lc, SolverSettings::default(), 96, 24),
+        &bearing_with(
+            Complementarity::new(),
+            lc,
+            SolverSettings::default(),
+            96,
+            24,
+        ),
         0.95,
     );
     bench_cold_solve(
         &mut group,
         "greenwood-tripp+patir-cheng",
-        &bearing_with(Complementarity, gt, SolverSettings::default(), 96, 24)
-            .with_average_flow(1.2e-6, factors)
-            .expect("valid roughness"),
+        &bearing_with(
+            Complementarity::new(),
+            gt,
+            SolverSettings::default(),
+            96,
+            24,
+        )
+        .with_average_flow(1.2e-6, factors)
+        .expect("valid roughness"),
         0.95,
     );
     group.finish();
@@ -204,18 +222,18 @@ fn steady_load<C: CavitationModel<f64> + Copy>(
 }
 
 fn benches(c: &mut Criterion) {
-    steady_forward(c, Complementarity);
+    steady_forward(c, Complementarity::new());
     steady_forward(c, PTheta::default());
     steady_asperity(c);
     steady_load(
         c,
-        Complementarity,
+        Complementarity::new(),
         LoadBalance::Monolithic,
         "complementarity+monolithic",
     );
     steady_load(
         c,
-        Complementarity,
+        Complementarity::new(),
         LoadBalance::Outer,
         "complementarity+outer",
     );

@@ -67,18 +67,44 @@ use bigend_kernel::film::{
     for_each_face, node_residual, prepare_fields, residual_norms,
 };
 use bigend_kernel::grid::Grid;
-use bigend_kernel::linalg::{
-    BlockCyclicLu, block_cyclic_factor_len, block_cyclic_pivots_len, factor_block_cyclic,
-};
+use bigend_kernel::krylov::{gmres, gmres_memory};
 use bigend_kernel::memory::{MemReq, Memory};
 use bigend_kernel::models::CavitationModel;
 use bigend_kernel::scalar::{cst, to_f64};
 use bigend_kernel::supply::NodeCondition;
 
+use crate::linear::{BlockCyclic, Factorization, LinearSolver, Refresh, Stencil};
+
 /// Mass-conserving JFO film with Fischer–Burmeister complementarity, Newton
-/// with backtracking (see the module docs). Zero-sized.
+/// with backtracking (see the module docs), on the linear solver `L` of
+/// the reduced Newton system ([`crate::linear`]).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct Complementarity;
+pub struct Complementarity<L = BlockCyclic> {
+    linear: L,
+}
+
+impl Complementarity<BlockCyclic> {
+    /// On the dense block-cyclic LU (available without `alloc`).
+    #[must_use]
+    pub const fn new() -> Self {
+        Self {
+            linear: BlockCyclic,
+        }
+    }
+}
+
+impl<L> Complementarity<L> {
+    /// On the linear solver `linear`.
+    #[must_use]
+    pub const fn with_linear(linear: L) -> Self {
+        Self { linear }
+    }
+
+    /// The linear solver.
+    pub const fn linear(&self) -> &L {
+        &self.linear
+    }
+}
 
 /// Film residual (scaled mass and pair residuals) below which the load
 /// balance joins the Newton system of a bordered steady solve: until then
@@ -98,11 +124,21 @@ const STALL_HALVINGS: u32 = 12;
 /// Line-search halvings after which a step is taken regardless.
 const MAX_STEP_HALVINGS: u32 = 30;
 
-/// Per-node arrays and factor storage, carved out of the caller's memory.
+/// Largest relative residual (in the merit's weighted norm) of the linear
+/// solve of a Newton step; the forcing term is `min(ETA_MAX, ‖F‖)`.
+const ETA_MAX: f64 = 1e-2;
+
+/// Per-node arrays, carved out of the caller's memory.
 struct Buffers<'s, T> {
-    diag: &'s mut [T],
-    lower: &'s mut [T],
-    upper: &'s mut [T],
+    /// The reduced Jacobian, then the node weights of the merit.
+    centre: &'s mut [T],
+    z_next: &'s mut [T],
+    z_prev: &'s mut [T],
+    theta_next: &'s mut [T],
+    theta_prev: &'s mut [T],
+    /// Row weights of the merit: `1/(12 A_k)` on free nodes, 1 on fixed ones.
+    weight: &'s mut [T],
+    /// Right-hand side `−R` (with the elimination constants), then `δP`.
     rhs: &'s mut [T],
     /// Affine elimination: secondary increment = `offset + slope · primary`.
     offset: &'s mut [T],
@@ -111,33 +147,65 @@ struct Buffers<'s, T> {
     primary_is_void: &'s mut [u8],
     trial_p: &'s mut [T],
     trial_r: &'s mut [T],
-    factors: &'s mut [T],
-    pivots: &'s mut [usize],
 }
 
-/// Memory of the film Newton on `grid`; `bordered` adds the two border columns.
-fn film_memory<G: Real>(grid: &Grid<G>, bordered: bool) -> MemReq {
-    let (n, nt, nz) = (grid.len(), grid.n_theta(), grid.n_z());
-    let columns = if bordered { 2 * n } else { 0 };
-    MemReq::reals(n * nz + 8 * n + columns + block_cyclic_factor_len(nt, nz))
-        .and(MemReq::indices(block_cyclic_pivots_len(nt, nz)))
+/// The border of a coupled Newton step: `B = ∂R/∂x`, `X = J_f⁻¹ B` for the
+/// factored `J_f`, the load rows `G` through the elimination.
+struct BorderBuffers<'s, T> {
+    columns: [&'s mut [T]; 2],
+    solved: [&'s mut [T]; 2],
+    rows: [&'s mut [T]; 2],
+}
+
+/// Memory of the film Newton on `grid` with the linear solver `linear`;
+/// `bordered` adds the border columns and rows.
+fn film_memory<T: Real, L: LinearSolver<T>>(linear: &L, grid: &Grid<T>, bordered: bool) -> MemReq {
+    let n = grid.len();
+    let border = if bordered { 6 * n } else { 0 };
+    let unknowns = n + 2;
+    MemReq::reals(11 * n + border + unknowns * 2)
         .and(MemReq::flags(n))
+        .and(linear.memory(grid))
+        .and(gmres_memory(unknowns, L::KRYLOV_MAX))
 }
 
 impl<'s, T: Real> Buffers<'s, T> {
-    fn carve(n: usize, nt: usize, nz: usize, mem: &mut Memory<'s, T>) -> Result<Self, KernelError> {
+    fn carve(n: usize, mem: &mut Memory<'s, T>) -> Result<Self, KernelError> {
         Ok(Self {
-            diag: mem.take_reals(n * nz)?,
-            lower: mem.take_reals(n)?,
-            upper: mem.take_reals(n)?,
+            centre: mem.take_reals(n)?,
+            z_next: mem.take_reals(n)?,
+            z_prev: mem.take_reals(n)?,
+            theta_next: mem.take_reals(n)?,
+            theta_prev: mem.take_reals(n)?,
+            weight: mem.take_reals(n)?,
             rhs: mem.take_reals(n)?,
             offset: mem.take_reals(n)?,
             slope: mem.take_reals(n)?,
             primary_is_void: mem.take_flags(n)?,
             trial_p: mem.take_reals(n)?,
             trial_r: mem.take_reals(n)?,
-            factors: mem.take_reals(block_cyclic_factor_len(nt, nz))?,
-            pivots: mem.take_indices(block_cyclic_pivots_len(nt, nz))?,
+        })
+    }
+
+    fn stencil(&self, grid: &Grid<T>) -> Stencil<'_, T> {
+        Stencil {
+            n_theta: grid.n_theta(),
+            n_z: grid.n_z(),
+            centre: self.centre,
+            z_next: self.z_next,
+            z_prev: self.z_prev,
+            theta_next: self.theta_next,
+            theta_prev: self.theta_prev,
+        }
+    }
+}
+
+impl<'s, T: Real> BorderBuffers<'s, T> {
+    fn carve(n: usize, mem: &mut Memory<'s, T>) -> Result<Self, KernelError> {
+        Ok(Self {
+            columns: [mem.take_reals(n)?, mem.take_reals(n)?],
+            solved: [mem.take_reals(n)?, mem.take_reals(n)?],
+            rows: [mem.take_reals(n)?, mem.take_reals(n)?],
         })
     }
 }
@@ -220,104 +288,110 @@ fn fb_gradient<T: Real>(a: T, b: T) -> (T, T) {
     }
 }
 
-impl Complementarity {
-    /// Assembles the reduced Newton system `A u = b` at `(p, r)` into `buf`.
-    fn assemble<T: Real>(problem: &FilmProblem<'_, T>, p: &[T], r: &[T], buf: &mut Buffers<'_, T>) {
-        let grid = problem.grid;
-        let (nt, nz) = (grid.n_theta(), grid.n_z());
-        buf.diag.fill(T::zero());
-        buf.lower.fill(T::zero());
-        buf.upper.fill(T::zero());
-        // Elimination coefficients of every node first (a row needs its neighbours').
-        for i in 0..nt {
-            for j in 0..nz {
-                let k = grid.index(i, j);
-                if problem.condition(i, j) != NodeCondition::Free {
-                    buf.offset[k] = T::zero();
-                    buf.slope[k] = T::zero();
-                    buf.primary_is_void[k] = 0;
-                    continue;
-                }
-                let phi = fischer_burmeister(p[k], r[k]);
-                let (a, b) = fb_gradient(p[k], r[k]);
-                if b.abs() >= a.abs() {
-                    // Primary δP, δr = (−Φ − a δP)/b.
-                    buf.primary_is_void[k] = 0;
-                    buf.offset[k] = -phi / b;
-                    buf.slope[k] = -a / b;
-                } else {
-                    // Primary δr, δP = (−Φ − b δr)/a.
-                    buf.primary_is_void[k] = 1;
-                    buf.offset[k] = -phi / a;
-                    buf.slope[k] = -b / a;
-                }
+/// Assembles the reduced Newton system `A u = b` at `(p, r)` into `buf`,
+/// with the merit's row weights.
+fn assemble<T: Real>(problem: &FilmProblem<'_, T>, p: &[T], r: &[T], buf: &mut Buffers<'_, T>) {
+    let grid = problem.grid;
+    let (nt, nz) = (grid.n_theta(), grid.n_z());
+    for a in [
+        &mut *buf.z_next,
+        &mut *buf.z_prev,
+        &mut *buf.theta_next,
+        &mut *buf.theta_prev,
+    ] {
+        a.fill(T::zero());
+    }
+    // Elimination coefficients of every node first (a row needs its neighbours').
+    for i in 0..nt {
+        for j in 0..nz {
+            let k = grid.index(i, j);
+            if problem.condition(i, j) != NodeCondition::Free {
+                buf.offset[k] = T::zero();
+                buf.slope[k] = T::zero();
+                buf.primary_is_void[k] = 0;
+                continue;
+            }
+            let phi = fischer_burmeister(p[k], r[k]);
+            let (a, b) = fb_gradient(p[k], r[k]);
+            if b.abs() >= a.abs() {
+                // Primary δP, δr = (−Φ − a δP)/b.
+                buf.primary_is_void[k] = 0;
+                buf.offset[k] = -phi / b;
+                buf.slope[k] = -a / b;
+            } else {
+                // Primary δr, δP = (−Φ − b δr)/a.
+                buf.primary_is_void[k] = 1;
+                buf.offset[k] = -phi / a;
+                buf.slope[k] = -b / a;
             }
         }
-        for i in 0..nt {
-            let block = &mut buf.diag[i * nz * nz..(i + 1) * nz * nz];
-            for j in 0..nz {
-                let k = grid.index(i, j);
-                if problem.condition(i, j) != NodeCondition::Free {
-                    block[j * nz + j] = T::one();
-                    buf.rhs[k] = T::zero();
-                    continue;
-                }
-                let mut rhs = -node_residual(problem, p, r, i, j);
-                // Raw Jacobian entries of the mass row: self, then each face.
-                let mut jp_self = T::zero();
-                // ∂R/∂r_k of the storage term s_new θ_k − s_old.
-                let mut jr_self = -problem.storage(k, j).0;
-                let (offset, slope, void_primary) =
-                    (&*buf.offset, &*buf.slope, &*buf.primary_is_void);
-                // Coefficient of node m's primary unknown given raw ∂R/∂P_m, ∂R/∂r_m; constants go to rhs.
-                let fold = |jp: T, jr: T, m: usize, rhs: &mut T| -> T {
-                    if void_primary[m] != 0 {
-                        *rhs -= jp * offset[m];
-                        jp * slope[m] + jr
-                    } else {
-                        *rhs -= jr * offset[m];
-                        jp + jr * slope[m]
-                    }
-                };
-                let next = grid.index(grid.next(i), j);
-                let prev = grid.index(grid.prev(i), j);
-                for_each_face(problem, i, j, |f| {
-                    jp_self += f.conductance;
-                    if f.node_is_upwind() {
-                        jr_self -= f.couette;
-                    }
-                    let m = f.neighbour;
-                    let (mi, mj) = (m / nz, m % nz);
-                    if problem.condition(mi, mj) != NodeCondition::Free {
-                        return;
-                    }
-                    let jr_nb = if f.node_is_upwind() {
-                        T::zero()
-                    } else {
-                        -f.couette
-                    };
-                    let coef = fold(-f.conductance, jr_nb, m, &mut rhs);
-                    if m == next {
-                        buf.upper[k] += coef;
-                    } else if m == prev {
-                        buf.lower[k] += coef;
-                    } else {
-                        block[j * nz + mj] += coef;
-                    }
-                });
-                let coef = fold(jp_self, jr_self, k, &mut rhs);
-                block[j * nz + j] += coef;
-                buf.rhs[k] = rhs;
+    }
+    let twelve: T = cst(12.0);
+    for i in 0..nt {
+        for j in 0..nz {
+            let k = grid.index(i, j);
+            if problem.condition(i, j) != NodeCondition::Free {
+                buf.centre[k] = T::one();
+                buf.weight[k] = T::one();
+                buf.rhs[k] = T::zero();
+                continue;
             }
+            buf.weight[k] = T::one() / (twelve * grid.area(j));
+            let mut rhs = -node_residual(problem, p, r, i, j);
+            // Raw Jacobian entries of the mass row: self, then each face.
+            let mut jp_self = T::zero();
+            // ∂R/∂r_k of the storage term s_new θ_k − s_old.
+            let mut jr_self = -problem.storage(k, j).0;
+            let (offset, slope, void_primary) = (&*buf.offset, &*buf.slope, &*buf.primary_is_void);
+            // Coefficient of node m's primary unknown given raw ∂R/∂P_m, ∂R/∂r_m; constants go to rhs.
+            let fold = |jp: T, jr: T, m: usize, rhs: &mut T| -> T {
+                if void_primary[m] != 0 {
+                    *rhs -= jp * offset[m];
+                    jp * slope[m] + jr
+                } else {
+                    *rhs -= jr * offset[m];
+                    jp + jr * slope[m]
+                }
+            };
+            let next = grid.index(grid.next(i), j);
+            let prev = grid.index(grid.prev(i), j);
+            for_each_face(problem, i, j, |f| {
+                jp_self += f.conductance;
+                if f.node_is_upwind() {
+                    jr_self -= f.couette;
+                }
+                let m = f.neighbour;
+                let (mi, mj) = (m / nz, m % nz);
+                if problem.condition(mi, mj) != NodeCondition::Free {
+                    return;
+                }
+                let jr_nb = if f.node_is_upwind() {
+                    T::zero()
+                } else {
+                    -f.couette
+                };
+                let coef = fold(-f.conductance, jr_nb, m, &mut rhs);
+                if m == next {
+                    buf.theta_next[k] += coef;
+                } else if m == prev {
+                    buf.theta_prev[k] += coef;
+                } else if mj > j {
+                    buf.z_next[k] += coef;
+                } else {
+                    buf.z_prev[k] += coef;
+                }
+            });
+            buf.centre[k] = fold(jp_self, jr_self, k, &mut rhs);
+            buf.rhs[k] = rhs;
         }
     }
 }
 
-impl<T: Real> CavitationModel<T> for Complementarity {
+impl<T: Real, L: LinearSolver<T>> CavitationModel<T> for Complementarity<L> {
     const NAME: &'static str = "complementarity";
 
     fn memory(&self, grid: &Grid<T>) -> MemReq {
-        film_memory(grid, false)
+        film_memory(&self.linear, grid, false)
     }
 
     fn solve(
@@ -326,10 +400,16 @@ impl<T: Real> CavitationModel<T> for Complementarity {
         fields: &mut FilmFields<'_, T>,
         memory: Memory<'_, T>,
     ) -> Result<FilmReport<T>, KernelError> {
-        match newton(&mut Unbordered(*problem), false, fields, memory)? {
+        match newton(
+            &self.linear,
+            &mut Unbordered(*problem),
+            false,
+            fields,
+            memory,
+        )? {
             Newton::Converged(report) => Ok(report.film),
             // Only a bordered line search stalls; kept total for the type.
-            Newton::Stalled { iterations } => Err(KernelError::NotConverged {
+            Newton::Stalled { iterations, .. } => Err(KernelError::NotConverged {
                 solver: Solver::Film,
                 iterations,
                 residual: f64::NAN,
@@ -339,7 +419,8 @@ impl<T: Real> CavitationModel<T> for Complementarity {
 
     fn coupled_memory(&self, grid: &Grid<T>) -> MemReq {
         // The bordered Newton, then (after a stall) the outer iteration.
-        film_memory(grid, true).either(bigend_kernel::coupled::outer_memory(self, grid))
+        film_memory(&self.linear, grid, true)
+            .either(bigend_kernel::coupled::outer_memory(self, grid))
     }
 
     fn solve_coupled<B: BorderedFilm<T>>(
@@ -352,42 +433,85 @@ impl<T: Real> CavitationModel<T> for Complementarity {
             return solve_outer(self, border, fields, memory);
         }
         let start = border.border();
-        match newton(border, true, fields, memory.reborrow())? {
+        match newton(&self.linear, border, true, fields, memory.reborrow())? {
             Newton::Converged(report) => Ok(report),
-            Newton::Stalled { iterations } => {
+            Newton::Stalled {
+                iterations,
+                factorizations,
+                krylov_iterations,
+            } => {
                 // Fall back to the outer iteration from the start position.
                 border.set_border(start)?;
                 let mut report = solve_outer(self, border, fields, memory)?;
                 report.iterations += iterations;
                 report.film_iterations += iterations;
-                report.factorizations += iterations;
+                report.factorizations += factorizations;
+                report.krylov_iterations += krylov_iterations;
                 Ok(report)
             }
         }
     }
 }
 
+/// The exact bordered solve with the factored `J_f` (module docs), in place
+/// on `v = (v_u, v_x)`: `y = J_f⁻¹ v_u`, `δx = S⁻¹ (v_x − G y)`,
+/// `u = y − X δx`, with `S = E − G X` and `X = J_f⁻¹ B`.
+fn bordered_solve<T: Real, F: Factorization<T>>(
+    lu: &F,
+    border: Option<(&BorderBuffers<'_, T>, [[T; 2]; 2])>,
+    v: &mut [T],
+) -> Result<(), KernelError> {
+    let n = v.len() - if border.is_some() { 2 } else { 0 };
+    let (u, x) = v.split_at_mut(n);
+    lu.solve(u)?;
+    match border {
+        None => {}
+        Some((bb, schur)) => {
+            let gy = [dot(bb.rows[0], u), dot(bb.rows[1], u)];
+            let dx =
+                solve2(schur, [x[0] - gy[0], x[1] - gy[1]]).ok_or(KernelError::NotConverged {
+                    solver: Solver::LoadBalance,
+                    iterations: 0,
+                    residual: f64::NAN,
+                })?;
+            for k in 0..n {
+                u[k] -= bb.solved[0][k] * dx[0] + bb.solved[1][k] * dx[1];
+            }
+            x.copy_from_slice(&dx);
+        }
+    }
+    Ok(())
+}
+
+/// `Σ a_k b_k`.
+fn dot<T: Real>(a: &[T], b: &[T]) -> T {
+    a.iter().zip(b).fold(T::zero(), |s, (x, y)| s + *x * *y)
+}
+
 /// Newton on the film, bordered by the load balance when `bordered` (module docs).
-fn newton<T: Real, B: BorderedFilm<T>>(
+fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
+    linear: &L,
     border: &mut B,
     bordered: bool,
     fields: &mut FilmFields<'_, T>,
     mut mem: Memory<'_, T>,
 ) -> Result<Newton<T>, KernelError> {
-    let (nt, nz, n, settings) = {
+    let (n, settings, grid) = {
         let problem = border.problem();
-        let g = problem.grid;
-        (g.n_theta(), g.n_z(), g.len(), problem.settings)
+        (problem.grid.len(), problem.settings, *problem.grid)
     };
-    let need = film_memory(border.problem().grid, bordered);
+    let need = film_memory(linear, &grid, bordered);
     let (p, r) = prepare_fields(&border.problem(), fields, &mem, need)?;
     apply_dirichlet(&border.problem(), p, r);
-    let mut buf = Buffers::carve(n, nt, nz, &mut mem)?;
-    let mut columns = if bordered {
-        Some([mem.take_reals(n)?, mem.take_reals(n)?])
+    let mut buf = Buffers::carve(n, &mut mem)?;
+    let mut lu = linear.factors(&grid, &mut mem)?;
+    let mut bb = if bordered {
+        Some(BorderBuffers::carve(n, &mut mem)?)
     } else {
         None
     };
+    let system_rhs = mem.take_reals(n + 2)?;
+    let step = mem.take_reals(n + 2)?;
     let tol = settings.tolerance;
     let tol_load = border.tolerance();
     // The load residual relative to the load: O(1) at the start like the
@@ -399,6 +523,10 @@ fn newton<T: Real, B: BorderedFilm<T>>(
     let mut weight = if coupled { load_weight } else { T::zero() };
     let mut now = merit(border, p, r, weight);
     let mut iterations = 0u32;
+    let mut factorizations = 0u32;
+    let mut krylov_iterations = 0u32;
+    // Whether `lu` holds the Jacobian of an earlier iteration.
+    let mut factored = false;
     let converged = |m: &Merit<T>, coupled: bool| {
         m.mass <= tol && m.comp <= tol && (!bordered || (coupled && m.load <= tol_load))
     };
@@ -428,37 +556,18 @@ fn newton<T: Real, B: BorderedFilm<T>>(
             }
         }
         iterations += 1;
-        let dfdx = match columns.as_mut().filter(|_| coupled) {
-            Some([c0, c1]) => border.jacobian(p, r, [&mut **c0, &mut **c1])?,
-            None => [[T::zero(); 2]; 2],
-        };
-        Complementarity::assemble(&border.problem(), p, r, &mut buf);
-        factor_block_cyclic(
-            nt,
-            nz,
-            buf.lower,
-            buf.diag,
-            buf.upper,
-            buf.factors,
-            buf.pivots,
-        )?;
-        let lu = BlockCyclicLu {
-            n: nt,
-            m: nz,
-            lower: buf.lower,
-            diag: buf.diag,
-            upper: buf.upper,
-            factors: buf.factors,
-            pivots: buf.pivots,
-        };
-        lu.solve(buf.rhs)?;
-        let mut dx = [T::zero(); 2];
-        if let Some([c0, c1]) = columns.as_mut().filter(|_| coupled) {
-            lu.solve(c0)?;
-            lu.solve(c1)?;
-            // Border rows through the elimination: δP_k = a_k + b_k u_k.
+        let problem = border.problem();
+        assemble(&problem, p, r, &mut buf);
+        system_rhs[..n].copy_from_slice(buf.rhs);
+        system_rhs[n..].fill(T::zero());
+        // The border rows and columns of this iterate.
+        let mut schur_e = [[T::one(), T::zero()], [T::zero(), T::one()]];
+        let active = bb.as_mut().filter(|_| coupled);
+        if let Some(bb) = active {
+            let [c0, c1] = &mut bb.columns;
+            schur_e = border.jacobian(p, r, [&mut **c0, &mut **c1])?;
+            // Load rows through the elimination: δP_k = a_k + b_k u_k.
             let f = border.residual(p);
-            let mut schur = dfdx;
             let mut rhs = [-f[0], -f[1]];
             for k in 0..n {
                 let row = border.load_row(k);
@@ -468,29 +577,116 @@ fn newton<T: Real, B: BorderedFilm<T>>(
                     (T::zero(), T::one())
                 };
                 for q in 0..2 {
-                    let g = row[q] * b;
-                    rhs[q] -= row[q] * a + g * buf.rhs[k];
-                    schur[q][0] -= g * c0[k];
-                    schur[q][1] -= g * c1[k];
+                    bb.rows[q][k] = row[q] * b;
+                    rhs[q] -= row[q] * a;
                 }
             }
-            dx = solve2(schur, rhs).ok_or(KernelError::NotConverged {
-                solver: Solver::LoadBalance,
-                iterations,
-                residual: to_f64(now.load / border.load_magnitude()),
-            })?;
-            for k in 0..n {
-                buf.rhs[k] -= c0[k] * dx[0] + c1[k] * dx[1];
-            }
+            system_rhs[n..].copy_from_slice(&rhs);
         }
+        let dim = if coupled { n + 2 } else { n };
+        // Merit weights: rows scaled as in ψ (the preconditioner undoes them).
+        let row_weight = |w: &[T], k: usize| if k < n { w[k] } else { weight };
+        for (k, v) in system_rhs[..dim].iter_mut().enumerate() {
+            *v *= row_weight(buf.weight, k);
+        }
+        // Inexact Newton: the linearised residual, which is the weighted
+        // residual of the reduced system (the pair rows are eliminated
+        // exactly), at most η ‖F‖ with η = min(ETA_MAX, ‖F‖) in the merit's
+        // norm ‖F‖ = √(2ψ); GMRES measures it relative to ‖b‖.
+        let merit_norm = (now.psi + now.psi).sqrt();
+        let b_norm = norm(&system_rhs[..dim]);
+        let forcing = if b_norm > T::zero() {
+            cst::<T>(ETA_MAX).min(merit_norm) * merit_norm / b_norm
+        } else {
+            T::one()
+        };
+        let stencil = buf.stencil(&grid);
+        if L::REFRESH != Refresh::WhileKrylovConverges {
+            factored = false;
+        }
+        let mut fresh = false;
+        loop {
+            if !factored {
+                lu.factor(&stencil)?;
+                factorizations += 1;
+                factored = true;
+                fresh = true;
+            }
+            // The preconditioner's border: X = J_f⁻¹ B and S = E − G X.
+            let mut pre_border = None;
+            if let Some(bb) = bb.as_mut().filter(|_| coupled) {
+                let mut schur = schur_e;
+                for c in 0..2 {
+                    bb.solved[c].copy_from_slice(bb.columns[c]);
+                    lu.solve(bb.solved[c])?;
+                }
+                for (q, row) in schur.iter_mut().enumerate() {
+                    for (c, s) in row.iter_mut().enumerate() {
+                        *s -= dot(bb.rows[q], bb.solved[c]);
+                    }
+                }
+                pre_border = Some(schur);
+            }
+            let pre = bb.as_ref().zip(pre_border);
+            let weights = &*buf.weight;
+            let precondition = |v: &mut [T]| -> Result<(), KernelError> {
+                for (k, vk) in v.iter_mut().enumerate() {
+                    *vk /= row_weight(weights, k);
+                }
+                bordered_solve(&lu, pre, v)
+            };
+            if fresh && L::REFRESH != Refresh::Preconditioner {
+                // An exact factorisation of this Jacobian: solve directly.
+                step[..dim].copy_from_slice(&system_rhs[..dim]);
+                precondition(&mut step[..dim])?;
+                break;
+            }
+            let apply = |v: &[T], y: &mut [T]| -> Result<(), KernelError> {
+                let (vu, vx) = v.split_at(n);
+                stencil.apply(vu, &mut y[..n]);
+                if let Some((bb, _)) = pre {
+                    for k in 0..n {
+                        y[k] += bb.columns[0][k] * vx[0] + bb.columns[1][k] * vx[1];
+                    }
+                    for (q, e) in schur_e.iter().enumerate() {
+                        y[n + q] = dot(bb.rows[q], vu) + e[0] * vx[0] + e[1] * vx[1];
+                    }
+                }
+                for (k, yk) in y.iter_mut().enumerate() {
+                    *yk *= row_weight(weights, k);
+                }
+                Ok(())
+            };
+            let report = gmres(
+                &system_rhs[..dim],
+                &mut step[..dim],
+                forcing,
+                L::KRYLOV_MAX,
+                &mut mem.reborrow(),
+                apply,
+                precondition,
+            )?;
+            krylov_iterations += report.iterations;
+            if report.converged || fresh {
+                break;
+            }
+            // The earlier factorisation no longer preconditions well enough.
+            factored = false;
+        }
+        let dx = if coupled {
+            [step[n], step[n + 1]]
+        } else {
+            [T::zero(); 2]
+        };
         // Recover (δP, δr) in place: rhs ← δP, offset ← δr.
         for k in 0..n {
-            let u = buf.rhs[k];
+            let u = step[k];
             let other = buf.offset[k] + buf.slope[k] * u;
             if buf.primary_is_void[k] != 0 {
                 buf.rhs[k] = other;
                 buf.offset[k] = u;
             } else {
+                buf.rhs[k] = u;
                 buf.offset[k] = other;
             }
         }
@@ -522,7 +718,11 @@ fn newton<T: Real, B: BorderedFilm<T>>(
                 // The linearised load map is too far off here: back to the
                 // last accepted point, and let the caller fall back.
                 border.set_border(x)?;
-                return Ok(Newton::Stalled { iterations });
+                return Ok(Newton::Stalled {
+                    iterations,
+                    factorizations,
+                    krylov_iterations,
+                });
             }
             lambda *= cst(0.5);
             halvings += 1;
@@ -530,7 +730,8 @@ fn newton<T: Real, B: BorderedFilm<T>>(
     }
     let film = FilmReport {
         iterations,
-        factorizations: iterations,
+        factorizations,
+        krylov_iterations,
         mass_residual: now.mass,
         complementarity_residual: now.comp,
     };
@@ -539,7 +740,8 @@ fn newton<T: Real, B: BorderedFilm<T>>(
         iterations,
         film_solves: 1,
         film_iterations: iterations,
-        factorizations: iterations,
+        factorizations,
+        krylov_iterations,
         load_residual: if bordered {
             now.load / border.load_magnitude()
         } else {
@@ -548,14 +750,23 @@ fn newton<T: Real, B: BorderedFilm<T>>(
     }))
 }
 
+/// `‖a‖₂`.
+fn norm<T: Real>(a: &[T]) -> T {
+    dot(a, a).sqrt()
+}
+
 /// How the Newton iteration ended.
 enum Newton<T> {
     /// Converged.
     Converged(CoupledReport<T>),
-    /// A bordered line search stalled after `iterations` Newton iterations
-    /// (fields and border at the last accepted point).
+    /// A bordered line search stalled (fields and border at the last
+    /// accepted point).
     Stalled {
-        /// Newton iterations (= factorisations) done.
+        /// Newton iterations done.
         iterations: u32,
+        /// Factorisations done.
+        factorizations: u32,
+        /// GMRES iterations done.
+        krylov_iterations: u32,
     },
 }

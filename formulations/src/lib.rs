@@ -19,6 +19,7 @@
 
 pub mod complementarity;
 pub mod greenwood_tripp;
+pub mod linear;
 pub mod linear_contact;
 pub mod p_theta;
 

@@ -477,6 +477,7 @@ impl<T: Real> CavitationModel<T> for PTheta {
                 return Ok(FilmReport {
                     iterations: sweeps,
                     factorizations: 0,
+                    krylov_iterations: 0,
                     mass_residual: mass,
                     complementarity_residual: comp,
                 });
@@ -572,7 +573,7 @@ mod tests {
             conditions: None,
         };
         let (p, r, report) = solve(&PTheta::default(), &problem(1.0)).unwrap();
-        let (pc, rc, _) = solve(&Complementarity, &problem(1.0)).unwrap();
+        let (pc, rc, _) = solve(&Complementarity::new(), &problem(1.0)).unwrap();
         assert!(report.mass_residual <= 1e-10 && report.complementarity_residual == 0.0);
         assert!(r.iter().any(|v| *v > 0.1), "the film cavitates");
         for k in 0..N {
@@ -614,7 +615,7 @@ mod tests {
         problem.gap = &opened;
         problem.time = TimeTerm::backward_euler(1e-3, &content);
         let (p, r, _) = solve(&PTheta::default(), &problem).unwrap();
-        let (pc, rc, _) = solve(&Complementarity, &problem).unwrap();
+        let (pc, rc, _) = solve(&Complementarity::new(), &problem).unwrap();
         assert!(r.iter().any(|v| *v > 0.05), "a cavity opens");
         let norms = residual_norms(&problem, &p, &r);
         let (mass, comp) = (norms.mass, norms.complementarity);

@@ -161,7 +161,9 @@ pub fn run_cycle(
         })
         .map_err(|e| fail("surface".into(), String::new(), e))?;
     let outcome = match case.cavitation {
-        Cavitation::Complementarity => with_contact(case, cycle, grid, Complementarity, contact),
+        Cavitation::Complementarity => {
+            with_contact(case, cycle, grid, Complementarity::new(), contact)
+        }
         Cavitation::PTheta => with_contact(case, cycle, grid, PTheta::default(), contact),
     };
     outcome.map_err(|(failure, source)| match failure {

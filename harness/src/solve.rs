@@ -127,7 +127,7 @@ pub fn solve_steady(case: &Case, grid: GridSize) -> Result<Outcome, SolveError> 
     let contact = Contact::of(case)?;
     setup::average_flow(case)?;
     match case.cavitation {
-        Cavitation::Complementarity => with_contact(case, grid, Complementarity, contact),
+        Cavitation::Complementarity => with_contact(case, grid, Complementarity::new(), contact),
         Cavitation::PTheta => with_contact(case, grid, PTheta::default(), contact),
     }
 }

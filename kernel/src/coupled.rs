@@ -123,6 +123,8 @@ pub struct CoupledReport<T> {
     pub film_iterations: u32,
     /// Film-Jacobian factorisations over all film solves.
     pub factorizations: u32,
+    /// GMRES iterations over all film solves.
+    pub krylov_iterations: u32,
     /// Final `|F|` over the prescribed load, `|W(e) − W|/|W|`.
     pub load_residual: T,
 }
@@ -170,7 +172,7 @@ pub fn solve_outer<T: Real, C: CavitationModel<T>, B: BorderedFilm<T>>(
     let n = border.problem().grid.len();
     let saved = mem.take_reals(2 * n)?;
     let target_scale = border.tolerance();
-    let mut totals = (0u32, 0u32, 0u32); // film solves, film iterations, factorisations
+    let mut totals = (0u32, 0u32, 0u32, 0u32); // film solves, film iterations, factorisations, Krylov iterations
     let mut film_solve = |border: &mut B,
                           fields: &mut FilmFields<'_, T>,
                           mem: &mut Memory<'_, T>|
@@ -181,6 +183,7 @@ pub fn solve_outer<T: Real, C: CavitationModel<T>, B: BorderedFilm<T>>(
         totals.0 += 1;
         totals.1 += report.iterations;
         totals.2 += report.factorizations;
+        totals.3 += report.krylov_iterations;
         Ok((border.residual(fields.pressure), report))
     };
     let save = |saved: &mut [T], fields: &FilmFields<'_, T>| {
@@ -197,13 +200,14 @@ pub fn solve_outer<T: Real, C: CavitationModel<T>, B: BorderedFilm<T>>(
     let scale = border.load_magnitude();
     for iteration in 0..OUTER_MAX_ITERATIONS {
         if norm2(f) <= target_scale {
-            let (film_solves, film_iterations, factorizations) = totals;
+            let (film_solves, film_iterations, factorizations, krylov_iterations) = totals;
             return Ok(CoupledReport {
                 film: report,
                 iterations: iteration,
                 film_solves,
                 film_iterations,
                 factorizations,
+                krylov_iterations,
                 load_residual: norm2(f) / scale,
             });
         }

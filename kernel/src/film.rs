@@ -350,6 +350,9 @@ pub struct FilmReport<T> {
     pub iterations: u32,
     /// Factorisations of a film Jacobian (0 for relaxation models).
     pub factorizations: u32,
+    /// GMRES iterations on the Newton systems (0 when every system is
+    /// solved directly, and for relaxation models).
+    pub krylov_iterations: u32,
     /// Largest local mass imbalance `max_k |R_k| / (12 A_k)`, a rate of change of
     /// `H` in units of `ω_ref`.
     pub mass_residual: T,

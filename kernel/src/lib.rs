@@ -73,6 +73,7 @@ pub mod flow_factors;
 pub mod gap;
 pub mod grid;
 pub mod kinematics;
+pub mod krylov;
 pub mod linalg;
 pub mod memory;
 pub mod models;

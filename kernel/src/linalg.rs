@@ -140,6 +140,8 @@ pub enum LinalgError {
         /// Number of block rows passed in.
         n: usize,
     },
+    /// A solve was asked of a factorisation that holds no factors.
+    NotFactored,
 }
 
 impl fmt::Display for LinalgError {
@@ -158,6 +160,7 @@ impl fmt::Display for LinalgError {
                     "cyclic block solver needs at least 3 block rows, got {n}"
                 )
             }
+            LinalgError::NotFactored => write!(f, "solve before any factorisation"),
         }
     }
 }

@@ -111,7 +111,7 @@ fn solve<C: CavitationModel<f64>>(
 
 #[test]
 fn same_discretisation_same_solution() {
-    let (a, _) = solve(Complementarity, CouetteScheme::Centred, 72, 19);
+    let (a, _) = solve(Complementarity::new(), CouetteScheme::Centred, 72, 19);
     let (b, _) = solve(PTheta::default(), CouetteScheme::Centred, 72, 19);
     eprintln!(
         "same scheme: load {} vs {}, front {} vs {}",
@@ -119,7 +119,7 @@ fn same_discretisation_same_solution() {
     );
     assert!(rel(b.load, a.load) < 1e-8 && (b.attitude - a.attitude).abs() < 1e-6);
     assert!((a.front - b.front).abs() < 1e-6);
-    let (u, _) = solve(Complementarity, CouetteScheme::Upwind, 72, 19);
+    let (u, _) = solve(Complementarity::new(), CouetteScheme::Upwind, 72, 19);
     let (v, _) = solve(PTheta::default(), CouetteScheme::Upwind, 72, 19);
     assert!(
         rel(v.load, u.load) < 1e-8,
@@ -134,7 +134,7 @@ fn classic_p_theta_and_complementarity_converge_together() {
     let grids = [(48, 13), (96, 25), (192, 49)];
     let mut diffs = Vec::new();
     for (nt, nz) in grids {
-        let (c, sc) = solve(Complementarity, CouetteScheme::Centred, nt, nz);
+        let (c, sc) = solve(Complementarity::new(), CouetteScheme::Centred, nt, nz);
         let (p, sp) = solve(PTheta::default(), CouetteScheme::Upwind, nt, nz);
         let d = [
             rel(p.load, c.load),

@@ -63,7 +63,7 @@ fn check<C: CavitationModel<f64> + Copy>(model: C) {
 
 #[test]
 fn complementarity_average_flow() {
-    check(Complementarity);
+    check(Complementarity::new());
 }
 
 #[test]

@@ -60,7 +60,7 @@ fn heavy_bearing<A: AsperityModel<f64>>(asperity: A) -> Bearing<f64, Complementa
         AxialBoundary::Ambient,
         &groove,
         SolverSettings::default(),
-        Complementarity,
+        Complementarity::new(),
         asperity,
         NoDamage,
     )

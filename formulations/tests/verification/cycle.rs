@@ -125,7 +125,7 @@ fn squeeze_time_and_order<C: CavitationModel<f64> + Copy>(model: C) {
 
 #[test]
 fn complementarity_squeeze_time_and_order() {
-    squeeze_time_and_order(Complementarity);
+    squeeze_time_and_order(Complementarity::new());
 }
 
 #[test]
@@ -251,7 +251,7 @@ fn rotating_load<C: CavitationModel<f64> + Copy>(model: C) {
 
 #[test]
 fn complementarity_rotating_load() {
-    rotating_load(Complementarity);
+    rotating_load(Complementarity::new());
 }
 
 #[test]

@@ -18,7 +18,7 @@ fn friction_variable(eps: f64, shear: CavitatedShear) -> f64 {
         pressure: 0.0,
     }];
     let b = bearing(
-        Complementarity,
+        Complementarity::new(),
         DIAMETER,
         144,
         36,

@@ -46,7 +46,7 @@ fn check<C: CavitationModel<f64> + Copy>(model: C) {
 
 #[test]
 fn complementarity_inverse_problem_reproduces_the_load() {
-    check(Complementarity);
+    check(Complementarity::new());
 }
 
 #[test]
@@ -79,7 +79,7 @@ fn monolithic_load_balance_matches_outer_with_fewer_factorisations() {
                     load_balance,
                     ..SolverSettings::default()
                 },
-                Complementarity,
+                Complementarity::new(),
                 bigend_kernel::models::NoContact,
                 bigend_kernel::models::NoDamage,
             )

@@ -75,7 +75,7 @@ fn conserves_mass_over_a_load_cycle<C: CavitationModel<f64>>(model: C) {
 
 #[test]
 fn complementarity_conserves_mass_over_a_load_cycle() {
-    conserves_mass_over_a_load_cycle(Complementarity);
+    conserves_mass_over_a_load_cycle(Complementarity::new());
 }
 
 #[test]
@@ -172,7 +172,7 @@ fn conserves_mass_along<C: CavitationModel<f64>>(
 
 #[test]
 fn complementarity_conserves_mass_through_rupture_and_reformation() {
-    check(Complementarity);
+    check(Complementarity::new());
 }
 
 #[test]

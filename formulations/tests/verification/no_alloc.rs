@@ -69,7 +69,7 @@ fn steps_allocate_nothing<C: CavitationModel<f64>>(model: C) {
 
 #[test]
 fn complementarity_steps_allocate_nothing() {
-    steps_allocate_nothing(Complementarity);
+    steps_allocate_nothing(Complementarity::new());
 }
 
 #[test]

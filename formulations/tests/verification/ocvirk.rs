@@ -46,7 +46,7 @@ fn check<C: CavitationModel<f64> + Copy>(model: C) {
 
 #[test]
 fn complementarity_matches_ocvirk_short_bearing() {
-    check(Complementarity);
+    check(Complementarity::new());
 }
 
 #[test]

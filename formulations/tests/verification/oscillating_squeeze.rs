@@ -542,7 +542,7 @@ fn check<C: CavitationModel<f64> + Copy>(model: C) {
 
 #[test]
 fn complementarity_matches_oscillating_squeeze() {
-    check(Complementarity);
+    check(Complementarity::new());
 }
 
 #[test]

@@ -60,7 +60,7 @@ fn check<C: CavitationModel<f64> + Copy>(model: C) {
 
 #[test]
 fn complementarity_matches_raimondi_boyd_ld1() {
-    check(Complementarity);
+    check(Complementarity::new());
 }
 
 #[test]

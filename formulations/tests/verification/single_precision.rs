@@ -70,7 +70,7 @@ fn check<C: CavitationModel<f32> + CavitationModel<f64> + Copy>(model: C) {
 
 #[test]
 fn f32_solve_agrees_with_f64() {
-    check(Complementarity);
+    check(Complementarity::new());
 }
 
 #[test]

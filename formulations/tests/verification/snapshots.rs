@@ -49,7 +49,7 @@ fn table<C: CavitationModel<f64> + Copy>(model: C) -> String {
 
 #[test]
 fn complementarity_reference_table() {
-    insta::assert_snapshot!(table(Complementarity));
+    insta::assert_snapshot!(table(Complementarity::new()));
 }
 
 #[test]

@@ -77,7 +77,7 @@ fn check<C: CavitationModel<f64>>(model: C) {
 
 #[test]
 fn complementarity_matches_long_bearing_squeeze() {
-    check(Complementarity);
+    check(Complementarity::new());
 }
 
 #[test]

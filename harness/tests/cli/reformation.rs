@@ -128,7 +128,7 @@ fn reformation_fixture_has_an_enclosed_cavity() {
     assert_eq!(case.supplies.len(), 1);
     assert!(matches!(case.supplies[0].kind, SupplyKind::Hole { .. }));
     let films = [
-        ("complementarity", solve(&case, Complementarity)),
+        ("complementarity", solve(&case, Complementarity::new())),
         ("p-theta", solve(&case, PTheta::default())),
     ];
     for (name, film) in &films {

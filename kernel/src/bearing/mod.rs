@@ -467,6 +467,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
                     film_solves: 1,
                     film_iterations: film.iterations,
                     factorizations: film.factorizations,
+                    krylov_iterations: film.krylov_iterations,
                     load_residual: T::zero(),
                 }
             }

@@ -1,0 +1,314 @@
+//! Linear solvers of the reduced Newton system of the complementarity film.
+//!
+//! After the local elimination of the pair conditions
+//! ([`crate::complementarity`]) the Newton system has one unknown per node
+//! and the 5-point sparsity of the mass balance on the θ-periodic grid
+//! (axial-fastest numbering, `k = i n_z + j`):
+//!
+//! ```text
+//! (A u)_k = c_k u_k + n_k u_{k+1} + s_k u_{k−1} + e_k u_{(i+1 mod n_θ), j} + w_k u_{(i−1 mod n_θ), j},
+//! ```
+//!
+//! stored as five node arrays ([`Stencil`]; the axial coefficients are 0 at
+//! the edges). A [`LinearSolver`] is chosen at compile time like the other
+//! plug-ins: it states its memory, carves its factor storage from the
+//! caller's [`Memory`] once per solve ([`LinearSolver::factors`]), and the
+//! factorisation ([`Factorization`]) can then be refreshed any number of
+//! times and applied to any number of right-hand sides.
+//!
+//! [`BlockCyclic`] is the dense block-tridiagonal-cyclic LU of
+//! [`bigend_kernel::linalg`]: `O(n_θ n_z³)` work, `O(n_θ n_z²)` memory, no
+//! allocation, available everywhere (also without `alloc`).
+
+use bigend_kernel::Real;
+use bigend_kernel::error::KernelError;
+use bigend_kernel::grid::Grid;
+use bigend_kernel::linalg::{
+    BlockCyclicLu, LinalgError, block_cyclic_factor_len, block_cyclic_pivots_len,
+    factor_block_cyclic,
+};
+use bigend_kernel::memory::{MemReq, Memory};
+
+/// The reduced Newton matrix as five node arrays (module docs).
+#[derive(Debug, Clone, Copy)]
+pub struct Stencil<'a, T> {
+    /// Nodes around the circumference `n_θ`.
+    pub n_theta: usize,
+    /// Nodes across the width `n_z`.
+    pub n_z: usize,
+    /// `c_k`, the node's own coefficient.
+    pub centre: &'a [T],
+    /// `n_k`, coefficient of the axial neighbour `j + 1` (0 at the edge).
+    pub z_next: &'a [T],
+    /// `s_k`, coefficient of the axial neighbour `j − 1` (0 at the edge).
+    pub z_prev: &'a [T],
+    /// `e_k`, coefficient of the circumferential neighbour `i + 1`.
+    pub theta_next: &'a [T],
+    /// `w_k`, coefficient of the circumferential neighbour `i − 1`.
+    pub theta_prev: &'a [T],
+}
+
+impl<T: Real> Stencil<'_, T> {
+    /// Number of unknowns `n_θ n_z`.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.n_theta * self.n_z
+    }
+
+    /// Whether the stencil has no nodes.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// `y = A x`.
+    pub fn apply(&self, x: &[T], y: &mut [T]) {
+        let (nt, nz) = (self.n_theta, self.n_z);
+        for i in 0..nt {
+            let (next, prev) = (((i + 1) % nt) * nz, ((i + nt - 1) % nt) * nz);
+            for j in 0..nz {
+                let k = i * nz + j;
+                let mut v = self.centre[k] * x[k]
+                    + self.theta_next[k] * x[next + j]
+                    + self.theta_prev[k] * x[prev + j];
+                if j + 1 < nz {
+                    v += self.z_next[k] * x[k + 1];
+                }
+                if j > 0 {
+                    v += self.z_prev[k] * x[k - 1];
+                }
+                y[k] = v;
+            }
+        }
+    }
+}
+
+/// When the Newton iteration refreshes a [`Factorization`], and how it uses it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Refresh {
+    /// An exact factorisation at every Newton iteration, solved directly.
+    EveryIteration,
+    /// An exact factorisation kept over Newton iterations as the
+    /// preconditioner of GMRES on the current Jacobian, while GMRES
+    /// converges within [`LinearSolver::KRYLOV_MAX`] iterations; then
+    /// refactored and solved directly. Pays where a factorisation costs many
+    /// solves.
+    WhileKrylovConverges,
+    /// An approximate inverse (multigrid) built at every Newton iteration,
+    /// the preconditioner of GMRES.
+    Preconditioner,
+}
+
+/// A solver of the reduced system (module docs).
+pub trait LinearSolver<T: Real> {
+    /// Name in reports and case files.
+    const NAME: &'static str;
+    /// How the Newton iteration refreshes and uses the factorisation.
+    const REFRESH: Refresh;
+    /// Most GMRES iterations per Newton iteration (unused by
+    /// [`Refresh::EveryIteration`] except for its memory).
+    const KRYLOV_MAX: usize;
+    /// The factor storage of one solve.
+    type Factors<'w>: Factorization<T>
+    where
+        Self: 'w,
+        T: 'w;
+
+    /// Memory [`LinearSolver::factors`] carves for `grid`.
+    fn memory(&self, grid: &Grid<T>) -> MemReq;
+
+    /// Factor storage for `grid`, carved from `memory` (nothing factored yet).
+    ///
+    /// # Errors
+    /// [`KernelError::BufferTooSmall`] when `memory` is short.
+    fn factors<'w, 'm: 'w>(
+        &'w self,
+        grid: &Grid<T>,
+        memory: &mut Memory<'m, T>,
+    ) -> Result<Self::Factors<'w>, KernelError>;
+}
+
+/// A factorisation that can be refreshed and applied.
+pub trait Factorization<T> {
+    /// Factors `a` (overwriting any earlier factorisation).
+    ///
+    /// # Errors
+    /// [`KernelError::Linear`] for a singular matrix.
+    fn factor(&mut self, a: &Stencil<'_, T>) -> Result<(), KernelError>;
+
+    /// Overwrites `rhs` with `A⁻¹ rhs` for the last factored `A`.
+    ///
+    /// # Errors
+    /// [`KernelError::Linear`] when nothing has been factored or `rhs` is short.
+    fn solve(&self, rhs: &mut [T]) -> Result<(), KernelError>;
+}
+
+/// The dense block-tridiagonal-cyclic LU ([`bigend_kernel::linalg`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct BlockCyclic;
+
+/// Factor storage of [`BlockCyclic`].
+#[derive(Debug)]
+pub struct BlockCyclicFactors<'w, T> {
+    n_theta: usize,
+    n_z: usize,
+    diag: &'w mut [T],
+    lower: &'w mut [T],
+    upper: &'w mut [T],
+    factors: &'w mut [T],
+    pivots: &'w mut [usize],
+    factored: bool,
+}
+
+impl<T: Real> LinearSolver<T> for BlockCyclic {
+    const NAME: &'static str = "block-cyclic";
+    // A solve costs about a fifth of a factorisation here, and GMRES
+    // preconditioned by the factors of an earlier Newton iteration needed
+    // 4–8 iterations: measured on an hp-steel-12500 cycle, 2198 instead of
+    // 6110 factorisations took 13.3 s of CPU instead of 10.4 s.
+    const REFRESH: Refresh = Refresh::EveryIteration;
+    const KRYLOV_MAX: usize = 1;
+    type Factors<'w>
+        = BlockCyclicFactors<'w, T>
+    where
+        T: 'w;
+
+    fn memory(&self, grid: &Grid<T>) -> MemReq {
+        let (n, nt, nz) = (grid.len(), grid.n_theta(), grid.n_z());
+        MemReq::reals(
+            n.saturating_mul(nz)
+                .saturating_add(2 * n)
+                .saturating_add(block_cyclic_factor_len(nt, nz)),
+        )
+        .and(MemReq::indices(block_cyclic_pivots_len(nt, nz)))
+    }
+
+    fn factors<'w, 'm: 'w>(
+        &'w self,
+        grid: &Grid<T>,
+        memory: &mut Memory<'m, T>,
+    ) -> Result<BlockCyclicFactors<'w, T>, KernelError> {
+        let (n, nt, nz) = (grid.len(), grid.n_theta(), grid.n_z());
+        memory.check(self.memory(grid))?;
+        Ok(BlockCyclicFactors {
+            n_theta: nt,
+            n_z: nz,
+            diag: memory.take_reals(n * nz)?,
+            lower: memory.take_reals(n)?,
+            upper: memory.take_reals(n)?,
+            factors: memory.take_reals(block_cyclic_factor_len(nt, nz))?,
+            pivots: memory.take_indices(block_cyclic_pivots_len(nt, nz))?,
+            factored: false,
+        })
+    }
+}
+
+impl<T: Real> Factorization<T> for BlockCyclicFactors<'_, T> {
+    fn factor(&mut self, a: &Stencil<'_, T>) -> Result<(), KernelError> {
+        let (nt, nz) = (self.n_theta, self.n_z);
+        self.factored = false;
+        self.diag.fill(T::zero());
+        for i in 0..nt {
+            let block = &mut self.diag[i * nz * nz..(i + 1) * nz * nz];
+            for j in 0..nz {
+                let k = i * nz + j;
+                block[j * nz + j] = a.centre[k];
+                if j + 1 < nz {
+                    block[j * nz + j + 1] = a.z_next[k];
+                }
+                if j > 0 {
+                    block[j * nz + j - 1] = a.z_prev[k];
+                }
+            }
+        }
+        self.lower.copy_from_slice(&a.theta_prev[..nt * nz]);
+        self.upper.copy_from_slice(&a.theta_next[..nt * nz]);
+        factor_block_cyclic(
+            nt,
+            nz,
+            self.lower,
+            self.diag,
+            self.upper,
+            self.factors,
+            self.pivots,
+        )?;
+        self.factored = true;
+        Ok(())
+    }
+
+    fn solve(&self, rhs: &mut [T]) -> Result<(), KernelError> {
+        if !self.factored {
+            return Err(LinalgError::NotFactored.into());
+        }
+        BlockCyclicLu {
+            n: self.n_theta,
+            m: self.n_z,
+            lower: self.lower,
+            diag: self.diag,
+            upper: self.upper,
+            factors: self.factors,
+            pivots: self.pivots,
+        }
+        .solve(rhs)?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    extern crate alloc;
+
+    use super::*;
+    use alloc::vec;
+    use alloc::vec::Vec;
+    use bigend_kernel::grid::{AxialBoundary, Grid};
+
+    /// A diagonally dominant nonsymmetric stencil with an identity edge row.
+    fn stencil_arrays(nt: usize, nz: usize) -> [Vec<f64>; 5] {
+        let n = nt * nz;
+        let mut a: [Vec<f64>; 5] = core::array::from_fn(|_| vec![0.0; n]);
+        for k in 0..n {
+            let (i, j) = (k / nz, k % nz);
+            let h = 1.0 + 0.5 * (i as f64).sin();
+            if j == 0 {
+                a[0][k] = 1.0;
+                continue;
+            }
+            a[0][k] = 4.5 * h;
+            a[1][k] = if j + 1 < nz { -h } else { 0.0 };
+            a[2][k] = -h;
+            a[3][k] = -0.7 * h;
+            a[4][k] = -1.3 * h;
+        }
+        a
+    }
+
+    #[test]
+    fn block_cyclic_inverts_the_stencil() {
+        let (nt, nz) = (9, 5);
+        let grid = Grid::<f64>::new(nt, nz, 1.0, AxialBoundary::Ambient).unwrap();
+        let a = stencil_arrays(nt, nz);
+        let stencil = Stencil {
+            n_theta: nt,
+            n_z: nz,
+            centre: &a[0],
+            z_next: &a[1],
+            z_prev: &a[2],
+            theta_next: &a[3],
+            theta_prev: &a[4],
+        };
+        let req = LinearSolver::<f64>::memory(&BlockCyclic, &grid);
+        let (mut reals, mut idx) = (vec![0.0; req.reals], vec![0; req.indices]);
+        let mut mem = Memory::new(&mut reals, &mut idx, &mut []);
+        let mut lu = BlockCyclic.factors(&grid, &mut mem).unwrap();
+        let x: Vec<f64> = (0..nt * nz).map(|k| (k as f64 * 0.37).cos()).collect();
+        let mut b = vec![0.0; nt * nz];
+        stencil.apply(&x, &mut b);
+        assert!(lu.solve(&mut b.clone()).is_err(), "solve before factor");
+        lu.factor(&stencil).unwrap();
+        lu.solve(&mut b).unwrap();
+        for (u, v) in b.iter().zip(&x) {
+            assert!((u - v).abs() < 1e-12, "{u} vs {v}");
+        }
+    }
+}

@@ -1,0 +1,271 @@
+//! GMRES with right preconditioning on caller memory (no restarts).
+//!
+//! Solves `A x = b` from `x₀ = 0` (Saad & Schultz 1986). With the
+//! preconditioner `M ≈ A` applied on the right, the Arnoldi process builds
+//! an orthonormal basis `V_k` of the Krylov space of `A M⁻¹` started at
+//! `v₁ = b/β`, `β = ‖b‖₂` (modified Gram–Schmidt), and
+//!
+//! ```text
+//! A M⁻¹ V_k = V_{k+1} H̄_k,      x_k = M⁻¹ V_k y_k,   y_k = argmin_y ‖β e₁ − H̄_k y‖₂,
+//! ```
+//!
+//! the least-squares problem being reduced by Givens rotations as the
+//! columns of the Hessenberg matrix `H̄_k` arrive, so that `|g_{k+1}|`, the
+//! last entry of the rotated `β e₁`, is the residual norm `‖b − A x_k‖₂`
+//! without forming `x_k`. The iteration stops when it is at most
+//! `tolerance · β`, at a breakdown (`h_{k+1,k} = 0`: the solution is exact
+//! in the space), or after `max_iterations`, and returns the last iterate
+//! with its residual either way. Since the residual is taken on the rows as
+//! the operator writes them, a caller that wants a weighted norm scales its
+//! rows (and undoes the scaling in `M`).
+//!
+//! Memory ([`gmres_memory`]): `max_iterations + 2` vectors of length `n`
+//! (the basis and one work vector) and `(max_iterations + 1)(max_iterations + 3)`
+//! scalars for `H̄`, the rotations and `g`.
+
+use crate::Real;
+use crate::error::{KernelError, check_len};
+use crate::memory::{MemReq, Memory};
+
+/// Memory of [`gmres`] for `n` unknowns and at most `max_iterations` iterations.
+#[must_use]
+pub const fn gmres_memory(n: usize, max_iterations: usize) -> MemReq {
+    let m = max_iterations;
+    MemReq::reals((m + 2).saturating_mul(n).saturating_add((m + 1) * (m + 3)))
+}
+
+/// How a [`gmres`] solve ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KrylovReport<T> {
+    /// Iterations (products with `A M⁻¹`) done.
+    pub iterations: u32,
+    /// `‖b − A x‖₂ / ‖b‖₂` of the returned iterate (0 for `b = 0`).
+    pub relative_residual: T,
+    /// Whether the relative residual reached the tolerance (or the space
+    /// held the exact solution).
+    pub converged: bool,
+}
+
+/// Solves `A x = b` by right-preconditioned GMRES (module docs).
+///
+/// `apply(v, y)` writes `y = A v`; `precondition(v)` overwrites `v` with
+/// `M⁻¹ v`. Both see vectors of length `b.len()`, and their errors end the
+/// solve.
+///
+/// # Errors
+/// [`KernelError::BufferTooSmall`] for a short `x` or memory
+/// ([`gmres_memory`]); the errors of `apply` and `precondition`.
+pub fn gmres<T: Real, E: From<KernelError>>(
+    b: &[T],
+    x: &mut [T],
+    tolerance: T,
+    max_iterations: usize,
+    memory: &mut Memory<'_, T>,
+    mut apply: impl FnMut(&[T], &mut [T]) -> Result<(), E>,
+    mut precondition: impl FnMut(&mut [T]) -> Result<(), E>,
+) -> Result<KrylovReport<T>, E> {
+    let n = b.len();
+    let m = max_iterations.max(1);
+    check_len("GMRES solution", x, n)?;
+    memory.check(gmres_memory(n, m))?;
+    let basis = memory.take_reals((m + 1) * n)?;
+    let work = memory.take_reals(n)?;
+    let hessenberg = memory.take_reals((m + 1) * m)?;
+    let (cosines, sines, g) = (
+        memory.take_reals(m)?,
+        memory.take_reals(m)?,
+        memory.take_reals(m + 1)?,
+    );
+    let x = &mut x[..n];
+    x.fill(T::zero());
+    let beta = norm(b);
+    if beta == T::zero() {
+        return Ok(KrylovReport {
+            iterations: 0,
+            relative_residual: T::zero(),
+            converged: true,
+        });
+    }
+    for (v, bi) in basis[..n].iter_mut().zip(b) {
+        *v = *bi / beta;
+    }
+    g.fill(T::zero());
+    g[0] = beta;
+    let h = |i: usize, j: usize| i * m + j;
+    let mut k = 0;
+    let mut converged = false;
+    while k < m {
+        work.copy_from_slice(&basis[k * n..(k + 1) * n]);
+        precondition(work)?;
+        let (done, next) = basis.split_at_mut((k + 1) * n);
+        let next = &mut next[..n];
+        apply(work, next)?;
+        for i in 0..=k {
+            let vi = &done[i * n..(i + 1) * n];
+            let hij = dot(next, vi);
+            hessenberg[h(i, k)] = hij;
+            for (w, v) in next.iter_mut().zip(vi) {
+                *w -= hij * *v;
+            }
+        }
+        let sub = norm(next);
+        if sub > T::zero() {
+            for w in next.iter_mut() {
+                *w /= sub;
+            }
+        }
+        // The earlier rotations on the new column, then one to zero `sub`.
+        for i in 0..k {
+            let (a, c) = (hessenberg[h(i, k)], hessenberg[h(i + 1, k)]);
+            hessenberg[h(i, k)] = cosines[i] * a + sines[i] * c;
+            hessenberg[h(i + 1, k)] = cosines[i] * c - sines[i] * a;
+        }
+        let diag = hessenberg[h(k, k)];
+        let radius = (diag * diag + sub * sub).sqrt();
+        let (c, s) = if radius > T::zero() {
+            (diag / radius, sub / radius)
+        } else {
+            (T::one(), T::zero())
+        };
+        cosines[k] = c;
+        sines[k] = s;
+        hessenberg[h(k, k)] = radius;
+        g[k + 1] = -s * g[k];
+        g[k] *= c;
+        k += 1;
+        if g[k].abs() <= tolerance * beta || sub == T::zero() {
+            converged = true;
+            break;
+        }
+    }
+    // Back substitution for y (in g), then x = M⁻¹ V y.
+    for i in (0..k).rev() {
+        let mut yi = g[i];
+        for j in i + 1..k {
+            yi -= hessenberg[h(i, j)] * g[j];
+        }
+        let d = hessenberg[h(i, i)];
+        g[i] = if d == T::zero() { T::zero() } else { yi / d };
+    }
+    work.fill(T::zero());
+    for (i, yi) in g[..k].iter().enumerate() {
+        for (w, v) in work.iter_mut().zip(&basis[i * n..(i + 1) * n]) {
+            *w += *yi * *v;
+        }
+    }
+    precondition(work)?;
+    x.copy_from_slice(work);
+    Ok(KrylovReport {
+        iterations: u32::try_from(k).unwrap_or(u32::MAX),
+        relative_residual: g[k].abs() / beta,
+        converged,
+    })
+}
+
+/// `Σ a_i b_i`.
+fn dot<T: Real>(a: &[T], b: &[T]) -> T {
+    a.iter().zip(b).fold(T::zero(), |s, (x, y)| s + *x * *y)
+}
+
+/// `‖a‖₂`.
+fn norm<T: Real>(a: &[T]) -> T {
+    dot(a, a).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    extern crate alloc;
+
+    use super::*;
+    use alloc::vec;
+    use alloc::vec::Vec;
+
+    /// A nonsymmetric tridiagonal test operator.
+    fn apply(v: &[f64], y: &mut [f64]) -> Result<(), KernelError> {
+        let n = v.len();
+        for i in 0..n {
+            let left = if i > 0 { v[i - 1] } else { 0.0 };
+            let right = if i + 1 < n { v[i + 1] } else { 0.0 };
+            y[i] = 4.0 * v[i] - 1.5 * left - 0.5 * right;
+        }
+        Ok(())
+    }
+
+    fn solve_with(
+        b: &[f64],
+        tol: f64,
+        max: usize,
+        precondition: impl FnMut(&mut [f64]) -> Result<(), KernelError>,
+    ) -> (Vec<f64>, KrylovReport<f64>) {
+        let n = b.len();
+        let mut reals = vec![0.0; gmres_memory(n, max).reals];
+        let mut mem = Memory::new(&mut reals, &mut [], &mut []);
+        let mut x = vec![0.0; n];
+        let report = gmres(b, &mut x, tol, max, &mut mem, apply, precondition).unwrap();
+        (x, report)
+    }
+
+    fn residual(b: &[f64], x: &[f64]) -> f64 {
+        let mut y = vec![0.0; b.len()];
+        apply(x, &mut y).unwrap();
+        norm(&y.iter().zip(b).map(|(a, b)| a - b).collect::<Vec<_>>()) / norm(b)
+    }
+
+    #[test]
+    fn converges_and_reports_the_true_residual() {
+        let b: Vec<f64> = (0..40).map(|i| f64::from(i).sin() + 0.1).collect();
+        let (x, report) = solve_with(&b, 1e-10, 40, |_| Ok(()));
+        assert!(report.converged);
+        // The Givens residual is the true residual (to rounding).
+        let true_res = residual(&b, &x);
+        assert!(true_res <= 1e-10, "{true_res}");
+        assert!((true_res - report.relative_residual).abs() < 1e-12);
+    }
+
+    #[test]
+    fn an_exact_preconditioner_needs_one_iteration() {
+        // M = A: precondition by solving the tridiagonal system (Thomas).
+        let n = 30;
+        let b: Vec<f64> = (0..n).map(|i| f64::from(i as u32).cos()).collect();
+        let thomas = |v: &mut [f64]| {
+            let (mut c, mut d) = (vec![0.0; n], vec![0.0; n]);
+            for i in 0..n {
+                let lower = if i > 0 { -1.5 } else { 0.0 };
+                let prev_c = if i > 0 { c[i - 1] } else { 0.0 };
+                let prev_d = if i > 0 { d[i - 1] } else { 0.0 };
+                let denom = 4.0 - lower * prev_c;
+                c[i] = -0.5 / denom;
+                d[i] = (v[i] - lower * prev_d) / denom;
+            }
+            for i in (0..n).rev() {
+                v[i] = d[i] - if i + 1 < n { c[i] * v[i + 1] } else { 0.0 };
+            }
+            Ok(())
+        };
+        let (x, report) = solve_with(&b, 1e-12, 10, thomas);
+        assert_eq!(report.iterations, 1);
+        assert!(residual(&b, &x) < 1e-13);
+    }
+
+    #[test]
+    fn stops_at_the_iteration_limit_with_its_best_iterate() {
+        let b: Vec<f64> = (0..50).map(|i| f64::from(i % 7)).collect();
+        let (x, report) = solve_with(&b, 1e-14, 3, |_| Ok(()));
+        assert!(!report.converged);
+        assert_eq!(report.iterations, 3);
+        assert!((residual(&b, &x) - report.relative_residual).abs() < 1e-12);
+        assert!(report.relative_residual < 1.0);
+    }
+
+    #[test]
+    fn zero_right_hand_side_and_short_memory() {
+        let (x, report) = solve_with(&[0.0; 5], 1e-10, 4, |_| Ok(()));
+        assert!(report.converged && x.iter().all(|v| *v == 0.0));
+        let mut reals = vec![0.0; 3];
+        let mut mem = Memory::new(&mut reals, &mut [], &mut []);
+        let err = gmres(&[1.0; 5], &mut [0.0; 5], 1e-10, 4, &mut mem, apply, |_| {
+            Ok(())
+        });
+        assert!(matches!(err, Err(KernelError::BufferTooSmall { .. })));
+    }
+}
