@@ -474,13 +474,18 @@ fn bordered_solve<T: Real, F: Factorization<T>>(
                     iterations: 0,
                     residual: f64::NAN,
                 })?;
-            for k in 0..n {
-                u[k] -= bb.solved[0][k] * dx[0] + bb.solved[1][k] * dx[1];
-            }
+            add_columns(u, [&*bb.solved[0], &*bb.solved[1]], [-dx[0], -dx[1]]);
             x.copy_from_slice(&dx);
         }
     }
     Ok(())
+}
+
+/// `y += c₀ a₀ + c₁ a₁` for the two columns `a` and weights `c`.
+fn add_columns<T: Real>(y: &mut [T], a: [&[T]; 2], c: [T; 2]) {
+    for ((yk, a0), a1) in y.iter_mut().zip(a[0]).zip(a[1]) {
+        *yk += c[0] * *a0 + c[1] * *a1;
+    }
 }
 
 /// `Σ a_k b_k`.
@@ -645,9 +650,11 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                 let (vu, vx) = v.split_at(n);
                 stencil.apply(vu, &mut y[..n]);
                 if let Some((bb, _)) = pre {
-                    for k in 0..n {
-                        y[k] += bb.columns[0][k] * vx[0] + bb.columns[1][k] * vx[1];
-                    }
+                    add_columns(
+                        &mut y[..n],
+                        [&*bb.columns[0], &*bb.columns[1]],
+                        [vx[0], vx[1]],
+                    );
                     for (q, e) in schur_e.iter().enumerate() {
                         y[n + q] = dot(bb.rows[q], vu) + e[0] * vx[0] + e[1] * vx[1];
                     }
@@ -679,8 +686,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
             [T::zero(); 2]
         };
         // Recover (δP, δr) in place: rhs ← δP, offset ← δr.
-        for k in 0..n {
-            let u = step[k];
+        for (k, &u) in step[..n].iter().enumerate() {
             let other = buf.offset[k] + buf.slope[k] * u;
             if buf.primary_is_void[k] != 0 {
                 buf.rhs[k] = other;

@@ -265,22 +265,16 @@ mod tests {
 
     /// A diagonally dominant nonsymmetric stencil with an identity edge row.
     fn stencil_arrays(nt: usize, nz: usize) -> [Vec<f64>; 5] {
-        let n = nt * nz;
-        let mut a: [Vec<f64>; 5] = core::array::from_fn(|_| vec![0.0; n]);
-        for k in 0..n {
+        let node = |k: usize| -> [f64; 5] {
             let (i, j) = (k / nz, k % nz);
             let h = 1.0 + 0.5 * (i as f64).sin();
-            if j == 0 {
-                a[0][k] = 1.0;
-                continue;
+            match j {
+                0 => [1.0, 0.0, 0.0, 0.0, 0.0],
+                _ if j + 1 == nz => [4.5 * h, 0.0, -h, -0.7 * h, -1.3 * h],
+                _ => [4.5 * h, -h, -h, -0.7 * h, -1.3 * h],
             }
-            a[0][k] = 4.5 * h;
-            a[1][k] = if j + 1 < nz { -h } else { 0.0 };
-            a[2][k] = -h;
-            a[3][k] = -0.7 * h;
-            a[4][k] = -1.3 * h;
-        }
-        a
+        };
+        core::array::from_fn(|c| (0..nt * nz).map(|k| node(k)[c]).collect())
     }
 
     #[test]
