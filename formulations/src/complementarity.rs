@@ -126,7 +126,7 @@ const MAX_STEP_HALVINGS: u32 = 30;
 
 /// Largest relative residual (in the merit's weighted norm) of the linear
 /// solve of a Newton step; the forcing term is `min(ETA_MAX, ‖F‖)`.
-const ETA_MAX: f64 = 1e-2;
+const ETA_MAX: f64 = 1e-1;
 
 /// Per-node arrays, carved out of the caller's memory.
 struct Buffers<'s, T> {
@@ -145,6 +145,8 @@ struct Buffers<'s, T> {
     slope: &'s mut [T],
     /// 1 where the primary unknown is `δr`, 0 where it is `δP`, for each node.
     primary_is_void: &'s mut [u8],
+    /// 1 on free nodes whose primary unknown is `δP` ([`Stencil::elliptic`]).
+    elliptic: &'s mut [u8],
     trial_p: &'s mut [T],
     trial_r: &'s mut [T],
 }
@@ -164,7 +166,7 @@ fn film_memory<T: Real, L: LinearSolver<T>>(linear: &L, grid: &Grid<T>, bordered
     let border = if bordered { 6 * n } else { 0 };
     let unknowns = n + 2;
     MemReq::reals(11 * n + border + unknowns * 2)
-        .and(MemReq::flags(n))
+        .and(MemReq::flags(2 * n))
         .and(linear.memory(grid))
         .and(gmres_memory(unknowns, L::KRYLOV_MAX))
 }
@@ -182,6 +184,7 @@ impl<'s, T: Real> Buffers<'s, T> {
             offset: mem.take_reals(n)?,
             slope: mem.take_reals(n)?,
             primary_is_void: mem.take_flags(n)?,
+            elliptic: mem.take_flags(n)?,
             trial_p: mem.take_reals(n)?,
             trial_r: mem.take_reals(n)?,
         })
@@ -196,6 +199,7 @@ impl<'s, T: Real> Buffers<'s, T> {
             z_prev: self.z_prev,
             theta_next: self.theta_next,
             theta_prev: self.theta_prev,
+            elliptic: self.elliptic,
         }
     }
 }
@@ -309,6 +313,7 @@ fn assemble<T: Real>(problem: &FilmProblem<'_, T>, p: &[T], r: &[T], buf: &mut B
                 buf.offset[k] = T::zero();
                 buf.slope[k] = T::zero();
                 buf.primary_is_void[k] = 0;
+                buf.elliptic[k] = 0;
                 continue;
             }
             let phi = fischer_burmeister(p[k], r[k]);
@@ -316,11 +321,13 @@ fn assemble<T: Real>(problem: &FilmProblem<'_, T>, p: &[T], r: &[T], buf: &mut B
             if b.abs() >= a.abs() {
                 // Primary δP, δr = (−Φ − a δP)/b.
                 buf.primary_is_void[k] = 0;
+                buf.elliptic[k] = 1;
                 buf.offset[k] = -phi / b;
                 buf.slope[k] = -a / b;
             } else {
                 // Primary δr, δP = (−Φ − b δr)/a.
                 buf.primary_is_void[k] = 1;
+                buf.elliptic[k] = 0;
                 buf.offset[k] = -phi / a;
                 buf.slope[k] = -b / a;
             }
@@ -457,7 +464,7 @@ impl<T: Real, L: LinearSolver<T>> CavitationModel<T> for Complementarity<L> {
 /// on `v = (v_u, v_x)`: `y = J_f⁻¹ v_u`, `δx = S⁻¹ (v_x − G y)`,
 /// `u = y − X δx`, with `S = E − G X` and `X = J_f⁻¹ B`.
 fn bordered_solve<T: Real, F: Factorization<T>>(
-    lu: &F,
+    lu: &mut F,
     border: Option<(&BorderBuffers<'_, T>, [[T; 2]; 2])>,
     v: &mut [T],
 ) -> Result<(), KernelError> {
@@ -634,11 +641,11 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
             }
             let pre = bb.as_ref().zip(pre_border);
             let weights = &*buf.weight;
-            let precondition = |v: &mut [T]| -> Result<(), KernelError> {
+            let mut precondition = |v: &mut [T]| -> Result<(), KernelError> {
                 for (k, vk) in v.iter_mut().enumerate() {
                     *vk /= row_weight(weights, k);
                 }
-                bordered_solve(&lu, pre, v)
+                bordered_solve(&mut lu, pre, v)
             };
             if fresh && L::REFRESH != Refresh::Preconditioner {
                 // An exact factorisation of this Jacobian: solve directly.

@@ -21,6 +21,7 @@ pub mod complementarity;
 pub mod greenwood_tripp;
 pub mod linear;
 pub mod linear_contact;
+pub mod multigrid;
 pub mod p_theta;
 
 pub use complementarity::Complementarity;

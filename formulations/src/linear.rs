@@ -46,6 +46,10 @@ pub struct Stencil<'a, T> {
     pub theta_next: &'a [T],
     /// `w_k`, coefficient of the circumferential neighbour `i − 1`.
     pub theta_prev: &'a [T],
+    /// 1 where the row's unknown is a pressure increment: an elliptic
+    /// (diffusion) row, the space multigrid coarsens; 0 for transport rows
+    /// (a void-fraction increment) and fixed nodes. Direct solvers ignore it.
+    pub elliptic: &'a [u8],
 }
 
 impl<T: Real> Stencil<'_, T> {
@@ -140,7 +144,15 @@ pub trait Factorization<T> {
     ///
     /// # Errors
     /// [`KernelError::Linear`] when nothing has been factored or `rhs` is short.
-    fn solve(&self, rhs: &mut [T]) -> Result<(), KernelError>;
+    fn solve(&mut self, rhs: &mut [T]) -> Result<(), KernelError>;
+}
+
+/// Checks that a right-hand side holds the `n` unknowns.
+///
+/// # Errors
+/// [`KernelError::BufferTooSmall`] when it is short.
+pub fn check_rhs<T>(rhs: &[T], n: usize) -> Result<(), KernelError> {
+    bigend_kernel::error::check_len("right-hand side", rhs, n)
 }
 
 /// The dense block-tridiagonal-cyclic LU ([`bigend_kernel::linalg`]).
@@ -174,13 +186,7 @@ impl<T: Real> LinearSolver<T> for BlockCyclic {
         T: 'w;
 
     fn memory(&self, grid: &Grid<T>) -> MemReq {
-        let (n, nt, nz) = (grid.len(), grid.n_theta(), grid.n_z());
-        MemReq::reals(
-            n.saturating_mul(nz)
-                .saturating_add(2 * n)
-                .saturating_add(block_cyclic_factor_len(nt, nz)),
-        )
-        .and(MemReq::indices(block_cyclic_pivots_len(nt, nz)))
+        Self::memory_for(grid.n_theta(), grid.n_z())
     }
 
     fn factors<'w, 'm: 'w>(
@@ -188,8 +194,34 @@ impl<T: Real> LinearSolver<T> for BlockCyclic {
         grid: &Grid<T>,
         memory: &mut Memory<'m, T>,
     ) -> Result<BlockCyclicFactors<'w, T>, KernelError> {
-        let (n, nt, nz) = (grid.len(), grid.n_theta(), grid.n_z());
-        memory.check(self.memory(grid))?;
+        Self::factors_for(grid.n_theta(), grid.n_z(), memory)
+    }
+}
+
+impl BlockCyclic {
+    /// [`LinearSolver::memory`] for an `n_theta × n_z` grid.
+    #[must_use]
+    pub const fn memory_for(n_theta: usize, n_z: usize) -> MemReq {
+        let n = n_theta.saturating_mul(n_z);
+        MemReq::reals(
+            n.saturating_mul(n_z)
+                .saturating_add(2 * n)
+                .saturating_add(block_cyclic_factor_len(n_theta, n_z)),
+        )
+        .and(MemReq::indices(block_cyclic_pivots_len(n_theta, n_z)))
+    }
+
+    /// [`LinearSolver::factors`] for an `n_theta × n_z` grid.
+    ///
+    /// # Errors
+    /// [`KernelError::BufferTooSmall`] when `memory` is short.
+    pub fn factors_for<'w, T: Real>(
+        n_theta: usize,
+        n_z: usize,
+        memory: &mut Memory<'w, T>,
+    ) -> Result<BlockCyclicFactors<'w, T>, KernelError> {
+        let (n, nt, nz) = (n_theta * n_z, n_theta, n_z);
+        memory.check(Self::memory_for(nt, nz))?;
         Ok(BlockCyclicFactors {
             n_theta: nt,
             n_z: nz,
@@ -236,7 +268,7 @@ impl<T: Real> Factorization<T> for BlockCyclicFactors<'_, T> {
         Ok(())
     }
 
-    fn solve(&self, rhs: &mut [T]) -> Result<(), KernelError> {
+    fn solve(&mut self, rhs: &mut [T]) -> Result<(), KernelError> {
         if !self.factored {
             return Err(LinalgError::NotFactored.into());
         }
@@ -290,6 +322,7 @@ mod tests {
             z_prev: &a[2],
             theta_next: &a[3],
             theta_prev: &a[4],
+            elliptic: &[],
         };
         let req = LinearSolver::<f64>::memory(&BlockCyclic, &grid);
         let (mut reals, mut idx) = (vec![0.0; req.reals], vec![0; req.indices]);

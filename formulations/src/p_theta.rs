@@ -538,9 +538,11 @@ mod tests {
     ) -> Result<Solved, KernelError> {
         let mut p = [0.0; N];
         let mut r = [0.0; N];
-        let (mut reals, mut indices, mut flags) = ([0.0; 16384], [0usize; N], [0u8; N]);
+        let (mut reals, mut indices, mut flags) = ([0.0; 16384], [0usize; N], [0u8; 2 * N]);
         let need = model.memory(problem.grid);
-        assert!(need.reals <= reals.len() && need.indices <= indices.len());
+        assert!(
+            need.reals <= reals.len() && need.indices <= indices.len() && need.flags <= flags.len()
+        );
         let report = model.solve(
             problem,
             &mut FilmFields {

@@ -1,13 +1,18 @@
-//! GMRES with right preconditioning on caller memory (no restarts).
+//! Flexible GMRES with right preconditioning on caller memory (no restarts).
 //!
-//! Solves `A x = b` from `x₀ = 0` (Saad & Schultz 1986). With the
-//! preconditioner `M ≈ A` applied on the right, the Arnoldi process builds
-//! an orthonormal basis `V_k` of the Krylov space of `A M⁻¹` started at
-//! `v₁ = b/β`, `β = ‖b‖₂` (modified Gram–Schmidt), and
+//! Solves `A x = b` from `x₀ = 0` (Saad & Schultz 1986; the flexible
+//! variant of Saad 1993). With the preconditioner `M ≈ A` applied on the
+//! right, the Arnoldi process builds an orthonormal basis `V_k` started at
+//! `v₁ = b/β`, `β = ‖b‖₂` (modified Gram–Schmidt), keeping the
+//! preconditioned vectors `z_i = M⁻¹ v_i`:
 //!
 //! ```text
-//! A M⁻¹ V_k = V_{k+1} H̄_k,      x_k = M⁻¹ V_k y_k,   y_k = argmin_y ‖β e₁ − H̄_k y‖₂,
+//! A Z_k = V_{k+1} H̄_k,      x_k = Z_k y_k,   y_k = argmin_y ‖β e₁ − H̄_k y‖₂.
 //! ```
+//!
+//! Keeping `Z_k` costs `k` more vectors and makes the iteration exact for a
+//! preconditioner that is not one fixed linear map (a multigrid cycle with
+//! Krylov steps of its own): each `z_i` is whatever `M⁻¹` returned.
 //!
 //! the least-squares problem being reduced by Givens rotations as the
 //! columns of the Hessenberg matrix `H̄_k` arrive, so that `|g_{k+1}|`, the
@@ -19,8 +24,8 @@
 //! the operator writes them, a caller that wants a weighted norm scales its
 //! rows (and undoes the scaling in `M`).
 //!
-//! Memory ([`gmres_memory`]): `max_iterations + 2` vectors of length `n`
-//! (the basis and one work vector) and `(max_iterations + 1)(max_iterations + 3)`
+//! Memory ([`gmres_memory`]): `2 max_iterations + 1` vectors of length `n`
+//! (the two bases) and `(max_iterations + 1)(max_iterations + 3)`
 //! scalars for `H̄`, the rotations and `g`.
 
 use crate::Real;
@@ -30,8 +35,16 @@ use crate::memory::{MemReq, Memory};
 /// Memory of [`gmres`] for `n` unknowns and at most `max_iterations` iterations.
 #[must_use]
 pub const fn gmres_memory(n: usize, max_iterations: usize) -> MemReq {
-    let m = max_iterations;
-    MemReq::reals((m + 2).saturating_mul(n).saturating_add((m + 1) * (m + 3)))
+    let m = if max_iterations == 0 {
+        1
+    } else {
+        max_iterations
+    };
+    MemReq::reals(
+        (2 * m + 1)
+            .saturating_mul(n)
+            .saturating_add((m + 1) * (m + 3)),
+    )
 }
 
 /// How a [`gmres`] solve ended.
@@ -69,7 +82,7 @@ pub fn gmres<T: Real, E: From<KernelError>>(
     check_len("GMRES solution", x, n)?;
     memory.check(gmres_memory(n, m))?;
     let basis = memory.take_reals((m + 1) * n)?;
-    let work = memory.take_reals(n)?;
+    let preconditioned = memory.take_reals(m * n)?;
     let hessenberg = memory.take_reals((m + 1) * m)?;
     let (cosines, sines, g) = (
         memory.take_reals(m)?,
@@ -95,11 +108,12 @@ pub fn gmres<T: Real, E: From<KernelError>>(
     let mut k = 0;
     let mut converged = false;
     while k < m {
-        work.copy_from_slice(&basis[k * n..(k + 1) * n]);
-        precondition(work)?;
+        let z = &mut preconditioned[k * n..(k + 1) * n];
+        z.copy_from_slice(&basis[k * n..(k + 1) * n]);
+        precondition(z)?;
         let (done, next) = basis.split_at_mut((k + 1) * n);
         let next = &mut next[..n];
-        apply(work, next)?;
+        apply(z, next)?;
         for i in 0..=k {
             let vi = &done[i * n..(i + 1) * n];
             let hij = dot(next, vi);
@@ -138,7 +152,7 @@ pub fn gmres<T: Real, E: From<KernelError>>(
             break;
         }
     }
-    // Back substitution for y (in g), then x = M⁻¹ V y.
+    // Back substitution for y (in g), then x = Z y.
     for i in (0..k).rev() {
         let mut yi = g[i];
         for j in i + 1..k {
@@ -147,14 +161,11 @@ pub fn gmres<T: Real, E: From<KernelError>>(
         let d = hessenberg[h(i, i)];
         g[i] = if d == T::zero() { T::zero() } else { yi / d };
     }
-    work.fill(T::zero());
     for (i, yi) in g[..k].iter().enumerate() {
-        for (w, v) in work.iter_mut().zip(&basis[i * n..(i + 1) * n]) {
-            *w += *yi * *v;
+        for (xj, z) in x.iter_mut().zip(&preconditioned[i * n..(i + 1) * n]) {
+            *xj += *yi * *z;
         }
     }
-    precondition(work)?;
-    x.copy_from_slice(work);
     Ok(KrylovReport {
         iterations: u32::try_from(k).unwrap_or(u32::MAX),
         relative_residual: g[k].abs() / beta,

@@ -11,6 +11,7 @@ mod contact;
 mod cycle;
 mod friction;
 mod inverse;
+mod linear_solvers;
 mod mass_balance;
 mod no_alloc;
 mod ocvirk;
