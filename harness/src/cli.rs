@@ -49,7 +49,7 @@ pub enum Command {
         out: Option<PathBuf>,
     },
     /// Run a case under every combination of the given formulations,
-    /// schemes, asperity and flow-factor models, print the results side by
+    /// schemes, asperity and flow-factor models and linear solvers, print the results side by
     /// side with their differences to the first run, and write
     /// DIR/comparison.json and DIR/LABEL/summary.json.
     #[command(group(ArgGroup::new("axes").required(true).multiple(true)))]
@@ -74,6 +74,11 @@ pub enum Command {
         /// needs surface.roughness in the case.
         #[arg(long, value_name = "NAMES", group = "axes")]
         flow_factors: Option<String>,
+        /// Linear solvers of the complementarity Newton to compare,
+        /// comma-separated (known: auto, block-cyclic, multigrid) [default:
+        /// the case's solver.linear].
+        #[arg(long, value_name = "NAMES", group = "axes")]
+        linear: Option<String>,
         /// Output folder [default: out/NAME/compare, NAME = case.name of the case file].
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
@@ -90,12 +95,14 @@ impl Command {
                 couette,
                 asperity,
                 flow_factors,
+                linear,
                 ..
             } => [
                 (Axis::Cavitation, cavitation),
                 (Axis::Couette, couette),
                 (Axis::Asperity, asperity),
                 (Axis::FlowFactors, flow_factors),
+                (Axis::Linear, linear),
             ]
             .into_iter()
             .filter_map(|(axis, list)| list.as_deref().map(|l| (axis, l)))

@@ -39,8 +39,8 @@ use serde::de::{DeserializeSeed, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::ser::{SerializeMap, Serializer};
 
 use crate::case::{
-    Asperity, COUETTE_SCHEMES, Case, CaseKind, Cavitation, FlowFactorModel, Plugin, couette_name,
-    parse_couette, two_digit_exponent,
+    Asperity, COUETTE_SCHEMES, Case, CaseKind, Cavitation, FlowFactorModel, Linear, Plugin,
+    couette_name, parse_couette, two_digit_exponent,
 };
 use crate::cycle::run_cycle;
 use crate::cycle_report::{CycleSummary, write_pressure_maps, write_timeseries};
@@ -59,15 +59,18 @@ pub enum Axis {
     Asperity,
     /// The average-flow model (`model.flow_factors`).
     FlowFactors,
+    /// The linear solver of the complementarity Newton (`solver.linear`).
+    Linear,
 }
 
 impl Axis {
     /// Every axis, in the order of the options and of the run labels.
-    pub const ALL: [Self; 4] = [
+    pub const ALL: [Self; 5] = [
         Self::Cavitation,
         Self::Couette,
         Self::Asperity,
         Self::FlowFactors,
+        Self::Linear,
     ];
 
     /// The axis name: the option is `--<name>`, the key in `comparison.json`
@@ -78,6 +81,7 @@ impl Axis {
             Self::Couette => "couette",
             Self::Asperity => "asperity",
             Self::FlowFactors => "flow-factors",
+            Self::Linear => "linear",
         }
     }
 
@@ -88,6 +92,7 @@ impl Axis {
             Self::Couette => "solver.couette",
             Self::Asperity => "model.asperity",
             Self::FlowFactors => "model.flow_factors",
+            Self::Linear => "solver.linear",
         }
     }
 
@@ -101,6 +106,7 @@ impl Axis {
             Self::Couette => parse_couette(name).map(AxisValue::Couette),
             Self::Asperity => Asperity::parse(name).map(AxisValue::Asperity),
             Self::FlowFactors => FlowFactorModel::parse(name).map(AxisValue::FlowFactors),
+            Self::Linear => Linear::parse(name).map(AxisValue::Linear),
         }
     }
 
@@ -111,6 +117,7 @@ impl Axis {
             Self::Couette => COUETTE_SCHEMES.map(couette_name).to_vec(),
             Self::Asperity => Asperity::ALL.map(Asperity::name).to_vec(),
             Self::FlowFactors => FlowFactorModel::ALL.map(FlowFactorModel::name).to_vec(),
+            Self::Linear => Linear::ALL.map(Linear::name).to_vec(),
         }
     }
 
@@ -121,6 +128,7 @@ impl Axis {
             Self::Couette => AxisValue::Couette(case.solver.couette),
             Self::Asperity => AxisValue::Asperity(case.asperity),
             Self::FlowFactors => AxisValue::FlowFactors(case.flow_factors),
+            Self::Linear => AxisValue::Linear(case.solver.linear),
         }
     }
 }
@@ -136,6 +144,8 @@ pub enum AxisValue {
     Asperity(Asperity),
     /// An average-flow model.
     FlowFactors(FlowFactorModel),
+    /// A linear solver.
+    Linear(Linear),
 }
 
 impl AxisValue {
@@ -146,6 +156,7 @@ impl AxisValue {
             Self::Couette(_) => Axis::Couette,
             Self::Asperity(_) => Axis::Asperity,
             Self::FlowFactors(_) => Axis::FlowFactors,
+            Self::Linear(_) => Axis::Linear,
         }
     }
 
@@ -156,6 +167,7 @@ impl AxisValue {
             Self::Couette(s) => couette_name(s),
             Self::Asperity(a) => a.name(),
             Self::FlowFactors(f) => f.name(),
+            Self::Linear(l) => l.name(),
         }
     }
 
@@ -166,6 +178,7 @@ impl AxisValue {
             Self::Couette(s) => case.solver.couette = s,
             Self::Asperity(a) => case.asperity = a,
             Self::FlowFactors(f) => case.flow_factors = f,
+            Self::Linear(l) => case.solver.linear = l,
         }
     }
 }
@@ -213,7 +226,7 @@ pub fn surface_plugins(axes: &[AxisValues]) -> Vec<Plugin> {
         .filter_map(|v| match *v {
             AxisValue::Asperity(a) => Some(Plugin::Asperity(a)),
             AxisValue::FlowFactors(f) => Some(Plugin::FlowFactors(f)),
-            AxisValue::Cavitation(_) | AxisValue::Couette(_) => None,
+            AxisValue::Cavitation(_) | AxisValue::Couette(_) | AxisValue::Linear(_) => None,
         })
         .collect()
 }
@@ -267,14 +280,16 @@ pub fn variants(base: &Case, axes: &[AxisValues]) -> Vec<Variant> {
 /// labels; listed per run in the cost block, not compared as quantities.
 /// Keys absent from a summary (the load-balance counts of a prescribed
 /// position) are left out.
-pub const COST_KEYS: [(&str, &str); 9] = [
+pub const COST_KEYS: [(&str, &str); 11] = [
     ("wall_time_s", "wall time [s]"),
     ("newton_iterations", "film iterations"),
+    ("krylov_iterations", "GMRES iterations"),
     ("load_balance_iterations", "load-balance iterations"),
     ("film_solves", "film solves"),
     ("film_iterations_total", "film iterations (all solves)"),
     ("total_newton_iterations", "film iterations (cycle)"),
     ("total_factorizations", "factorisations (cycle)"),
+    ("total_krylov_iterations", "GMRES iterations (cycle)"),
     ("total_film_solves", "film solves (cycle)"),
     ("step_halvings", "step halvings"),
 ];

@@ -20,7 +20,6 @@ use std::io::IsTerminal as _;
 use std::path::Path;
 use std::time::Instant;
 
-use bigend_formulations::{Complementarity, PTheta};
 use bigend_kernel::KernelError;
 use bigend_kernel::bearing::{Bearing, SupplySpec};
 use bigend_kernel::models::{AsperityModel, CavitationModel};
@@ -28,10 +27,12 @@ use bigend_kernel::stepper::{StepInputs, StepReport, StepState, StepTarget, Step
 use bigend_kernel::workspace::Workspace;
 use serde::Serialize;
 
-use crate::case::{Asperity, Case, Cavitation, CycleInput, FlowFactorModel, GridSize, SupplyKind};
+use crate::case::{
+    Asperity, Case, Cavitation, CycleInput, FlowFactorModel, GridSize, Linear, SupplyKind,
+};
 
 use crate::error::Error;
-use crate::setup::{self, Contact};
+use crate::setup::{self, CavitationJob, Contact};
 use crate::solve::{SolveError, check_memory};
 
 /// One row of `timeseries.csv`: the state at the end of one crank-angle step.
@@ -93,6 +94,8 @@ pub struct CycleOutcome {
     pub grid: GridSize,
     /// The formulation used.
     pub cavitation: Cavitation,
+    /// The linear solver of the complementarity Newton (`None` for p-θ).
+    pub linear: Option<Linear>,
     /// The asperity model used.
     pub asperity: Asperity,
     /// The average-flow model used.
@@ -113,6 +116,8 @@ pub struct CycleOutcome {
     pub total_newton_iterations: u64,
     /// Film-Jacobian factorisations over all steps of all cycles.
     pub total_factorizations: u64,
+    /// GMRES iterations over all steps of all cycles.
+    pub total_krylov_iterations: u64,
     /// Film solves over all steps (1 per step for the monolithic balance).
     pub total_film_solves: u64,
     /// Steps retried as two half steps.
@@ -160,12 +165,13 @@ pub fn run_cycle(
             Ok(contact)
         })
         .map_err(|e| fail("surface".into(), String::new(), e))?;
-    let outcome = match case.cavitation {
-        Cavitation::Complementarity => {
-            with_contact(case, cycle, grid, Complementarity::new(), contact)
-        }
-        Cavitation::PTheta => with_contact(case, cycle, grid, PTheta::default(), contact),
+    let job = CycleJob {
+        case,
+        cycle,
+        grid,
+        contact,
     };
+    let outcome = setup::with_cavitation(case, grid, job);
     outcome.map_err(|(failure, source)| match failure {
         Some(f) => fail(
             "cycle".into(),
@@ -186,17 +192,30 @@ pub fn run_cycle(
 
 type RunResult = Result<CycleOutcome, (Option<StepFailure>, SolveError)>;
 
-fn with_contact<C: CavitationModel<f64>>(
-    case: &Case,
-    cycle: &CycleInput,
+/// A cycle run waiting for its cavitation model.
+struct CycleJob<'c> {
+    case: &'c Case,
+    cycle: &'c CycleInput,
     grid: GridSize,
-    cavitation: C,
     contact: Contact,
-) -> RunResult {
-    match contact {
-        Contact::None(a) => run_with(case, cycle, grid, cavitation, a),
-        Contact::GreenwoodTripp(a) => run_with(case, cycle, grid, cavitation, a),
-        Contact::Linear(a) => run_with(case, cycle, grid, cavitation, a),
+}
+
+impl CavitationJob for CycleJob<'_> {
+    type Output = RunResult;
+
+    /// The second level of the dispatch: the asperity model.
+    fn run<C: CavitationModel<f64>>(self, cavitation: C) -> RunResult {
+        let Self {
+            case,
+            cycle,
+            grid,
+            contact,
+        } = self;
+        match contact {
+            Contact::None(a) => run_with(case, cycle, grid, cavitation, a),
+            Contact::GreenwoodTripp(a) => run_with(case, cycle, grid, cavitation, a),
+            Contact::Linear(a) => run_with(case, cycle, grid, cavitation, a),
+        }
     }
 }
 
@@ -260,6 +279,7 @@ impl<C, A> Drive<'_, C, A> {
 struct Counts {
     iterations: u64,
     factorizations: u64,
+    krylov_iterations: u64,
     film_solves: u64,
 }
 
@@ -287,6 +307,7 @@ impl<C: CavitationModel<f64>, A: AsperityModel<f64>> Drive<'_, C, A> {
                 stepper.commit(self.bearing, state);
                 counts.iterations += u64::from(report.balance.film_iterations);
                 counts.factorizations += u64::from(report.balance.factorizations);
+                counts.krylov_iterations += u64::from(report.balance.krylov_iterations);
                 counts.film_solves += u64::from(report.balance.film_solves);
                 Ok(report)
             }
@@ -404,6 +425,7 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
                 })?;
             totals.iterations += counts.iterations;
             totals.factorizations += counts.factorizations;
+            totals.krylov_iterations += counts.krylov_iterations;
             totals.film_solves += counts.film_solves;
             rows.push(row(to, &report, counts.iterations));
             for (sum, p) in film_sum.iter_mut().zip(state.film.pressure.iter()) {
@@ -445,6 +467,7 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     Ok(CycleOutcome {
         grid,
         cavitation: case.cavitation,
+        linear: setup::linear_solver(case, grid),
         asperity: case.asperity,
         flow_factors: case.flow_factors,
         clearance: c,
@@ -455,6 +478,7 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         periodic: periodicity_error <= cycle.periodicity_tolerance,
         total_newton_iterations: totals.iterations,
         total_factorizations: totals.factorizations,
+        total_krylov_iterations: totals.krylov_iterations,
         total_film_solves: totals.film_solves,
         step_halvings: drive.halvings,
         wall_time: start.elapsed(),

@@ -9,10 +9,11 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::case::{Case, couette_name, integrator_name};
+use crate::case::{Case, Linear, couette_name, integrator_name};
 use crate::cycle::{CycleOutcome, CycleRow};
 use crate::error::Error;
 use crate::report::create_dir;
+use crate::report::linear_note;
 
 /// The content of `summary.json` for one cycle run (SI units unless the key
 /// says otherwise; crank angles in degrees of the 720° cycle).
@@ -26,6 +27,9 @@ pub struct CycleSummary {
     pub kind: &'static str,
     /// Cavitation formulation.
     pub cavitation: &'static str,
+    /// Linear solver of the complementarity Newton (`solver.linear` resolved
+    /// for the grid; `"none"` for p-θ).
+    pub linear_solver: &'static str,
     /// Asperity contact model.
     pub asperity: &'static str,
     /// Average-flow model.
@@ -72,6 +76,8 @@ pub struct CycleSummary {
     pub total_newton_iterations: u64,
     /// Film-Jacobian factorisations over all steps.
     pub total_factorizations: u64,
+    /// GMRES iterations over all steps (0 for direct solves).
+    pub total_krylov_iterations: u64,
     /// Film solves over all steps (one per step for the monolithic balance).
     pub total_film_solves: u64,
     /// Steps retried as two half steps.
@@ -104,6 +110,7 @@ impl CycleSummary {
             case_file: file.display().to_string(),
             kind: case.kind.name(),
             cavitation: outcome.cavitation.name(),
+            linear_solver: outcome.linear.map_or("none", Linear::name),
             asperity: outcome.asperity.name(),
             flow_factors: outcome.flow_factors.name(),
             couette: couette_name(case.solver.couette),
@@ -133,6 +140,7 @@ impl CycleSummary {
             periodic: outcome.periodic,
             total_newton_iterations: outcome.total_newton_iterations,
             total_factorizations: outcome.total_factorizations,
+            total_krylov_iterations: outcome.total_krylov_iterations,
             total_film_solves: outcome.total_film_solves,
             step_halvings: outcome.step_halvings,
             wall_time_s: outcome.wall_time.as_secs_f64(),
@@ -198,12 +206,16 @@ impl CycleSummary {
                 self.total_newton_iterations, self.total_factorizations
             ),
         );
+        if self.total_krylov_iterations > 0 {
+            line("GMRES iterations", self.total_krylov_iterations.to_string());
+        }
         line("step halvings", self.step_halvings.to_string());
         line("wall time", format!("{:.3} s", self.wall_time_s));
         format!(
-            "{} (cycle, {}, asperity {}, flow factors {}, {} {}°, {:.0} rpm)\n{t}",
+            "{} (cycle, {}{}, asperity {}, flow factors {}, {} {}°, {:.0} rpm)\n{t}",
             self.case,
             self.cavitation,
+            linear_note(self.linear_solver),
             self.asperity,
             self.flow_factors,
             self.integrator,

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::case::{Asperity, Case, FlowFactorModel, SteadyTarget, couette_name};
+use crate::case::{Asperity, Case, FlowFactorModel, Linear, SteadyTarget, couette_name};
 use crate::error::Error;
 use crate::solve::Outcome;
 
@@ -42,6 +42,9 @@ pub struct Summary {
     pub prescribed: &'static str,
     /// Cavitation formulation.
     pub cavitation: &'static str,
+    /// Linear solver of the complementarity Newton (`solver.linear` resolved
+    /// for the grid; `"none"` for p-θ).
+    pub linear_solver: &'static str,
     /// Asperity contact model (`model.asperity`).
     pub asperity: &'static str,
     /// Average-flow model (`model.flow_factors`).
@@ -113,6 +116,8 @@ pub struct Summary {
     pub cavitated_fraction: f64,
     /// Newton iterations (or sweeps) of the (final) film solve.
     pub newton_iterations: u32,
+    /// GMRES iterations of the (final) film solve (0 for direct solves).
+    pub krylov_iterations: u32,
     /// Final scaled mass residual of the film solve (dimensionless).
     pub mass_residual: f64,
     /// Final complementarity residual of the film solve (dimensionless).
@@ -153,6 +158,7 @@ impl Summary {
                 SteadyTarget::Load { .. } => "load",
             },
             cavitation: outcome.cavitation.name(),
+            linear_solver: outcome.linear.map_or("none", Linear::name),
             asperity: outcome.asperity.name(),
             flow_factors: outcome.flow_factors.name(),
             couette: couette_name(case.solver.couette),
@@ -190,6 +196,7 @@ impl Summary {
             inlet_flow_m3s: s.inlet_flow,
             cavitated_fraction: s.cavitated_fraction,
             newton_iterations: s.film.iterations,
+            krylov_iterations: s.film.krylov_iterations,
             mass_residual: s.film.mass_residual,
             complementarity_residual: s.film.complementarity_residual,
             operating_clearance_m: s.clearance,
@@ -270,6 +277,9 @@ impl Summary {
         row("operating clearance", sci(self.operating_clearance_m), "m");
         // Newton iterations (complementarity) or relaxation sweeps (p-θ).
         row("film iterations", self.newton_iterations.to_string(), "");
+        if self.krylov_iterations > 0 {
+            row("GMRES iterations", self.krylov_iterations.to_string(), "");
+        }
         row("mass residual", sci(self.mass_residual), "");
         row(
             "complementarity residual",
@@ -300,9 +310,24 @@ impl Summary {
             format!(", flow factors {}", self.flow_factors)
         };
         format!(
-            "{} ({}, {}{asperity}{flow_factors}, couette {}, prescribed {})\n{t}",
-            self.case, self.kind, self.cavitation, self.couette, self.prescribed
+            "{} ({}, {}{}{asperity}{flow_factors}, couette {}, prescribed {})\n{t}",
+            self.case,
+            self.kind,
+            self.cavitation,
+            linear_note(self.linear_solver),
+            self.couette,
+            self.prescribed
         )
+    }
+}
+
+/// ` (multigrid)` after the formulation in a headline, nothing for the
+/// block-cyclic default or p-θ.
+pub fn linear_note(linear_solver: &str) -> String {
+    if linear_solver == Linear::BlockCyclic.name() || linear_solver == "none" {
+        String::new()
+    } else {
+        format!(" ({linear_solver})")
     }
 }
 

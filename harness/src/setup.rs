@@ -2,8 +2,9 @@
 //! settings, operating point, start positions; and from kernel errors back to
 //! case keys.
 
-use bigend_formulations::LinearContact;
 use bigend_formulations::greenwood_tripp::GreenwoodTripp;
+use bigend_formulations::multigrid::Multigrid;
+use bigend_formulations::{Complementarity, LinearContact, PTheta};
 use bigend_kernel::bearing::{Bearing, BearingSpec, OperatingPoint, SupplySpec};
 use bigend_kernel::film::{LoadBalance, SolverSettings};
 use bigend_kernel::flow_factors::FlowFactors;
@@ -12,7 +13,8 @@ use bigend_kernel::models::{AsperityModel, CavitationModel, NoContact, NoDamage}
 use bigend_kernel::{InputField, KernelError, Solver};
 
 use crate::case::{
-    Asperity, Case, FlowFactorModel, GridSize, Plugin, SteadyInput, SteadyTarget, SupplyKind,
+    Asperity, Case, Cavitation, FlowFactorModel, GridSize, Linear, Plugin, SteadyInput,
+    SteadyTarget, SupplyKind,
 };
 use crate::solve::SolveError;
 
@@ -24,6 +26,36 @@ pub const LOAD_START_LEAD_DEG: f64 = 45.0;
 /// Reference speed (rad/s) of the non-dimensionalisation when the journal
 /// does not rotate (`speed_rpm = 0`).
 pub const STANDSTILL_REFERENCE_SPEED: f64 = 1.0;
+
+/// A job generic over the cavitation model, which [`with_cavitation`] runs
+/// with the model the case names: run-time names pick compile-time models.
+pub trait CavitationJob {
+    /// What the job returns.
+    type Output;
+    /// Runs the job with `cavitation`.
+    fn run<C: CavitationModel<f64>>(self, cavitation: C) -> Self::Output;
+}
+
+/// The linear solver a complementarity run of `case` on `grid` uses
+/// (`solver.linear` resolved for the grid), `None` for p-θ.
+pub fn linear_solver(case: &Case, grid: GridSize) -> Option<Linear> {
+    (case.cavitation == Cavitation::Complementarity).then(|| {
+        case.solver
+            .linear
+            .resolve(grid.circumferential * grid.axial)
+    })
+}
+
+/// Runs `job` with the case's cavitation formulation, and for
+/// complementarity the linear solver [`linear_solver`] picks: the first
+/// level of the dispatch (the asperity model is the second).
+pub fn with_cavitation<J: CavitationJob>(case: &Case, grid: GridSize, job: J) -> J::Output {
+    match linear_solver(case, grid) {
+        None => job.run(PTheta::default()),
+        Some(Linear::Auto | Linear::BlockCyclic) => job.run(Complementarity::new()),
+        Some(Linear::Multigrid) => job.run(Complementarity::with_linear(Multigrid)),
+    }
+}
 
 /// The kernel's bearing data for `case`.
 pub fn bearing_spec(case: &Case) -> BearingSpec<f64> {

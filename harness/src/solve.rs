@@ -25,7 +25,6 @@ use core::time::Duration;
 use std::path::Path;
 use std::time::Instant;
 
-use bigend_formulations::{Complementarity, PTheta};
 use bigend_kernel::bearing::SteadySolution;
 use bigend_kernel::memory::MemReq;
 use bigend_kernel::models::{AsperityModel, CavitationModel};
@@ -33,10 +32,11 @@ use bigend_kernel::workspace::Workspace;
 use bigend_kernel::{InputField, KernelError};
 
 use crate::case::{
-    Asperity, Case, CaseKind, Cavitation, FlowFactorModel, GridSize, SteadyInput, SteadyTarget,
+    Asperity, Case, CaseKind, Cavitation, FlowFactorModel, GridSize, Linear, SteadyInput,
+    SteadyTarget,
 };
 use crate::error::Error;
-use crate::setup::{self, Contact, MissingSurface};
+use crate::setup::{self, CavitationJob, Contact, MissingSurface};
 
 /// Largest solver memory (film fields and scratch) a run may allocate, bytes.
 pub const MAX_SOLVER_BYTES: u64 = 8 << 30;
@@ -99,6 +99,8 @@ pub struct Outcome {
     pub grid: GridSize,
     /// The formulation used.
     pub cavitation: Cavitation,
+    /// The linear solver of the complementarity Newton (`None` for p-θ).
+    pub linear: Option<Linear>,
     /// The asperity model used.
     pub asperity: Asperity,
     /// The average-flow model used.
@@ -126,23 +128,39 @@ pub struct Outcome {
 pub fn solve_steady(case: &Case, grid: GridSize) -> Result<Outcome, SolveError> {
     let contact = Contact::of(case)?;
     setup::average_flow(case)?;
-    match case.cavitation {
-        Cavitation::Complementarity => with_contact(case, grid, Complementarity::new(), contact),
-        Cavitation::PTheta => with_contact(case, grid, PTheta::default(), contact),
-    }
+    setup::with_cavitation(
+        case,
+        grid,
+        SteadyJob {
+            case,
+            grid,
+            contact,
+        },
+    )
 }
 
-/// The second level of the dispatch: the asperity model.
-fn with_contact<C: CavitationModel<f64>>(
-    case: &Case,
+/// A steady solve waiting for its cavitation model.
+struct SteadyJob<'c> {
+    case: &'c Case,
     grid: GridSize,
-    cavitation: C,
     contact: Contact,
-) -> Result<Outcome, SolveError> {
-    match contact {
-        Contact::None(a) => solve_with(case, grid, cavitation, a),
-        Contact::GreenwoodTripp(a) => solve_with(case, grid, cavitation, a),
-        Contact::Linear(a) => solve_with(case, grid, cavitation, a),
+}
+
+impl CavitationJob for SteadyJob<'_> {
+    type Output = Result<Outcome, SolveError>;
+
+    /// The second level of the dispatch: the asperity model.
+    fn run<C: CavitationModel<f64>>(self, cavitation: C) -> Self::Output {
+        let Self {
+            case,
+            grid,
+            contact,
+        } = self;
+        match contact {
+            Contact::None(a) => solve_with(case, grid, cavitation, a),
+            Contact::GreenwoodTripp(a) => solve_with(case, grid, cavitation, a),
+            Contact::Linear(a) => solve_with(case, grid, cavitation, a),
+        }
     }
 }
 
@@ -207,6 +225,7 @@ pub fn solve_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     Ok(Outcome {
         grid,
         cavitation: case.cavitation,
+        linear: setup::linear_solver(case, grid),
         asperity: case.asperity,
         flow_factors: case.flow_factors,
         steady,

@@ -6,6 +6,8 @@ use core::fmt;
 use bigend_kernel::film::CouetteScheme;
 use bigend_kernel::grid::AxialBoundary;
 
+use super::plugins::Linear;
+
 /// Largest circumferential node count accepted (keeps the solver memory bounded).
 pub const MAX_CIRCUMFERENTIAL: usize = 100_000;
 /// Largest axial node count accepted (keeps the solver memory bounded).
@@ -121,6 +123,8 @@ pub struct SolverInput {
     pub load_tolerance: f64,
     /// Discretisation of the Couette flux (`solver.couette`).
     pub couette: CouetteScheme,
+    /// Linear solver of the complementarity Newton (`solver.linear`).
+    pub linear: Linear,
 }
 
 impl Default for SolverInput {
@@ -131,6 +135,7 @@ impl Default for SolverInput {
             max_iterations: k.max_iterations,
             load_tolerance: k.load_tolerance,
             couette: k.couette,
+            linear: Linear::default(),
         }
     }
 }

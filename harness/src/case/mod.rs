@@ -46,8 +46,9 @@ pub use input::{
 pub(crate) use issue::two_digit_exponent;
 pub use issue::{CaseIssue, fmt_number};
 pub use plugins::{
-    Asperity, CAVITATED_SHEAR_CHOICES, COUETTE_SCHEMES, Cavitation, F52_CHOICES, FlowFactorModel,
-    Plugin, ROUGH_SURFACE_CHOICES, RoughSurfaces, SURFACE_KEYS, couette_name, parse_couette,
+    AUTO_MULTIGRID_NODES, Asperity, CAVITATED_SHEAR_CHOICES, COUETTE_SCHEMES, Cavitation,
+    F52_CHOICES, FlowFactorModel, Linear, Plugin, ROUGH_SURFACE_CHOICES, RoughSurfaces,
+    SURFACE_KEYS, couette_name, parse_couette,
 };
 pub use surface::{FlowFactorInput, GreenwoodTrippInput, LinearInput, SurfaceInput};
 

@@ -3,6 +3,8 @@
 //! [`SURFACE_KEYS`], the choice tables of `[surface]` and the Couette schemes.
 
 use bigend_formulations::greenwood_tripp::{F52, GreenwoodTripp};
+use bigend_formulations::linear::{BlockCyclic, LinearSolver};
+use bigend_formulations::multigrid::Multigrid;
 use bigend_formulations::{Complementarity, LinearContact, PTheta};
 use bigend_kernel::KernelError;
 use bigend_kernel::bearing::CavitatedShear;
@@ -54,6 +56,60 @@ impl Cavitation {
     /// `unknown formulation "foo" (known: complementarity, p-theta)`.
     pub fn parse(name: &str) -> Result<Self, String> {
         parse_named(&Self::ALL, Self::name, "formulation", name)
+    }
+}
+
+/// The linear solver of the complementarity Newton (`solver.linear`).
+///
+/// Adding a solver: a variant here, its entry in [`Linear::ALL`] and
+/// [`Linear::name`], and one arm in [`crate::setup::with_cavitation`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Linear {
+    /// [`Linear::BlockCyclic`] up to [`AUTO_MULTIGRID_NODES`] nodes, else
+    /// [`Linear::Multigrid`].
+    #[default]
+    Auto,
+    /// Dense block-cyclic LU, direct ([`bigend_formulations::linear::BlockCyclic`]).
+    BlockCyclic,
+    /// Aggregation multigrid preconditioning GMRES
+    /// ([`bigend_formulations::multigrid::Multigrid`]).
+    Multigrid,
+}
+
+/// Grids of more nodes than this run on multigrid under `solver.linear =
+/// "auto"`: the crossover measured on the default bearing (cold steady
+/// solves, docs/performance.md).
+pub const AUTO_MULTIGRID_NODES: usize = 4000;
+
+impl Linear {
+    /// Every choice.
+    pub const ALL: [Self; 3] = [Self::Auto, Self::BlockCyclic, Self::Multigrid];
+
+    /// The name used in case files (the solver's `LinearSolver::NAME`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Auto => "auto",
+            Self::BlockCyclic => <BlockCyclic as LinearSolver<f64>>::NAME,
+            Self::Multigrid => <Multigrid as LinearSolver<f64>>::NAME,
+        }
+    }
+
+    /// The solver this choice runs on a grid of `nodes` nodes (never `Auto`).
+    pub fn resolve(self, nodes: usize) -> Self {
+        match self {
+            Self::Auto if nodes > AUTO_MULTIGRID_NODES => Self::Multigrid,
+            Self::Auto => Self::BlockCyclic,
+            other => other,
+        }
+    }
+
+    /// The choice called `name`, or the one-line message for an unknown name
+    /// (`solver.linear`, `--linear`).
+    ///
+    /// # Errors
+    /// `unknown linear solver "foo" (known: auto, block-cyclic, multigrid)`.
+    pub fn parse(name: &str) -> Result<Self, String> {
+        parse_named(&Self::ALL, Self::name, "linear solver", name)
     }
 }
 
