@@ -3,8 +3,10 @@
 //! test binary's global allocator counts every allocation
 //! (`allocation-counter`), and the count over 40 steps must be zero, for a
 //! prescribed load (the bordered Newton or the outer iteration) and a
-//! prescribed position, with moving supplies, under both formulations.
+//! prescribed position, with moving supplies, under both formulations and
+//! both linear solvers of the complementarity Newton.
 
+use bigend_formulations::multigrid::Multigrid;
 use bigend_formulations::{Complementarity, PTheta};
 use bigend_kernel::bearing::SupplySpec;
 use bigend_kernel::models::CavitationModel;
@@ -70,6 +72,11 @@ fn steps_allocate_nothing<C: CavitationModel<f64>>(model: C) {
 #[test]
 fn complementarity_steps_allocate_nothing() {
     steps_allocate_nothing(Complementarity::new());
+}
+
+#[test]
+fn multigrid_complementarity_steps_allocate_nothing() {
+    steps_allocate_nothing(Complementarity::with_linear(Multigrid));
 }
 
 #[test]
