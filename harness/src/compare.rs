@@ -904,6 +904,7 @@ mod tests {
                 AxisValue::Couette(CouetteScheme::Upwind),
                 AxisValue::Asperity(Asperity::None),
                 AxisValue::FlowFactors(FlowFactorModel::None),
+                AxisValue::Linear(Linear::Auto),
             ]
         );
         assert_eq!(variants(&base(), &[])[0].case, base());
@@ -1053,6 +1054,7 @@ mod tests {
         let cycle = crate::cycle::CycleOutcome {
             grid: case.grid,
             cavitation: case.cavitation,
+            linear: None,
             asperity: case.asperity,
             flow_factors: case.flow_factors,
             clearance: 1e-5,
@@ -1068,6 +1070,7 @@ mod tests {
             periodic: false,
             total_newton_iterations: 1,
             total_factorizations: 1,
+            total_krylov_iterations: 1,
             total_film_solves: 1,
             step_halvings: 0,
             wall_time: core::time::Duration::ZERO,

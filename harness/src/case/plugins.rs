@@ -79,7 +79,7 @@ pub enum Linear {
 /// Grids of more nodes than this run on multigrid under `solver.linear =
 /// "auto"`: the crossover measured on the default bearing (cold steady
 /// solves, docs/performance.md).
-pub const AUTO_MULTIGRID_NODES: usize = 4000;
+pub const AUTO_MULTIGRID_NODES: usize = 1024;
 
 impl Linear {
     /// Every choice.

@@ -3,7 +3,9 @@ use bigend_kernel::grid::AxialBoundary;
 use bigend_kernel::supply::MAX_SUPPLIES;
 
 use crate::case::tests::{BASE, issue, issue_at, with};
-use crate::case::{Case, Cavitation, GridSize, Profile, SolverInput, SteadyTarget, SupplyKind};
+use crate::case::{
+    Case, Cavitation, GridSize, Linear, Profile, SolverInput, SteadyTarget, SupplyKind,
+};
 
 #[test]
 fn base_case_parses_with_defaults() {
@@ -67,6 +69,7 @@ tolerance = 1e-9
 max_iterations = 50
 load_tolerance = 1e-8
 couette = "upwind"
+linear = "multigrid"
 [steady]
 speed_rpm = -2000
 load_n = [0.0, 1500]
@@ -96,6 +99,7 @@ angle_deg = 270
             max_iterations: 50,
             load_tolerance: 1e-8,
             couette: CouetteScheme::Upwind,
+            linear: Linear::Multigrid,
         }
     );
     assert_eq!(
