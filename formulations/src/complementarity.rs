@@ -61,7 +61,7 @@
 
 use bigend_kernel::Real;
 use bigend_kernel::coupled::{BorderedFilm, CoupledReport, solve_outer, solve2, wall_cap};
-use bigend_kernel::error::{KernelError, Solver};
+use bigend_kernel::error::{InputField, KernelError, Solver};
 use bigend_kernel::film::{
     FilmFields, FilmProblem, FilmReport, LoadBalance, apply_dirichlet, fischer_burmeister,
     for_each_face, node_residual, prepare_fields, residual_norms,
@@ -488,6 +488,17 @@ fn bordered_solve<T: Real, F: Factorization<T>>(
     Ok(())
 }
 
+/// Whether `e` says the journal position reached the bore wall.
+fn at_wall(e: &KernelError) -> bool {
+    matches!(
+        e,
+        KernelError::FilmCollapse { .. }
+            | KernelError::InvalidInput {
+                field: InputField::Eccentricity
+            }
+    )
+}
+
 /// `y += c₀ a₀ + c₁ a₁` for the two columns `a` and weights `c`.
 fn add_columns<T: Real>(y: &mut [T], a: [&[T]; 2], c: [T; 2]) {
     for ((yk, a0), a1) in y.iter_mut().zip(a[0]).zip(a[1]) {
@@ -527,8 +538,11 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
     let tol = settings.tolerance;
     let tol_load = border.tolerance();
     // The load residual relative to the load: O(1) at the start like the
-    // film residuals, and ≤ load_tolerance at convergence.
-    let load_weight = T::one() / border.load_magnitude().max(tol_load);
+    // film residuals, and ≤ load_tolerance at convergence; counted as often
+    // as there are nodes, so that the film's sum of squares, which grows
+    // with the node count, does not veto the journal's moves on fine grids.
+    let nodes: T = cst(n as f64);
+    let load_weight = nodes.sqrt() / border.load_magnitude().max(tol_load);
     // A cold start: the border joins once the film at the start position
     // has settled. A warm start (the last converged step): coupled at once.
     let mut coupled = bordered && border.warm();
@@ -577,7 +591,19 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
         let active = bb.as_mut().filter(|_| coupled);
         if let Some(bb) = active {
             let [c0, c1] = &mut bb.columns;
-            schur_e = border.jacobian(p, r, [&mut **c0, &mut **c1])?;
+            schur_e = match border.jacobian(p, r, [&mut **c0, &mut **c1]) {
+                Ok(e) => e,
+                // The position's difference quotient reaches the wall: the
+                // linearisation is unavailable here, as after a stall.
+                Err(e) if at_wall(&e) => {
+                    return Ok(Newton::Stalled {
+                        iterations,
+                        factorizations,
+                        krylov_iterations,
+                    });
+                }
+                Err(e) => return Err(e),
+            };
             // Load rows through the elimination: δP_k = a_k + b_k u_k.
             let f = border.residual(p);
             let mut rhs = [-f[0], -f[1]];
