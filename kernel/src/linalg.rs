@@ -197,6 +197,27 @@ fn sub_scaled<T: RealField + Copy>(dst: &mut [T], alpha: T, src: &[T]) {
     }
 }
 
+/// `Σ x_j y_j` over the common length, accumulated in eight interleaved
+/// partial sums (lane `j mod 8`) that are added pairwise at the end, so the
+/// loop vectorises. The order is fixed, so the result is deterministic.
+#[inline]
+fn dot<T: RealField + Copy>(x: &[T], y: &[T]) -> T {
+    let len = x.len().min(y.len());
+    let (xs, ys) = (x[..len].chunks_exact(8), y[..len].chunks_exact(8));
+    let mut tail = T::zero();
+    for (&a, &b) in xs.remainder().iter().zip(ys.remainder()) {
+        tail += a * b;
+    }
+    let mut acc = [T::zero(); 8];
+    for (a, b) in xs.zip(ys) {
+        for j in 0..8 {
+            acc[j] += a[j] * b[j];
+        }
+    }
+    let [a0, a1, a2, a3, a4, a5, a6, a7] = acc;
+    ((a0 + a4) + (a2 + a6)) + ((a1 + a5) + (a3 + a7)) + tail
+}
+
 /// Swaps rows `k < p` of a row-major matrix with `c` columns.
 #[inline]
 fn swap_rows<T>(b: &mut [T], c: usize, k: usize, p: usize) {
@@ -205,26 +226,198 @@ fn swap_rows<T>(b: &mut [T], c: usize, k: usize, p: usize) {
     top[k * c..(k + 1) * c].swap_with_slice(&mut bottom[..c]);
 }
 
-/// Sets the `m×m` row-major block `a` to the diagonal matrix `diag(d)`.
+/// Sets the `m×m` row-major block `a` to `v` times the identity.
 #[inline]
-fn set_diagonal<T: RealField + Copy>(a: &mut [T], m: usize, d: &[T]) {
+fn set_scaled_identity<T: RealField + Copy>(a: &mut [T], m: usize, v: T) {
     a.fill(T::zero());
-    for (r, &v) in d.iter().enumerate().take(m) {
+    for r in 0..m {
         a[r * m + r] = v;
     }
 }
 
-/// Largest `|x_j|` of a row (NaN entries are ignored).
+/// Largest `|x_j|` of a row (NaN entries are ignored), in four lanes so
+/// that the loop vectorises.
 #[inline]
 fn row_abs_max<T: RealField + Copy>(x: &[T]) -> T {
-    let mut s = T::zero();
-    for &v in x {
-        let av = v.abs();
-        if av > s {
-            s = av;
+    let larger = |s: T, v: T| if v > s { v } else { s };
+    let chunks = x.chunks_exact(4);
+    let tail = chunks.remainder();
+    let mut acc = [T::zero(); 4];
+    for c in chunks {
+        for (s, &v) in acc.iter_mut().zip(c) {
+            *s = larger(*s, v.abs());
         }
     }
-    s
+    let [a, b, c, d] = acc;
+    tail.iter()
+        .fold(larger(larger(a, b), larger(c, d)), |s, &v| {
+            larger(s, v.abs())
+        })
+}
+
+/// Rows of the register tile of [`Product`]; its width is 4 scalars for
+/// `f64` and 8 for `f32` (two SSE2 / one AVX register per tile row).
+const TILE_ROWS: usize = 4;
+
+/// Row block of the blocked triangular solves and panel width of the
+/// blocked LU: the part done with row `axpy`s is a `BLOCK`-row triangle,
+/// everything else goes through [`Product`].
+const BLOCK: usize = 4;
+
+/// Panel width of the blocked LU.
+const LU_BLOCK: usize = 16;
+
+/// A matrix operand of a [`Product`]: element `(r, k)` is
+/// `data[off + r * ld + k]`.
+#[derive(Clone, Copy)]
+struct Operand<'a, T> {
+    /// `Some(s)`: stored in `s`; `None`: stored in the output slice itself,
+    /// in a region the product does not write.
+    data: Option<&'a [T]>,
+    /// Offset of element `(0, 0)`.
+    off: usize,
+    /// Row stride.
+    ld: usize,
+}
+
+impl<'a, T> Operand<'a, T> {
+    /// An operand in its own slice.
+    fn of(data: &'a [T], off: usize, ld: usize) -> Self {
+        Self {
+            data: Some(data),
+            off,
+            ld,
+        }
+    }
+
+    /// An operand inside the output slice.
+    fn inner(off: usize, ld: usize) -> Self {
+        Self {
+            data: None,
+            off,
+            ld,
+        }
+    }
+}
+
+/// The update `C -= A B` of a `rows×cols` block `C` (offset `c_off`, row
+/// stride `ldc` in the output slice) by `A` (`rows×depth`) times `B`
+/// (`depth×cols`).
+///
+/// Every element of `C` gets its `depth` products subtracted one by one in
+/// order of `k` (the same rounding as a sequence of row `axpy`s), but a
+/// `TILE_ROWS × W` block of `C` is held in registers meanwhile, so each
+/// loaded element of `A` and `B` serves several multiply-adds. This is the
+/// inner kernel of the LU, the triangular solves and the backward sweep.
+#[derive(Clone, Copy)]
+struct Product<'a, T> {
+    c_off: usize,
+    ldc: usize,
+    rows: usize,
+    cols: usize,
+    depth: usize,
+    a: Operand<'a, T>,
+    b: Operand<'a, T>,
+    /// If given (length `>= depth`), row `k` of `B` is scaled by
+    /// `b_scale[k]` (a diagonal matrix between `A` and `B`).
+    b_scale: Option<&'a [T]>,
+}
+
+impl<T: RealField + Copy> Product<'_, T> {
+    /// Applies the update to `c`.
+    fn apply(&self, c: &mut [T]) {
+        if self.rows == 0 || self.cols == 0 || self.depth == 0 {
+            return;
+        }
+        if core::mem::size_of::<T>() <= 4 {
+            self.rows_of::<8>(c);
+        } else {
+            self.rows_of::<4>(c);
+        }
+    }
+
+    /// All row tiles, `W` columns wide.
+    fn rows_of<const W: usize>(&self, c: &mut [T]) {
+        let mut r = 0;
+        while r + TILE_ROWS <= self.rows {
+            self.cols_of::<TILE_ROWS, W>(c, r);
+            r += TILE_ROWS;
+        }
+        while r < self.rows {
+            self.cols_of::<1, W>(c, r);
+            r += 1;
+        }
+    }
+
+    /// The tiles of rows `r .. r + R`.
+    fn cols_of<const R: usize, const W: usize>(&self, c: &mut [T], r: usize) {
+        let mut j = 0;
+        while j + W <= self.cols {
+            self.tile::<R, W>(c, r, j);
+            j += W;
+        }
+        while j < self.cols {
+            self.tile::<R, 1>(c, r, j);
+            j += 1;
+        }
+    }
+
+    /// The `R×W` tile of `C` at `(r, j)`.
+    #[inline(always)]
+    fn tile<const R: usize, const W: usize>(&self, c: &mut [T], r: usize, j: usize) {
+        let mut acc = [[T::zero(); W]; R];
+        for (q, row) in acc.iter_mut().enumerate() {
+            let at = self.c_off + (r + q) * self.ldc + j;
+            row.copy_from_slice(&c[at..at + W]);
+        }
+        {
+            let own: &[T] = c;
+            let (a, b) = (self.a.data.unwrap_or(own), self.b.data.unwrap_or(own));
+            let (lda, ldb, depth) = (self.a.ld, self.b.ld, self.depth);
+            let a0 = self.a.off + r * lda;
+            let a_rows: [&[T]; R] = core::array::from_fn(|q| &a[a0 + q * lda..][..depth]);
+            let b = &b[self.b.off + j..];
+            match self.b_scale {
+                None => multiply_sub(&mut acc, &a_rows, b, ldb, |_, v| v),
+                Some(s) => {
+                    let s = &s[..depth];
+                    multiply_sub(&mut acc, &a_rows, b, ldb, |k, v: [T; W]| {
+                        v.map(|x| s[k] * x)
+                    });
+                }
+            }
+        }
+        for (q, row) in acc.iter().enumerate() {
+            let at = self.c_off + (r + q) * self.ldc + j;
+            c[at..at + W].copy_from_slice(row);
+        }
+    }
+}
+
+/// The register-tile loop of [`Product`]: `acc[q] -= a_rows[q][k] * row_k`
+/// for `k` in order, where `row_k` is `fetch(k, B[k][..W])` and row `k` of
+/// `B` starts at `b[k * ldb]`.
+#[inline(always)]
+fn multiply_sub<T: RealField + Copy, const R: usize, const W: usize>(
+    acc: &mut [[T; W]; R],
+    a_rows: &[&[T]; R],
+    b: &[T],
+    ldb: usize,
+    fetch: impl Fn(usize, [T; W]) -> [T; W],
+) {
+    let depth = a_rows.first().map_or(0, |r| r.len());
+    let mut at = 0;
+    for k in 0..depth {
+        let b_row: [T; W] = b[at..at + W].try_into().expect("W elements");
+        let b_row = fetch(k, b_row);
+        for (acc_q, a_q) in acc.iter_mut().zip(a_rows) {
+            let aqk = a_q[k];
+            for (v, &bv) in acc_q.iter_mut().zip(&b_row) {
+                *v -= aqk * bv;
+            }
+        }
+        at += ldb;
+    }
 }
 
 /// LU factorisation with row interchanges of the row-major `m×m` matrix in
@@ -236,6 +429,13 @@ fn row_abs_max<T: RealField + Copy>(x: &[T]) -> T {
 /// scale `s_r = max_j |a_rj|` of every row is computed once from the input,
 /// and the pivot maximises `|a_rk| / s_r`, which makes the pivot choice
 /// invariant under row scaling.
+///
+/// Blocked right-looking elimination (LAPACK `getrf` order): a panel of
+/// [`BLOCK`] columns is eliminated with row `axpy`s restricted to the panel,
+/// then the panel's block row of `U` is finished by a small triangular
+/// solve, and the trailing matrix gets the panel's rank-`BLOCK` update
+/// through [`Product`]. Each entry receives exactly the updates of the
+/// unblocked algorithm in the same order, so the factors are the same.
 ///
 /// Returns `Err(k)` if at step `k` no candidate (column `k`, rows `k..m`) is
 /// usable: all are zero, or one is not finite.
@@ -254,44 +454,74 @@ fn factor_with<T: RealField + Copy>(
             *s_r = row_abs_max(row);
         }
     }
-    for k in 0..m {
-        let mut p = k;
-        let mut best = T::zero();
-        for r in k..m {
-            let v = a[r * m + k].abs();
-            if !v.is_finite() {
+    for k0 in (0..m).step_by(LU_BLOCK) {
+        let kend = (k0 + LU_BLOCK).min(m);
+        // Panel: columns k0 .. kend, all rows below the diagonal.
+        for k in k0..kend {
+            // Pivot: the largest |a_rk| / s_r, compared as
+            // |a_rk| s_best > |a_best,k| s_r (no division).
+            // A zero or infinite row scale can only come with a zero or
+            // infinite entry; such a row is never chosen (a zero scale is
+            // excluded explicitly, an infinite one fails the comparison).
+            let mut p = k;
+            let (mut best, mut best_s) = (T::zero(), T::one());
+            let mut finite = true;
+            for r in k..m {
+                let v = a[r * m + k].abs();
+                finite &= v.is_finite();
+                let s_r = scale.as_deref().map_or(T::one(), |s| s[r]);
+                if s_r > T::zero() && v * best_s > best * s_r {
+                    (best, best_s) = (v, s_r);
+                    p = r;
+                }
+            }
+            if !finite || best == T::zero() {
                 return Err(k);
             }
-            let rel = match scale.as_deref() {
-                // A zero or non-finite row scale can only come with a zero or
-                // non-finite entry; such a row is never a good pivot.
-                Some(s) if s[r] > T::zero() && s[r].is_finite() => v / s[r],
-                Some(_) => T::zero(),
-                None => v,
-            };
-            if rel > best {
-                best = rel;
-                p = r;
+            if p != k {
+                swap_rows(a, m, k, p);
+                if let Some(s) = scale.as_deref_mut() {
+                    s.swap(k, p);
+                }
+                on_swap(k, p);
+            }
+            let (top, bottom) = a.split_at_mut((k + 1) * m);
+            let pivot_row = &top[k * m..];
+            let pivot = pivot_row[k];
+            // Multipliers via the reciprocal of the pivot (one division per
+            // column, as LAPACK `getf2`), by division if it overflows.
+            let recip = Some(T::one() / pivot).filter(|q| q.is_finite());
+            for row in bottom.chunks_exact_mut(m) {
+                let l = recip.map_or_else(|| row[k] / pivot, |q| row[k] * q);
+                row[k] = l;
+                for (d, &pv) in row[k + 1..kend].iter_mut().zip(&pivot_row[k + 1..kend]) {
+                    *d -= l * pv;
+                }
             }
         }
-        if best == T::zero() {
-            return Err(k);
+        if kend == m {
+            break;
         }
-        if p != k {
-            swap_rows(a, m, k, p);
-            if let Some(s) = scale.as_deref_mut() {
-                s.swap(k, p);
+        // Block row of U right of the panel: unit lower triangular solve.
+        for r in k0 + 1..kend {
+            let (top, rest) = a.split_at_mut(r * m);
+            let (l_row, u_row) = rest[..m].split_at_mut(kend);
+            for (p, &l) in (k0..r).zip(&l_row[k0..r]) {
+                sub_scaled(u_row, l, &top[p * m + kend..(p + 1) * m]);
             }
-            on_swap(k, p);
         }
-        let (top, bottom) = a.split_at_mut((k + 1) * m);
-        let pivot_row = &top[k * m..];
-        let pivot = pivot_row[k];
-        for row in bottom.chunks_exact_mut(m) {
-            let l = row[k] / pivot;
-            row[k] = l;
-            sub_scaled(&mut row[k + 1..], l, &pivot_row[k + 1..]);
+        // Trailing matrix: A22 -= L21 U12.
+        Product {
+            c_off: kend * m + kend,
+            ldc: m,
+            rows: m - kend,
+            cols: m - kend,
+            depth: kend - k0,
+            a: Operand::inner(kend * m + k0, m),
+            b: Operand::inner(k0 * m + kend, m),
+            b_scale: None,
         }
+        .apply(a);
     }
     Ok(())
 }
@@ -299,30 +529,89 @@ fn factor_with<T: RealField + Copy>(
 /// Solves `L U X = B` in place for the row-major `m×c` matrix `b`, where `a`
 /// holds the unit-lower `L` and upper `U` factors from [`factor_with`] and the
 /// row interchanges have already been applied to `b`.
+///
+/// One right-hand side is substituted with [`dot`] products along the rows
+/// of the factors; several go through blocked triangular solves
+/// ([`forward_multi`], [`backward_multi`]).
 fn lu_substitute<T: RealField + Copy>(a: &[T], m: usize, b: &mut [T], c: usize) {
     if m == 0 || c == 0 {
         return;
     }
+    let a = &a[..m * m];
     let b = &mut b[..m * c];
-    // Forward substitution with the unit lower factor.
-    for r in 1..m {
-        let (done, rest) = b.split_at_mut(r * c);
-        let row_r = &mut rest[..c];
-        for (row_j, &l) in done.chunks_exact(c).zip(&a[r * m..r * m + r]) {
-            sub_scaled(row_r, l, row_j);
+    if c == 1 {
+        for r in 1..m {
+            let (done, rest) = b.split_at_mut(r);
+            rest[0] -= dot(&a[r * m..r * m + r], done);
         }
+        for r in (0..m).rev() {
+            let (head, tail) = b.split_at_mut(r + 1);
+            head[r] = (head[r] - dot(&a[r * m + r + 1..(r + 1) * m], tail)) / a[r * m + r];
+        }
+    } else {
+        forward_multi(a, m, b, c);
+        backward_multi(a, m, b, c);
     }
-    // Backward substitution with the upper factor.
-    for r in (0..m).rev() {
-        let (head, tail) = b.split_at_mut((r + 1) * c);
-        let row_r = &mut head[r * c..];
-        for (row_j, &u) in tail.chunks_exact(c).zip(&a[r * m + r + 1..(r + 1) * m]) {
-            sub_scaled(row_r, u, row_j);
+}
+
+/// `X = L^{-1} X` for the row-major `m×c` matrix `x` and the unit lower
+/// factor in `a`: blocks of [`BLOCK`] rows first get the contribution of all
+/// rows above through [`Product`], then the small triangle inside the block.
+fn forward_multi<T: RealField + Copy>(a: &[T], m: usize, x: &mut [T], c: usize) {
+    let mut r0 = 0;
+    while r0 < m {
+        let end = (r0 + BLOCK).min(m);
+        Product {
+            c_off: r0 * c,
+            ldc: c,
+            rows: end - r0,
+            cols: c,
+            depth: r0,
+            a: Operand::of(a, r0 * m, m),
+            b: Operand::inner(0, c),
+            b_scale: None,
         }
-        let d = a[r * m + r];
-        for v in row_r.iter_mut() {
-            *v /= d;
+        .apply(x);
+        for r in r0 + 1..end {
+            let (done, rest) = x.split_at_mut(r * c);
+            let row = &mut rest[..c];
+            for (p, &l) in (r0..r).zip(&a[r * m + r0..r * m + r]) {
+                sub_scaled(row, l, &done[p * c..(p + 1) * c]);
+            }
         }
+        r0 = end;
+    }
+}
+
+/// `X = U^{-1} X` for the row-major `m×c` matrix `x` and the upper factor
+/// in `a`, by blocks of [`BLOCK`] rows from the bottom (as [`forward_multi`]).
+fn backward_multi<T: RealField + Copy>(a: &[T], m: usize, x: &mut [T], c: usize) {
+    let mut end = m;
+    while end > 0 {
+        let r0 = end.saturating_sub(BLOCK);
+        Product {
+            c_off: r0 * c,
+            ldc: c,
+            rows: end - r0,
+            cols: c,
+            depth: m - end,
+            a: Operand::of(a, r0 * m + end, m),
+            b: Operand::inner(end * c, c),
+            b_scale: None,
+        }
+        .apply(x);
+        for r in (r0..end).rev() {
+            let (head, tail) = x.split_at_mut((r + 1) * c);
+            let row = &mut head[r * c..];
+            for (row_p, &u) in tail.chunks_exact(c).zip(&a[r * m + r + 1..r * m + end]) {
+                sub_scaled(row, u, row_p);
+            }
+            let d_inv = T::one() / a[r * m + r];
+            for v in row.iter_mut() {
+                *v *= d_inv;
+            }
+        }
+        end = r0;
     }
 }
 
@@ -515,41 +804,56 @@ pub fn factor_block_cyclic<T: RealField + Copy>(
     // Factor layout: LU of D~_0 .. D~_{n-2} and S, then Z_0 .. Z_{n-2}, then row scales.
     let (lus, rest) = factors[..need].split_at_mut(n * mm);
     let (zs, scale) = rest.split_at_mut((n - 1) * mm);
-    set_diagonal(&mut zs[..mm], m, &lower[..m]);
 
     // ---- Forward sweep over block rows 0 .. n-2 (H_i kept in zs). ----
     for i in 0..n - 1 {
         let last = i == n - 2;
-        let (h_head, h_tail) = zs.split_at_mut((i + 1) * mm);
-        let h_i = &mut h_head[i * mm..];
-        if last {
-            // C_{n-2} += U_{n-2}: row n-2 couples to the border directly.
-            for (r, &u) in upper[i * m..(i + 1) * m].iter().enumerate() {
-                h_i[r * m + r] += u;
-            }
-        }
         let (d_head, d_tail) = diag.split_at_mut((i + 1) * mm);
-        let d_i = &mut d_head[i * mm..];
+        let x_i = &mut d_head[i * mm..];
         let lu = &mut lus[i * mm..(i + 1) * mm];
         let piv = &mut pivots[i * m..(i + 1) * m];
-        lu.copy_from_slice(d_i);
+        lu.copy_from_slice(x_i);
         factor_block(lu, m, piv, scale).map_err(|row| LinalgError::Singular { block: i, row })?;
-        if !last {
-            set_diagonal(d_i, m, &upper[i * m..(i + 1) * m]);
-            solve_block(lu, m, piv, d_i, m);
+        // X_i = D~_i^{-1}, in place of D~_i.
+        invert_factored(lu, m, piv, x_i);
+        // H_i = X_i C_i with C_0 = L_0, C_i = -L_i H_{i-1} and, for the last
+        // row of the chain, U_{n-2} added (it couples to the border directly).
+        let (h_done, h_rest) = zs.split_at_mut(i * mm);
+        let h_i = &mut h_rest[..mm];
+        let l_i = &lower[i * m..(i + 1) * m];
+        if i == 0 {
+            scale_columns(h_i, x_i, l_i);
+        } else {
+            if last {
+                scale_columns(h_i, x_i, &upper[i * m..(i + 1) * m]);
+            } else {
+                h_i.fill(T::zero());
+            }
+            Product {
+                c_off: 0,
+                ldc: m,
+                rows: m,
+                cols: m,
+                depth: m,
+                a: Operand::of(x_i, 0, m),
+                b: Operand::of(h_done, (i - 1) * mm, m),
+                b_scale: Some(l_i),
+            }
+            .apply(h_i);
         }
-        solve_block(lu, m, piv, h_i, m);
-
         if !last {
-            // Eliminate x_i from block row i+1 (L_{i+1} is diagonal: row scaling).
+            // G_i = X_i U_i (column scaling) and, eliminating x_i from block
+            // row i+1, D~_{i+1} = D_{i+1} - L_{i+1} G_i (row scaling).
+            let u_i = &upper[i * m..(i + 1) * m];
             let l_next = &lower[(i + 1) * m..(i + 2) * m];
-            let d_next = &mut d_tail[..mm];
-            let h_next = &mut h_tail[..mm];
-            for (r, &l) in l_next.iter().enumerate() {
-                let rows = r * m..(r + 1) * m;
-                sub_scaled(&mut d_next[rows.clone()], l, &d_i[rows.clone()]);
-                for (hn, &h) in h_next[rows.clone()].iter_mut().zip(&h_i[rows]) {
-                    *hn = -(l * h);
+            for ((g_row, d_row), &l) in x_i
+                .chunks_exact_mut(m)
+                .zip(d_tail.chunks_exact_mut(m))
+                .zip(l_next)
+            {
+                for ((g, d), &u) in g_row.iter_mut().zip(d_row).zip(u_i) {
+                    *g *= u;
+                    *d -= l * *g;
                 }
             }
         }
@@ -557,15 +861,18 @@ pub fn factor_block_cyclic<T: RealField + Copy>(
 
     // ---- Backward sweep: Z_i = H_i - G_i Z_{i+1}. ----
     for i in (0..n - 2).rev() {
-        let g_i = &diag[i * mm..(i + 1) * mm];
-        let (h_head, h_tail) = zs.split_at_mut((i + 1) * mm);
-        let z_i = &mut h_head[i * mm..];
-        let z_next = &h_tail[..mm];
-        for (z_row, g_row) in z_i.chunks_exact_mut(m).zip(g_i.chunks_exact(m)) {
-            for (z_next_row, &g) in z_next.chunks_exact(m).zip(g_row) {
-                sub_scaled(z_row, g, z_next_row);
-            }
+        let (z_head, z_tail) = zs.split_at_mut((i + 1) * mm);
+        Product {
+            c_off: i * mm,
+            ldc: m,
+            rows: m,
+            cols: m,
+            depth: m,
+            a: Operand::of(diag, i * mm, m),
+            b: Operand::of(z_tail, 0, m),
+            b_scale: None,
         }
+        .apply(z_head);
     }
 
     // ---- Border: S = D_{n-1} - U_{n-1} Z_0 - L_{n-1} Z_{n-2}. ----
@@ -580,6 +887,66 @@ pub fn factor_block_cyclic<T: RealField + Copy>(
     }
     factor_block(s, m, &mut pivots[(n - 1) * m..nm], scale)
         .map_err(|row| LinalgError::Singular { block: n - 1, row })
+}
+
+/// `out = x diag(d)` for `m×m` row-major blocks (`out[r][c] = x[r][c] d[c]`).
+fn scale_columns<T: RealField + Copy>(out: &mut [T], x: &[T], d: &[T]) {
+    let m = d.len();
+    for (o_row, x_row) in out.chunks_exact_mut(m).zip(x.chunks_exact(m)) {
+        for ((o, &v), &s) in o_row.iter_mut().zip(x_row).zip(d) {
+            *o = v * s;
+        }
+    }
+}
+
+/// The inverse `X = A^{-1} = U^{-1} L^{-1} P` of a block factored by
+/// [`factor_block`] (`lu`, `pivots`), into `x` (`m×m`, row-major).
+///
+/// `L^{-1}` is formed in place of the identity, using that it is lower
+/// triangular (`m^3/3` flops), then multiplied by `U^{-1}` with
+/// [`backward_multi`] (`m^3`), and finally the row interchanges become
+/// column interchanges, applied in reverse order.
+fn invert_factored<T: RealField + Copy>(lu: &[T], m: usize, pivots: &[usize], x: &mut [T]) {
+    set_scaled_identity(x, m, T::one());
+    // W = L^{-1}: row r is e_r - Σ_{k<r} L[r][k] W[k], and W[k] vanishes
+    // right of column k. Blocks of BLOCK rows; columns in chunks of BLOCK.
+    let mut r0 = 0;
+    while r0 < m {
+        let end = (r0 + BLOCK).min(m);
+        let mut c0 = 0;
+        while c0 < r0 {
+            let c_end = (c0 + BLOCK).min(r0);
+            // Only rows k >= c0 of W have entries in columns c0 .. c_end.
+            Product {
+                c_off: r0 * m + c0,
+                ldc: m,
+                rows: end - r0,
+                cols: c_end - c0,
+                depth: r0 - c0,
+                a: Operand::of(lu, r0 * m + c0, m),
+                b: Operand::inner(c0 * m + c0, m),
+                b_scale: None,
+            }
+            .apply(x);
+            c0 = c_end;
+        }
+        for r in r0 + 1..end {
+            let (done, rest) = x.split_at_mut(r * m);
+            let row = &mut rest[..m];
+            for (p, &l) in (r0..r).zip(&lu[r * m + r0..r * m + r]) {
+                sub_scaled(&mut row[..=p], l, &done[p * m..=p * m + p]);
+            }
+        }
+        r0 = end;
+    }
+    backward_multi(lu, m, x, m);
+    for (k, &p) in pivots.iter().enumerate().rev() {
+        if p != k {
+            for row in x.chunks_exact_mut(m) {
+                row.swap(k, p);
+            }
+        }
+    }
 }
 
 /// A factored cyclic block-tridiagonal matrix: `lower`, `upper` as given
@@ -673,9 +1040,7 @@ fn solve_factored<T: RealField + Copy>(
             .iter_mut()
             .zip(diag[i * mm..(i + 1) * mm].chunks_exact(m))
         {
-            for (&g, &zn) in g_row.iter().zip(z_next) {
-                *z -= g * zn;
-            }
+            *z -= dot(g_row, z_next);
         }
     }
     // ---- Border: S x_{n-1} = b_{n-1} - U_{n-1} z_0 - L_{n-1} z_{n-2}. ----
@@ -688,11 +1053,7 @@ fn solve_factored<T: RealField + Copy>(
     // ---- x_i = z_i - Z_i x_{n-1}. ----
     for (x_i, z_i) in x_head.chunks_exact_mut(m).zip(zs.chunks_exact(mm)) {
         for (x, z_row) in x_i.iter_mut().zip(z_i.chunks_exact(m)) {
-            let mut acc = T::zero();
-            for (&z, &xl) in z_row.iter().zip(x_last.iter()) {
-                acc += z * xl;
-            }
-            *x -= acc;
+            *x -= dot(z_row, x_last);
         }
     }
     Ok(())
@@ -914,7 +1275,21 @@ mod tests {
         Ok(rhs)
     }
 
-    const SIZES: [(usize, usize); 6] = [(3, 1), (3, 4), (4, 2), (7, 5), (16, 8), (50, 3)];
+    /// Block sizes below, at and above the register tile (4) and the
+    /// panel / row blocks (4 and 8) of the blocked kernels, and ones that are
+    /// not multiples of either.
+    const SIZES: [(usize, usize); 10] = [
+        (3, 1),
+        (3, 4),
+        (4, 2),
+        (7, 5),
+        (16, 8),
+        (50, 3),
+        (3, 13),
+        (5, 24),
+        (4, 37),
+        (3, 50),
+    ];
 
     #[test]
     fn random_systems_f64() {
@@ -1221,5 +1596,175 @@ mod tests {
         let mut s = vec![1.0, 2.0, 3.0, 6.0];
         let mut piv = vec![0usize; 2];
         assert_eq!(lu_factor_in_place(&mut s, 2, &mut piv), Err(1));
+    }
+
+    /// The full `nm×nm` matrix of a cyclic block system.
+    fn dense_matrix(n: usize, m: usize, lower: &[f64], diag: &[f64], upper: &[f64]) -> Vec<f64> {
+        let nm = n * m;
+        let mut a = vec![0.0; nm * nm];
+        for i in 0..n {
+            let (prev, next) = ((i + n - 1) % n, (i + 1) % n);
+            for r in 0..m {
+                let row = i * m + r;
+                a[row * nm + prev * m + r] += lower[row];
+                a[row * nm + next * m + r] += upper[row];
+                for c in 0..m {
+                    a[row * nm + i * m + c] += diag[i * m * m + r * m + c];
+                }
+            }
+        }
+        a
+    }
+
+    /// Textbook Gaussian elimination with partial pivoting on a dense
+    /// row-major `n×n` matrix (independent of the code under test).
+    fn dense_reference_solve(mut a: Vec<f64>, mut b: Vec<f64>) -> Vec<f64> {
+        let n = b.len();
+        for k in 0..n {
+            let p = (k..n)
+                .max_by(|&x, &y| a[x * n + k].abs().total_cmp(&a[y * n + k].abs()))
+                .unwrap();
+            for c in 0..n {
+                a.swap(k * n + c, p * n + c);
+            }
+            b.swap(k, p);
+            for r in k + 1..n {
+                let l = a[r * n + k] / a[k * n + k];
+                for c in k..n {
+                    a[r * n + c] -= l * a[k * n + c];
+                }
+                b[r] -= l * b[k];
+            }
+        }
+        for r in (0..n).rev() {
+            let s: f64 = (r + 1..n).map(|c| a[r * n + c] * b[c]).sum();
+            b[r] = (b[r] - s) / a[r * n + r];
+        }
+        b
+    }
+
+    /// Factor once, solve with two right-hand sides, in f64 and in f32, and
+    /// compare with the dense reference solve of the assembled matrix.
+    #[test]
+    fn matches_dense_reference() {
+        let sizes = [
+            (3, 1),
+            (4, 1),
+            (3, 3),
+            (5, 9),
+            (3, 16),
+            (6, 17),
+            (4, 33),
+            (3, 41),
+        ];
+        for (k, &(n, m)) in sizes.iter().enumerate() {
+            for shift in [false, true] {
+                let sys = random_system(n, m, 0xDE45E + k as u64, shift && m > 1);
+                let dense = dense_matrix(n, m, &sys.lower, &sys.diag, &sys.upper);
+                let mut rng = Lcg(5 + k as u64);
+                let b2: Vec<f64> = (0..n * m).map(|_| rng.sym()).collect();
+                let want = [
+                    dense_reference_solve(dense.clone(), sys.b.clone()),
+                    dense_reference_solve(dense, b2.clone()),
+                ];
+
+                let mut diag = sys.diag.clone();
+                let mut factors = vec![f64::NAN; block_cyclic_factor_len(n, m)];
+                let mut pivots = vec![usize::MAX; block_cyclic_pivots_len(n, m)];
+                factor_block_cyclic(
+                    n,
+                    m,
+                    &sys.lower,
+                    &mut diag,
+                    &sys.upper,
+                    &mut factors,
+                    &mut pivots,
+                )
+                .unwrap();
+                let lu = BlockCyclicLu {
+                    n,
+                    m,
+                    lower: &sys.lower,
+                    diag: &diag,
+                    upper: &sys.upper,
+                    factors: &factors,
+                    pivots: &pivots,
+                };
+                for (b, want) in [&sys.b, &b2].into_iter().zip(&want) {
+                    let mut x = b.clone();
+                    lu.solve(&mut x).unwrap();
+                    let err = max_rel_error(&x, want);
+                    assert!(err <= 1e-12, "f64 n={n} m={m} shift={shift}: {err:e}");
+                }
+
+                let to32 = |v: &[f64]| v.iter().map(|&x| x as f32).collect::<Vec<f32>>();
+                let (lower, upper) = (to32(&sys.lower), to32(&sys.upper));
+                let mut diag = to32(&sys.diag);
+                let mut factors = vec![f32::NAN; block_cyclic_factor_len(n, m)];
+                factor_block_cyclic(n, m, &lower, &mut diag, &upper, &mut factors, &mut pivots)
+                    .unwrap();
+                let lu = BlockCyclicLu {
+                    n,
+                    m,
+                    lower: &lower,
+                    diag: &diag,
+                    upper: &upper,
+                    factors: &factors,
+                    pivots: &pivots,
+                };
+                for (b, want) in [&sys.b, &b2].into_iter().zip(&want) {
+                    let mut x = to32(b);
+                    lu.solve(&mut x).unwrap();
+                    let x: Vec<f64> = x.iter().map(|&v| f64::from(v)).collect();
+                    let err = max_rel_error(&x, want);
+                    assert!(err <= 1e-4, "f32 n={n} m={m} shift={shift}: {err:e}");
+                }
+            }
+        }
+    }
+
+    /// The dense LU (blocked for `m` above the panel width) against the
+    /// reference, with and without scaled pivoting, several right-hand sides.
+    #[test]
+    fn dense_lu_matches_reference() {
+        for (k, m) in [1usize, 2, 7, 8, 9, 13, 24, 37, 50].into_iter().enumerate() {
+            let mut rng = Lcg(0x1u64 + k as u64);
+            let mut a: Vec<f64> = (0..m * m).map(|_| rng.sym()).collect();
+            // Row scales over many orders of magnitude.
+            for (r, row) in a.chunks_exact_mut(m).enumerate() {
+                let f = 10f64.powi((r % 7) as i32 - 3);
+                row.iter_mut().for_each(|v| *v *= f);
+            }
+            let nrhs = 3;
+            let x: Vec<f64> = (0..m * nrhs).map(|_| rng.sym()).collect();
+            let mut b = vec![0.0; m * nrhs];
+            for r in 0..m {
+                for c in 0..nrhs {
+                    b[r * nrhs + c] = (0..m).map(|j| a[r * m + j] * x[j * nrhs + c]).sum();
+                }
+            }
+            for scaled in [false, true] {
+                let mut lu = a.clone();
+                let mut piv = vec![0usize; m];
+                let mut scale = vec![0.0; m];
+                if scaled {
+                    lu_factor_scaled_in_place(&mut lu, m, &mut piv, &mut scale).unwrap();
+                } else {
+                    lu_factor_in_place(&mut lu, m, &mut piv).unwrap();
+                }
+                let mut multi = b.clone();
+                lu_solve_multi_in_place(&lu, m, &piv, &mut multi, nrhs);
+                for c in 0..nrhs {
+                    let col = |v: &[f64]| (0..m).map(|r| v[r * nrhs + c]).collect::<Vec<_>>();
+                    let want = dense_reference_solve(a.clone(), col(&b));
+                    let err = max_rel_error(&col(&multi), &want);
+                    assert!(err <= 1e-10, "m={m} scaled={scaled} rhs {c}: {err:e}");
+                    let mut single = col(&b);
+                    lu_solve_in_place(&lu, m, &piv, &mut single);
+                    let err = max_rel_error(&single, &want);
+                    assert!(err <= 1e-10, "m={m} scaled={scaled} single: {err:e}");
+                }
+            }
+        }
     }
 }
