@@ -261,12 +261,12 @@ fn swap_rows<T>(b: &mut [T], c: usize, k: usize, p: usize) {
     top[k * c..(k + 1) * c].swap_with_slice(&mut bottom[..c]);
 }
 
-/// Sets the `m×m` row-major block `a` to `v` times the identity.
+/// Sets the `m×m` row-major block `a` to the identity.
 #[inline]
-fn set_scaled_identity<T: RealField + Copy>(a: &mut [T], m: usize, v: T) {
+fn set_identity<T: RealField + Copy>(a: &mut [T], m: usize) {
     a.fill(T::zero());
     for r in 0..m {
-        a[r * m + r] = v;
+        a[r * m + r] = T::one();
     }
 }
 
@@ -348,7 +348,8 @@ impl<'a, T> Operand<'a, T> {
 /// order of `k` (the same rounding as a sequence of row `axpy`s), but a
 /// `TILE_ROWS × W` block of `C` is held in registers meanwhile, so each
 /// loaded element of `A` and `B` serves several multiply-adds. This is the
-/// inner kernel of the LU, the triangular solves and the backward sweep.
+/// inner kernel of the LU, the triangular solves, the inverse and the two
+/// products of the sweeps.
 #[derive(Clone, Copy)]
 struct Product<'a, T> {
     c_off: usize,
@@ -922,7 +923,7 @@ fn scale_columns<T: RealField + Copy>(out: &mut [T], x: &[T], d: &[T]) {
 /// [`backward_multi`] (`m^3`), and finally the row interchanges become
 /// column interchanges, applied in reverse order.
 fn invert_factored<T: RealField + Copy>(lu: &[T], m: usize, pivots: &[usize], x: &mut [T]) {
-    set_scaled_identity(x, m, T::one());
+    set_identity(x, m);
     // W = L^{-1}: row r is e_r - Σ_{k<r} L[r][k] W[k], and W[k] vanishes
     // right of column k. Blocks of BLOCK rows; columns in chunks of BLOCK.
     let mut r0 = 0;
