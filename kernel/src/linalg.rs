@@ -115,15 +115,38 @@
 //! one core of the development machine); the LU panels, pivot searches and
 //! the `O(m^2)` passes over each block are the remaining overhead.
 //!
-//! Measured by the `linalg` bench of `bigend-benches` (factor + one
-//! solve, medians, x86-64 baseline target, shared 2-core machine) against
-//! the previous row-`axpy` implementation (which did 6.7 n m^3 flops with
-//! `m`-column triangular solves):
+//! Measured against the previous implementation (row `axpy`s everywhere,
+//! `G_i` and `H_i` by `m`-column triangular solves, 6.7 n m^3 flops) on the
+//! systems of the `linalg` bench of `bigend-benches` (factor + one solve,
+//! and one more solve; x86-64 baseline target). The development machine
+//! was shared (load 5–6 on 2 cores), so the table gives medians of
+//! per-thread CPU time with old and new code interleaved in one process.
+//! Criterion's wall-clock medians in the same period scattered by up to a
+//! factor of 1.6 between runs (ratios 1.1–2.3× for factor + solve, 2–4.4×
+//! for the solve). The solutions agree with the old code's to `2e-15`
+//! relative (rounding: the summation order changed).
 //!
 //! ```text
-//! (n, m)      before       after
-//! MEASUREMENTS
+//! (n, m)      factor + solve           solve
+//!             before     after        before    after
+//! (96, 24)    1.46 ms    1.02 ms      179 µs     67 µs
+//! (96, 40)    5.57 ms    3.80 ms      533 µs    204 µs
+//! (192, 48)   23.0 ms    17.3 ms      4.07 ms   2.83 ms
+//! (384, 96)   278 ms     185 ms       20.0 ms   11.6 ms
 //! ```
+//!
+//! A 2× gain is out of reach on the baseline target: the new code does
+//! `6 n m^3` flops, and at the products' 13–14 GFlop/s that alone is
+//! ≈ 0.6 ms for (96, 24). Built with `-C target-cpu=native` (AVX-512
+//! machine) the new code took 0.74 ms there (old: 1.34 ms).
+//!
+//! The border chain `H_i` shrinks geometrically along the chain. With
+//! strongly dominant blocks (diagonal of order `m`) and a few hundred
+//! block rows it passes through the subnormal range, where x86 arithmetic
+//! is far slower: (384, 96) with such blocks took 0.72 s, with the bench's
+//! moderately dominant ones 0.23 s for the same flops, before and after
+//! this rewrite alike. Nothing is done about it (flushing tiny entries of
+//! `H_i` to zero would change results, if only below `1e-300`).
 //!
 //! # Factor and solve
 //!
