@@ -18,4 +18,6 @@ mod oscillating_squeeze;
 mod raimondi_boyd;
 mod single_precision;
 mod snapshots;
+#[cfg(feature = "sparse")]
+mod sparse;
 mod squeeze;

@@ -4,6 +4,16 @@
 //! (`allocation-counter`), and the count over 40 steps must be zero, for a
 //! prescribed load (the bordered Newton or the outer iteration) and a
 //! prescribed position, with moving supplies, under both formulations.
+//!
+//! With the sparse LU (feature `sparse`) the symbolic analysis and the
+//! factor storage are set up by the first factorisation on a grid, which
+//! is the first step here (`start` factors nothing), so that step counts
+//! as setup. faer's simplicial LU then refills its vectors in place
+//! (measured: no allocation in the following steps); its supernodal LU
+//! allocates the update matrices of every supernode at every
+//! factorisation, and without faer's `std` feature gemm allocates its
+//! packing buffer at every call: the test reports that count rather than
+//! forbids it.
 
 use bigend_formulations::{Complementarity, PTheta};
 use bigend_kernel::bearing::SupplySpec;
@@ -14,7 +24,13 @@ use bigend_kernel::workspace::Workspace;
 use crate::common::{CLEARANCE, OMEGA};
 use crate::mass_balance::whirling_bearing;
 
-fn steps_allocate_nothing<C: CavitationModel<f64>>(model: C) {
+fn steps_allocate_nothing<C: CavitationModel<f64>>(model: C, setup_steps: usize) {
+    assert_eq!(step_allocations(model, setup_steps), 0, "a step allocated");
+}
+
+/// Allocations in 40 steps of the stepper after setup and `setup_steps`
+/// unmeasured steps (module docs).
+fn step_allocations<C: CavitationModel<f64>>(model: C, setup_steps: usize) -> u64 {
     // The counter sees allocations (else the check below could not fail).
     let probe = allocation_counter::measure(|| {
         core::hint::black_box(vec![0u8; 16]);
@@ -38,24 +54,30 @@ fn steps_allocate_nothing<C: CavitationModel<f64>>(model: C) {
     };
     stepper.start(&b, &hole(0.0), &mut state).expect("start");
     let dt = 2.0 * core::f64::consts::PI / OMEGA / 72.0;
+    let mut step_at = |step: usize| {
+        let t = step as f64 * dt;
+        let a = 0.4 * OMEGA * t;
+        let target = if step.is_multiple_of(2) {
+            StepTarget::Load([800.0 * a.cos(), 800.0 * a.sin()])
+        } else {
+            StepTarget::Displacement(state.displacement)
+        };
+        let supplies = hole(OMEGA * t);
+        let inputs = StepInputs {
+            target,
+            journal_speed: OMEGA,
+            dt,
+            supplies: &supplies,
+        };
+        stepper.step(&b, &inputs, &mut state).expect("step");
+        stepper.commit(&b, &state);
+    };
+    for step in 1..=setup_steps {
+        step_at(step);
+    }
     let info = allocation_counter::measure(|| {
-        for step in 1..=40 {
-            let t = step as f64 * dt;
-            let a = 0.4 * OMEGA * t;
-            let target = if step % 2 == 0 {
-                StepTarget::Load([800.0 * a.cos(), 800.0 * a.sin()])
-            } else {
-                StepTarget::Displacement(state.displacement)
-            };
-            let supplies = hole(OMEGA * t);
-            let inputs = StepInputs {
-                target,
-                journal_speed: OMEGA,
-                dt,
-                supplies: &supplies,
-            };
-            stepper.step(&b, &inputs, &mut state).expect("step");
-            stepper.commit(&b, &state);
+        for step in setup_steps + 1..=setup_steps + 40 {
+            step_at(step);
         }
     });
     eprintln!(
@@ -64,15 +86,42 @@ fn steps_allocate_nothing<C: CavitationModel<f64>>(model: C) {
         info.count_total,
         info.bytes_total
     );
-    assert_eq!(info.count_total, 0, "a step allocated");
+    info.count_total
 }
 
 #[test]
 fn complementarity_steps_allocate_nothing() {
-    steps_allocate_nothing(Complementarity::new());
+    steps_allocate_nothing(Complementarity::new(), 0);
 }
 
 #[test]
 fn p_theta_steps_allocate_nothing() {
-    steps_allocate_nothing(PTheta::default());
+    steps_allocate_nothing(PTheta::default(), 0);
+}
+
+#[cfg(feature = "sparse")]
+#[test]
+fn sparse_simplicial_steps_allocate_nothing() {
+    use bigend_formulations::linear::sparse_lu::{Method, SparseLu};
+    steps_allocate_nothing(
+        Complementarity::with_linear(SparseLu::with_method(Method::Simplicial)),
+        1,
+    );
+}
+
+#[cfg(feature = "sparse")]
+#[test]
+fn sparse_supernodal_step_allocations_are_bounded() {
+    use bigend_formulations::linear::sparse_lu::{Method, SparseLu};
+    let count = step_allocations(
+        Complementarity::with_linear(SparseLu::with_method(Method::Supernodal)),
+        1,
+    );
+    // The update matrices of the supernodes and gemm's packing buffers, at
+    // every factorisation (module docs).
+    eprintln!("supernodal sparse LU: {count} allocations in 40 steps");
+    assert!(
+        count > 0,
+        "faer's supernodal LU allocated nothing: tighten this test"
+    );
 }

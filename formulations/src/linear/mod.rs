@@ -19,6 +19,11 @@
 //! [`BlockCyclic`] is the dense block-tridiagonal-cyclic LU of
 //! [`bigend_kernel::linalg`]: `O(n_θ n_z³)` work, `O(n_θ n_z²)` memory, no
 //! allocation, available everywhere (also without `alloc`).
+//!
+//! [`SparseLu`] (feature `sparse`, on faer) is a sparse direct LU with a
+//! nested-dissection ordering of the grid, its symbolic analysis kept in
+//! the solver value: `O((n_θ n_z)^1.5)` work, `O(n_θ n_z log(n_θ n_z))`
+//! memory, heap storage ([`sparse_lu`]).
 
 use bigend_kernel::Real;
 use bigend_kernel::error::KernelError;
@@ -28,6 +33,11 @@ use bigend_kernel::linalg::{
     factor_block_cyclic,
 };
 use bigend_kernel::memory::{MemReq, Memory};
+
+#[cfg(feature = "sparse")]
+pub mod sparse_lu;
+#[cfg(feature = "sparse")]
+pub use sparse_lu::SparseLu;
 
 /// The reduced Newton matrix as five node arrays (module docs).
 #[derive(Debug, Clone, Copy)]
@@ -264,7 +274,7 @@ mod tests {
     use bigend_kernel::grid::{AxialBoundary, Grid};
 
     /// A diagonally dominant nonsymmetric stencil with an identity edge row.
-    fn stencil_arrays(nt: usize, nz: usize) -> [Vec<f64>; 5] {
+    pub(super) fn stencil_arrays(nt: usize, nz: usize) -> [Vec<f64>; 5] {
         let node = |k: usize| -> [f64; 5] {
             let (i, j) = (k / nz, k % nz);
             let h = 1.0 + 0.5 * (i as f64).sin();

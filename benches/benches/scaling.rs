@@ -1,0 +1,131 @@
+//! Scaling of the linear solver of the complementarity Newton system with
+//! the grid: cold-start steady solves of the default bearing
+//! (`fixtures/ld1-eps06.toml`: L/D = 1, D = 50 mm, c = 50 µm,
+//! μ = 0.01 Pa s, 3000 rpm, flooded groove at 180° at 0 Pa, ambient edges,
+//! prescribed position ε = 0.6 along θ = 0; default tolerances) at
+//! 96 × 24, 192 × 48, 384 × 96 and 768 × 192 nodes:
+//!
+//! * `linear_scaling/block-cyclic`: `Complementarity::new()`, the dense
+//!   block-tridiagonal-cyclic LU, `O(n_θ n_z³)` (not at 768 × 192: about a
+//!   minute per solve);
+//! * `linear_scaling/sparse-lu`: `Complementarity::with_linear(SparseLu)`,
+//!   faer's supernodal LU on the nested-dissection ordering (the default);
+//! * `linear_scaling/sparse-lu-colamd`: the same on faer's COLAMD ordering
+//!   (up to 384 × 96), for the choice of the ordering.
+//!
+//! One solve per sample (flat sampling), 10 samples. Set
+//! `BIGEND_BENCH_QUICK=1` for a short run (CI smoke test: the two small
+//! grids only).
+
+use core::hint::black_box;
+use core::time::Duration;
+
+use bigend_formulations::Complementarity;
+use bigend_formulations::linear::LinearSolver;
+use bigend_formulations::linear::sparse_lu::{Method, Ordering, SparseLu};
+use bigend_kernel::bearing::{Bearing, BearingSpec, OperatingPoint, SupplySpec};
+use bigend_kernel::film::SolverSettings;
+use bigend_kernel::gap::{BoreProfile, Clearance};
+use bigend_kernel::grid::AxialBoundary;
+use bigend_kernel::models::{NoContact, NoDamage};
+use bigend_kernel::workspace::Workspace;
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, Criterion, SamplingMode, criterion_group, criterion_main};
+
+/// Radial clearance of the bench bearing, m.
+const CLEARANCE: f64 = 50e-6;
+
+/// Journal speed, rad/s (3000 rpm).
+const OMEGA: f64 = 3000.0 * core::f64::consts::PI / 30.0;
+
+/// The grids, and the largest `n_θ n_z` of the block-cyclic LU.
+const GRIDS: [(usize, usize); 4] = [(96, 24), (192, 48), (384, 96), (768, 192)];
+const BLOCK_CYCLIC_MAX: usize = 384 * 96;
+
+fn bearing<L: LinearSolver<f64>>(
+    model: Complementarity<L>,
+    nt: usize,
+    nz: usize,
+) -> Bearing<f64, Complementarity<L>> {
+    let spec = BearingSpec {
+        diameter: 0.05,
+        length: 0.05,
+        clearance: Clearance::fixed(CLEARANCE),
+        profile: BoreProfile::default(),
+        viscosity: 0.01,
+        ambient_pressure: 0.0,
+    };
+    let groove = [SupplySpec::AxialGroove {
+        angle: core::f64::consts::PI,
+        pressure: 0.0,
+    }];
+    Bearing::new(
+        spec,
+        nt,
+        nz,
+        AxialBoundary::Ambient,
+        &groove,
+        SolverSettings::default(),
+        model,
+        NoContact,
+        NoDamage,
+    )
+    .expect("valid bench bearing")
+}
+
+/// Benches cold steady solves at ε = 0.6 on the grids up to `max_nodes`,
+/// with the linear solver made by `linear` (a fresh one per grid: the
+/// sparse LU's symbolic analysis is then done in the first, warm-up, solve).
+fn scaling<L: LinearSolver<f64>>(
+    group: &mut BenchmarkGroup<'_, WallTime>,
+    label: &str,
+    max_nodes: usize,
+    linear: impl Fn() -> L,
+) {
+    let quick = std::env::var_os("BIGEND_BENCH_QUICK").is_some();
+    let op = OperatingPoint::steady(OMEGA);
+    let e = [0.6 * CLEARANCE, 0.0];
+    for (nt, nz) in GRIDS {
+        if nt * nz > max_nodes || (quick && nt * nz > 192 * 48) {
+            continue;
+        }
+        let b = bearing(Complementarity::with_linear(linear()), nt, nz);
+        let mut ws = Workspace::new(&b);
+        group.bench_function(format!("{label}/{nt}x{nz}"), |bench| {
+            bench.iter(|| {
+                ws.pressure.fill(0.0);
+                ws.void_fraction.fill(0.0);
+                let (mut state, mut scratch) = ws.split();
+                black_box(
+                    b.solve_position(&op, e, &mut state, &mut scratch)
+                        .expect("solve"),
+                )
+            })
+        });
+    }
+}
+
+fn benches(c: &mut Criterion) {
+    let mut group = c.benchmark_group("linear_scaling");
+    group
+        .sampling_mode(SamplingMode::Flat)
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(2));
+    scaling(&mut group, "block-cyclic", BLOCK_CYCLIC_MAX, || {
+        bigend_formulations::linear::BlockCyclic
+    });
+    scaling(
+        &mut group,
+        "sparse-lu",
+        usize::MAX,
+        SparseLu::<f64>::default,
+    );
+    scaling(&mut group, "sparse-lu-colamd", 384 * 96, || {
+        SparseLu::<f64>::new(Ordering::Colamd, Method::Supernodal)
+    });
+    group.finish();
+}
+
+criterion_group!(scaling_benches, benches);
+criterion_main!(scaling_benches);
