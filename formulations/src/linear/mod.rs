@@ -20,10 +20,10 @@
 //! [`bigend_kernel::linalg`]: `O(n_θ n_z³)` work, `O(n_θ n_z²)` memory, no
 //! allocation, available everywhere (also without `alloc`).
 //!
-//! [`SparseLu`] (feature `sparse`, on faer) is a sparse direct LU with a
-//! nested-dissection ordering of the grid, its symbolic analysis kept in
-//! the solver value: `O((n_θ n_z)^1.5)` work, `O(n_θ n_z log(n_θ n_z))`
-//! memory, heap storage ([`sparse_lu`]).
+//! `SparseLu` (module `sparse_lu`, feature `sparse`, on faer) is a sparse
+//! direct LU with a nested-dissection ordering of the grid, its symbolic
+//! analysis kept in the solver value: `O((n_θ n_z)^1.5)` work,
+//! `O(n_θ n_z log(n_θ n_z))` memory, heap storage.
 
 use bigend_kernel::Real;
 use bigend_kernel::error::KernelError;

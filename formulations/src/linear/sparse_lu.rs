@@ -29,21 +29,27 @@
 //! whose 13-point graph needs two (one-line separators gave 4–17× slower
 //! factorisations than COLAMD). It replaces faer's COLAMD
 //! ([`Ordering::Colamd`]), which has no notion of the cylinder: measured
-//! on the test stencil (no `std` for faer, shared machine, best of 5),
-//! numeric factorisation / solve
+//! on a test stencil (faer without `std`, as built here; one run on a
+//! shared 2-core machine under load, best of 5), numeric factorisation /
+//! solve
 //!
 //! | grid      | nested dissection | COLAMD          | block-cyclic     |
 //! |-----------|-------------------|-----------------|------------------|
-//! | 96 × 24   | 1.4 / 0.12 ms     | 1.5 / 0.12 ms   | 1.1 / 0.2 ms     |
-//! | 192 × 48  | 14 / 1.4 ms       | 17 / 1.4 ms     | 15–17 / 2 ms     |
-//! | 384 × 96  | 88 / 11 ms        | 96 / 8 ms       | 240–270 / 20 ms  |
-//! | 768 × 192 | 0.72 s / 71 ms    | 1.63 s / 81 ms  | —                |
+//! | 96 × 24   | 2.5 / 0.18 ms     | 2.3 / 0.14 ms   | 1.1 / 0.16 ms    |
+//! | 96 × 40   | 8.4 / 0.34 ms     | 8.7 / 0.49 ms   | 12 / 0.8 ms      |
+//! | 192 × 48  | 16 / 1.4 ms       | 26 / 1.7 ms     | 26 / 2.5 ms      |
+//! | 384 × 96  | 169 / 12 ms       | 176 / 10 ms     | 396 / 33 ms      |
+//! | 768 × 192 | 1.21 s / 51 ms    | 2.64 s / 81 ms  | —                |
 //!
-//! and symbolic analysis 281 ms instead of 511 ms at 768 × 192. faer's
+//! and symbolic analysis 180 ms instead of 415 ms at 768 × 192. faer's
 //! own entry point (`factorize_symbolic_lu`) picks the simplicial LU below
 //! a flop-per-entry threshold, which is what made its small grids slow (6
 //! ms at 96 × 24): [`Method::Supernodal`] is always used here (the
 //! simplicial LU, [`Method::Simplicial`], is 2–5× slower from 96 × 24 up).
+//! With faer's `std` feature (not enabled: runtime SIMD dispatch and
+//! thread-local gemm buffers) the supernodal factorisations were about
+//! 1.7× faster (nested dissection 1.4 ms at 96 × 24, 88 ms at 384 × 96,
+//! 0.72 s at 768 × 192).
 //!
 //! **Memory** (heap, owned by the [`SparseLu`] value, not carved from the
 //! caller's [`Memory`]: [`LinearSolver::memory`] is empty): the pattern
@@ -58,8 +64,9 @@
 //! supernodal LU does allocate at every numeric factorisation: faer
 //! collects the update matrices of the supernodes in fresh vectors, and
 //! without faer's `std` feature gemm allocates its packing buffer at every
-//! call (`formulations/tests/verification/no_alloc.rs` counts them). The
-//! solve allocates nothing.
+//! call (`formulations/tests/verification/no_alloc.rs` counts them: 40
+//! steps of a 48 × 9 bearing, 24852 allocations of 3.9 GB in all; with
+//! faer's `std`, 20064 allocations of 14 MB). The solve allocates nothing.
 //!
 //! **Numbers** (`benches/benches/scaling.rs`, group `linear_scaling`: cold
 //! steady solves of the default bearing, ε = 0.6, median of 10, on a shared
@@ -165,6 +172,21 @@ impl<T> SparseLu<T> {
     #[must_use]
     pub const fn method(&self) -> Method {
         self.method
+    }
+}
+
+/// A solver with the same ordering and method and no analysis yet (the
+/// cache is storage, not part of the value).
+impl<T> Clone for SparseLu<T> {
+    fn clone(&self) -> Self {
+        Self::new(self.ordering, self.method)
+    }
+}
+
+/// Equal ordering and method (the cache is storage, not part of the value).
+impl<T> PartialEq for SparseLu<T> {
+    fn eq(&self, other: &Self) -> bool {
+        (self.ordering, self.method) == (other.ordering, other.method)
     }
 }
 

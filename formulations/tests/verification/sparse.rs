@@ -76,4 +76,7 @@ fn default_sparse_lu_is_nested_dissection_supernodal() {
     let lu = SparseLu::<f64>::default();
     assert_eq!(lu.ordering(), Ordering::NestedDissection);
     assert_eq!(lu.method(), Method::Supernodal);
+    let colamd = SparseLu::<f64>::new(Ordering::Colamd, Method::Simplicial);
+    assert_eq!(colamd.clone(), colamd, "a clone keeps ordering and method");
+    assert_ne!(colamd, lu);
 }
