@@ -75,7 +75,7 @@ pub enum Command {
         #[arg(long, value_name = "NAMES", group = "axes")]
         flow_factors: Option<String>,
         /// Linear solvers of the complementarity Newton to compare,
-        /// comma-separated (known: auto, block-cyclic, multigrid) [default:
+        /// comma-separated (known: auto, block-cyclic, multigrid, sparse-lu) [default:
         /// the case's solver.linear].
         #[arg(long, value_name = "NAMES", group = "axes")]
         linear: Option<String>,

@@ -3,6 +3,7 @@
 //! case keys.
 
 use bigend_formulations::greenwood_tripp::GreenwoodTripp;
+use bigend_formulations::linear::sparse_lu::SparseLu;
 use bigend_formulations::multigrid::Multigrid;
 use bigend_formulations::{Complementarity, LinearContact, PTheta};
 use bigend_kernel::bearing::{Bearing, BearingSpec, OperatingPoint, SupplySpec};
@@ -54,6 +55,7 @@ pub fn with_cavitation<J: CavitationJob>(case: &Case, grid: GridSize, job: J) ->
         None => job.run(PTheta::default()),
         Some(Linear::Auto | Linear::BlockCyclic) => job.run(Complementarity::new()),
         Some(Linear::Multigrid) => job.run(Complementarity::with_linear(Multigrid)),
+        Some(Linear::SparseLu) => job.run(Complementarity::with_linear(SparseLu::default())),
     }
 }
 

@@ -3,6 +3,7 @@
 //! [`SURFACE_KEYS`], the choice tables of `[surface]` and the Couette schemes.
 
 use bigend_formulations::greenwood_tripp::{F52, GreenwoodTripp};
+use bigend_formulations::linear::sparse_lu::SparseLu;
 use bigend_formulations::linear::{BlockCyclic, LinearSolver};
 use bigend_formulations::multigrid::Multigrid;
 use bigend_formulations::{Complementarity, LinearContact, PTheta};
@@ -74,6 +75,10 @@ pub enum Linear {
     /// Aggregation multigrid preconditioning GMRES
     /// ([`bigend_formulations::multigrid::Multigrid`]).
     Multigrid,
+    /// faer's supernodal sparse LU with a nested-dissection ordering of the
+    /// grid, direct, its factors reused as a GMRES preconditioner
+    /// ([`bigend_formulations::linear::sparse_lu::SparseLu`]).
+    SparseLu,
 }
 
 /// Grids of more nodes than this run on multigrid under `solver.linear =
@@ -83,7 +88,12 @@ pub const AUTO_MULTIGRID_NODES: usize = 1024;
 
 impl Linear {
     /// Every choice.
-    pub const ALL: [Self; 3] = [Self::Auto, Self::BlockCyclic, Self::Multigrid];
+    pub const ALL: [Self; 4] = [
+        Self::Auto,
+        Self::BlockCyclic,
+        Self::Multigrid,
+        Self::SparseLu,
+    ];
 
     /// The name used in case files (the solver's `LinearSolver::NAME`).
     pub fn name(self) -> &'static str {
@@ -91,6 +101,7 @@ impl Linear {
             Self::Auto => "auto",
             Self::BlockCyclic => <BlockCyclic as LinearSolver<f64>>::NAME,
             Self::Multigrid => <Multigrid as LinearSolver<f64>>::NAME,
+            Self::SparseLu => <SparseLu as LinearSolver<f64>>::NAME,
         }
     }
 
@@ -107,7 +118,7 @@ impl Linear {
     /// (`solver.linear`, `--linear`).
     ///
     /// # Errors
-    /// `unknown linear solver "foo" (known: auto, block-cyclic, multigrid)`.
+    /// `unknown linear solver "foo" (known: auto, block-cyclic, multigrid, sparse-lu)`.
     pub fn parse(name: &str) -> Result<Self, String> {
         parse_named(&Self::ALL, Self::name, "linear solver", name)
     }
