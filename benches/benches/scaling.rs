@@ -5,13 +5,17 @@
 //! prescribed position ε = 0.6 along θ = 0; default tolerances) at
 //! 96 × 24, 192 × 48, 384 × 96 and 768 × 192 nodes:
 //!
+//! * `linear_scaling/multigrid`: `Complementarity::with_linear(Multigrid)`,
+//!   GMRES preconditioned by the aggregation multigrid K-cycle (the
+//!   harness's choice above 1024 nodes);
 //! * `linear_scaling/block-cyclic`: `Complementarity::new()`, the dense
 //!   block-tridiagonal-cyclic LU, `O(n_θ n_z³)` (not at 768 × 192: about a
 //!   minute per solve);
 //! * `linear_scaling/sparse-lu`: `Complementarity::with_linear(SparseLu)`,
 //!   faer's supernodal LU on the nested-dissection ordering (the default);
 //! * `linear_scaling/sparse-lu-colamd`: the same on faer's COLAMD ordering
-//!   (up to 384 × 96), for the choice of the ordering.
+//!   (up to 384 × 96), for the choice of the ordering; only with
+//!   `BIGEND_BENCH_ORDERING=1`.
 //!
 //! One solve per sample (flat sampling), 10 samples. Set
 //! `BIGEND_BENCH_QUICK=1` for a short run (CI smoke test: the two small
@@ -23,6 +27,7 @@ use core::time::Duration;
 use bigend_formulations::Complementarity;
 use bigend_formulations::linear::LinearSolver;
 use bigend_formulations::linear::sparse_lu::{Method, Ordering, SparseLu};
+use bigend_formulations::multigrid::Multigrid;
 use bigend_kernel::bearing::{Bearing, BearingSpec, OperatingPoint, SupplySpec};
 use bigend_kernel::film::SolverSettings;
 use bigend_kernel::gap::{BoreProfile, Clearance};
@@ -112,6 +117,7 @@ fn benches(c: &mut Criterion) {
         .sample_size(10)
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(2));
+    scaling(&mut group, "multigrid", usize::MAX, || Multigrid);
     scaling(&mut group, "block-cyclic", BLOCK_CYCLIC_MAX, || {
         bigend_formulations::linear::BlockCyclic
     });
@@ -121,9 +127,11 @@ fn benches(c: &mut Criterion) {
         usize::MAX,
         SparseLu::<f64>::default,
     );
-    scaling(&mut group, "sparse-lu-colamd", 384 * 96, || {
-        SparseLu::<f64>::new(Ordering::Colamd, Method::Supernodal)
-    });
+    if std::env::var_os("BIGEND_BENCH_ORDERING").is_some() {
+        scaling(&mut group, "sparse-lu-colamd", 384 * 96, || {
+            SparseLu::<f64>::new(Ordering::Colamd, Method::Supernodal)
+        });
+    }
     group.finish();
 }
 

@@ -10,7 +10,8 @@
 //! * `steady_load`: the prescribed load of the ROSS comparison case
 //!   (2583 N along +x, start ε = 0.5 at 45°), at 96 × 24 and 96 × 40:
 //!   complementarity with the monolithic load balance (film and journal
-//!   position in one bordered Newton system) and with the outer iteration
+//!   position in one bordered Newton system; on the block-cyclic LU and on
+//!   multigrid-preconditioned GMRES) and with the outer iteration
 //!   (`LoadBalance::Outer`), and p-θ, which always uses the outer iteration.
 //!
 //! Set `BIGEND_BENCH_QUICK=1` for a short run (CI smoke test).
@@ -19,6 +20,7 @@ use core::hint::black_box;
 use core::time::Duration;
 
 use bigend_formulations::greenwood_tripp::{F52, GreenwoodTripp, composite_modulus};
+use bigend_formulations::multigrid::Multigrid;
 use bigend_formulations::{Complementarity, LinearContact, PTheta};
 use bigend_kernel::bearing::{Bearing, BearingSpec, OperatingPoint, SupplySpec};
 use bigend_kernel::film::{LoadBalance, SolverSettings};
@@ -230,6 +232,12 @@ fn benches(c: &mut Criterion) {
         Complementarity::new(),
         LoadBalance::Monolithic,
         "complementarity+monolithic",
+    );
+    steady_load(
+        c,
+        Complementarity::with_linear(Multigrid),
+        LoadBalance::Monolithic,
+        "complementarity+multigrid+monolithic",
     );
     steady_load(
         c,
