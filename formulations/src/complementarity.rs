@@ -19,11 +19,30 @@
 //! `a_k, b_k` is at least `1 − 1/√2`, so the other increment is eliminated
 //! exactly through the larger one (`δr_k = (−Φ_k − a_k δP_k)/b_k` in the full
 //! film, `δP_k = (−Φ_k − b_k δr_k)/a_k` in the cavitated zone). What is left is
-//! one unknown per node with the 5-point sparsity of the mass balance: with
-//! axial-fastest numbering a block-tridiagonal matrix with cyclic corners,
-//! factored directly by [`bigend_kernel::linalg::factor_block_cyclic`] in
-//! `O(Nθ Nz³)`. This is the Schur complement of the Newton system, not an
-//! approximation of it: the iterates are those of Newton on `(P, r)`.
+//! one unknown per node with the 5-point sparsity of the mass balance
+//! ([`crate::linear::Stencil`]), solved by the linear solver `L` chosen at
+//! compile time ([`crate::linear`]). This is the Schur complement of the
+//! Newton system, not an approximation of it: with a direct solver the
+//! iterates are those of Newton on `(P, r)`.
+//!
+//! **Linear solvers and inexact Newton.** A direct solver
+//! ([`crate::linear::BlockCyclic`], `O(Nθ Nz³)`) factors the reduced
+//! Jacobian at every iteration. An iterative one
+//! ([`crate::multigrid::Multigrid`], `O(N)` per cycle) preconditions
+//! flexible GMRES ([`bigend_kernel::krylov`]) on the bordered system; the
+//! sparse LU keeps its factors of an earlier iteration as that
+//! preconditioner while GMRES converges ([`crate::linear::Refresh`]). GMRES
+//! runs on the rows scaled as in the merit `ψ` (mass rows by `1/(12 A_k)`,
+//! load rows by the load weight below; the preconditioner undoes the
+//! scaling), because the linearised residual of the pair rows is zero after
+//! the elimination: the weighted residual of the reduced system *is* the
+//! linearised residual of `F` in the merit's norm. The step is an inexact
+//! Newton step with forcing term `η = min(ETA_MAX, ‖F‖)`, `‖F‖ = √(2ψ)`
+//! (Eisenstat & Walker 1996): GMRES stops at `‖b − A u‖ ≤ η ‖F‖`, which makes
+//! the step a descent direction of `ψ` and the convergence superlinear
+//! (quadratic forcing). Measured on the default bearing, `ETA_MAX` = 0.1
+//! took 53/82/147 GMRES iterations at 96×24/192×48/384×96 for the same
+//! Newton counts as 10⁻² (65/115/171).
 //!
 //! **Load balance in the same Newton system** ([`bigend_kernel::coupled`]).
 //! For a prescribed load the journal position `x = e/c` joins the unknowns
@@ -39,9 +58,13 @@
 //! ```
 //!
 //! The line search then runs on the merit with the relative load residual
-//! added, `(F/|W|)²` (of order one at the start, like the film residuals; a
-//! weight that made the parts equal only at convergence let the film
-//! residual veto every move of the journal), moving the gap with `x` at
+//! added, `N (F/|W|)²` (of order one per node at the start, like the film
+//! residuals; a weight that made the parts equal only at convergence let the
+//! film residual veto every move of the journal, and without the node count
+//! `N` the film's sum of squares, which grows with the grid, did the same on
+//! fine grids: the ROSS case took 22/40/92 Newton iterations at
+//! 96×40/192×80/384×160 and failed at 768×320, against 19/25/40 with it),
+//! moving the gap with `x` at
 //! every trial (the step is capped at three quarters of the way to the bore
 //! wall). The border joins once the
 //! film at the start position has settled (scaled residuals below

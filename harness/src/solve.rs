@@ -58,7 +58,7 @@ pub enum SolveError {
     },
     /// The grid needs more solver memory than [`MAX_SOLVER_BYTES`].
     #[error(
-        "grid {grid} needs {needed_gib:.1} GiB of solver memory (limit {limit_gib} GiB); use a coarser grid"
+        "grid {grid} needs {needed_gib:.1} GiB of solver memory (limit {limit_gib} GiB); use a coarser grid, or solver.linear = \"multigrid\" (memory proportional to the node count)"
     )]
     TooLarge {
         /// The grid.
@@ -280,6 +280,46 @@ pub fn run_steady(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// No grid below 10⁶ nodes is refused for memory with the default linear
+    /// solver (multigrid there, about 1.1 kB per node); the dense
+    /// block-cyclic LU would need far more.
+    #[test]
+    fn a_million_nodes_fit_with_the_default_solver() {
+        use bigend_formulations::Complementarity;
+        use bigend_formulations::linear::BlockCyclic;
+        use bigend_formulations::multigrid::Multigrid;
+        use bigend_kernel::models::NoContact;
+        let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../fixtures/ld1-eps06.toml");
+        let mut case = Case::load(Path::new(file)).unwrap();
+        let grid = GridSize {
+            circumferential: 2000,
+            axial: 500,
+        };
+        case.grid = grid;
+        assert_eq!(setup::linear_solver(&case, grid), Some(Linear::Multigrid));
+        let nodes = grid.circumferential * grid.axial;
+        let mg = setup::build_bearing(
+            &case,
+            grid,
+            Complementarity::with_linear(Multigrid),
+            NoContact,
+        )
+        .unwrap();
+        let need = mg.memory();
+        let bytes = need.reals as f64 * 8.0 / nodes as f64;
+        assert!(bytes < 1500.0, "{bytes} bytes per node");
+        assert!(check_memory(grid, nodes, need).is_ok());
+        let dense = setup::build_bearing(
+            &case,
+            grid,
+            Complementarity::with_linear(BlockCyclic),
+            NoContact,
+        )
+        .unwrap();
+        let e = check_memory(grid, nodes, dense.memory()).unwrap_err();
+        assert!(e.to_string().contains("multigrid"), "{e}");
+    }
 
     #[test]
     fn memory_guard() {
