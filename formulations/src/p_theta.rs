@@ -126,6 +126,10 @@ use bigend_kernel::models::CavitationModel;
 use bigend_kernel::scalar::{cst, from_usize, to_f64};
 use bigend_kernel::supply::NodeCondition;
 
+mod multigrid;
+
+use multigrid::thomas;
+
 /// Sweeps allowed per unit of [`bigend_kernel::film::SolverSettings::max_iterations`].
 pub const SWEEPS_PER_ITERATION: u32 = 1000;
 
@@ -139,9 +143,26 @@ const PROXY_FACTOR: f64 = 10.0;
 /// Scratch scalars per node (see [`slot`]): 4 conductances, 2 Couette
 /// coefficients, `1/a_k`, the Couette outflow coefficient, `b_k`, `1/b_k`, the
 /// two storage terms and the free-node flag.
-const PER_NODE: usize = 13;
+const PER_NODE: usize = 14;
 
-/// How the pressure over-relaxation factor `ω_p` is chosen.
+/// The iteration of a p-θ solve (module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Scheme {
+    /// Multigrid cycles: an axial-line node-switching sweep, a coarse-grid
+    /// correction of the pressure on the pressurised nodes (semi-coarsening
+    /// in `θ`, Galerkin operators, axial-line Gauss–Seidel V-cycle) and a
+    /// second line sweep. Cost close to linear in the node count. The
+    /// default; [`PTheta::relaxation`] and [`PTheta::check_interval`] are not
+    /// used.
+    #[default]
+    Multigrid,
+    /// Point node-switching SOR sweeps with over-relaxation
+    /// [`PTheta::relaxation`], in batches of [`PTheta::check_interval`]
+    /// sweeps: the classic Elrod–Adams relaxation, cost about `N^1.5`.
+    PointSor,
+}
+
+/// How the pressure over-relaxation factor `ω_p` of [`Scheme::PointSor`] is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum Relaxation {
     /// Optimal SOR factor of the current pressurised region, re-estimated
@@ -152,20 +173,23 @@ pub enum Relaxation {
     Fixed(f64),
 }
 
-/// Mass-conserving JFO film by Elrod–Adams p-θ relaxation sweeps (see the
+/// Mass-conserving JFO film by Elrod–Adams p-θ node switching (see the
 /// module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PTheta {
-    /// Pressure over-relaxation.
+    /// The iteration: multigrid cycles (the default) or point SOR sweeps.
+    pub scheme: Scheme,
+    /// Pressure over-relaxation of [`Scheme::PointSor`].
     pub relaxation: Relaxation,
-    /// Sweeps per batch (at least 1): `ω_p` is re-estimated and the
-    /// residual estimated once per batch.
+    /// Sweeps per batch of [`Scheme::PointSor`] (at least 1): `ω_p` is
+    /// re-estimated and the residual estimated once per batch.
     pub check_interval: u32,
 }
 
 impl Default for PTheta {
     fn default() -> Self {
         Self {
+            scheme: Scheme::Multigrid,
             relaxation: Relaxation::Auto,
             check_interval: 10,
         }
@@ -280,6 +304,8 @@ mod slot {
     pub const STORAGE_OLD: usize = 11;
     /// 1 for a free node, 0 for a Dirichlet node.
     pub const FREE: usize = 12;
+    /// `a_k = Σ C_f`.
+    pub const DIAG: usize = 13;
 }
 
 /// Fills the per-node coefficient records (`PER_NODE` scalars per node, node
@@ -321,6 +347,7 @@ fn fill_coefficients<T: Real>(problem: &FilmProblem<'_, T>, co: &mut [T]) {
             let s_full = s_gap - s_old;
             let b = out + s_gap;
             rec[slot::INV_DIAG] = T::one() / diag;
+            rec[slot::DIAG] = diag;
             rec[slot::OUTFLOW] = out;
             rec[slot::THETA_COEF] = b;
             rec[slot::INV_THETA_COEF] = if b > T::zero() {
@@ -334,74 +361,158 @@ fn fill_coefficients<T: Real>(problem: &FilmProblem<'_, T>, co: &mut [T]) {
     }
 }
 
-/// One Gauss–Seidel sweep over the free nodes in the Couette direction; with
-/// `ESTIMATE`, returns the in-sweep residual estimate `max_k |R_k|/(12 A_k)`,
-/// each `R_k` taken just before node `k` is updated (0 otherwise).
+/// A free node's view of its neighbours in a sweep: the four neighbour
+/// pressures (`next`, `prev`, `k − 1`, `k + 1`; 0 where absent) and the
+/// Couette inflow `Σ_{f: Q_f < 0} Q_f θ_nb` from the upwind neighbours.
+struct Neighbourhood<T> {
+    /// Neighbour pressures in the order of the conductance slots.
+    pressure: [T; 4],
+    /// Couette inflow (non-positive).
+    inflow: T,
+}
+
+/// The [`Neighbourhood`] of free node `k = base + j` of column `base`
+/// (flat index of row 0), with columns `next`, `prev` (flat indices of row 0).
+#[inline]
+fn neighbourhood<T: Real>(
+    rec: &[T],
+    p: &[T],
+    r: &[T],
+    (k, j, nz): (usize, usize, usize),
+    (next, prev): (usize, usize),
+) -> Neighbourhood<T> {
+    let cou = &rec[slot::COUETTE..slot::COUETTE + 2];
+    let p_low = if j > 0 { p[k - 1] } else { T::zero() };
+    let p_high = if j + 1 < nz { p[k + 1] } else { T::zero() };
+    let inflow_next = if cou[0] < T::zero() {
+        cou[0] * (T::one() - r[next + j])
+    } else {
+        T::zero()
+    };
+    let inflow_prev = if cou[1] < T::zero() {
+        cou[1] * (T::one() - r[prev + j])
+    } else {
+        T::zero()
+    };
+    Neighbourhood {
+        pressure: [p[next + j], p[prev + j], p_low, p_high],
+        inflow: inflow_next + inflow_prev,
+    }
+}
+
+/// Residual `R_k(P_k, θ_k = 1)` of the pressurised trial of a free node at
+/// its pressure `pk`, with the Poiseuille terms as differences
+/// `C_f (P_k − P_nb)` like [`bigend_kernel::film::node_residual`], so that
+/// it loses no digits to a large absolute pressure level (a supply pressure
+/// far above the pressure variations). The terms of the neighbours a sweep
+/// has just updated (previous column, row below) come last, off the critical
+/// path of the sweep's dependency chain.
+#[inline]
+fn full_residual<T: Real>(rec: &[T], pk: T, nb: &Neighbourhood<T>) -> T {
+    let cond = &rec[slot::CONDUCTANCE..slot::CONDUCTANCE + 4];
+    cond[0] * (pk - nb.pressure[0])
+        + cond[3] * (pk - nb.pressure[3])
+        + rec[slot::OUTFLOW]
+        + rec[slot::STORAGE_FULL]
+        + nb.inflow
+        + cond[1] * (pk - nb.pressure[1])
+        + cond[2] * (pk - nb.pressure[2])
+}
+
+/// Visits the columns of an `nt × nz` level in the Couette direction
+/// (`forward`: increasing `θ`): `f(base, next, prev)` with the flat indices
+/// of row 0 of a column and of its two neighbours (axial-fastest numbering,
+/// like [`Grid::index`]).
+#[inline]
+fn for_each_column(nt: usize, nz: usize, forward: bool, mut f: impl FnMut(usize, usize, usize)) {
+    for step in 0..nt {
+        let i = if forward { step } else { nt - 1 - step };
+        let (base, next, prev) = column(nt, nz, i);
+        f(base, next, prev);
+    }
+}
+
+/// Flat indices of row 0 of column `i` of an `nt × nz` level and of its two
+/// neighbours (periodic).
+#[inline]
+fn column(nt: usize, nz: usize, i: usize) -> (usize, usize, usize) {
+    let next = if i + 1 == nt { 0 } else { i + 1 };
+    let prev = if i == 0 { nt - 1 } else { i - 1 };
+    (i * nz, next * nz, prev * nz)
+}
+
+/// `1/(12 A_j)` of an inner and an edge row: the scales of the mass residual.
+#[inline]
+fn residual_scales<T: Real>(grid: &Grid<T>) -> [T; 2] {
+    let inner = T::one() / (cst::<T>(12.0) * grid.d_theta() * grid.d_zeta());
+    [inner, inner + inner]
+}
+
+/// One level of the discrete film: the fine grid, or a coarser one for the
+/// nested start (module docs): `nt × nz` nodes and their coefficient
+/// records.
+#[derive(Clone, Copy)]
+struct Level<'a, T> {
+    /// Columns (periodic).
+    nt: usize,
+    /// Axial rows.
+    nz: usize,
+    /// Coefficient records, [`PER_NODE`] scalars per node.
+    co: &'a [T],
+    /// `1/(12 A)` of an inner and of an edge row.
+    scales: [T; 2],
+}
+
+impl<T: Real> Level<'_, T> {
+    /// Record of node `k`.
+    #[inline]
+    fn rec(&self, k: usize) -> &[T] {
+        &self.co[PER_NODE * k..PER_NODE * (k + 1)]
+    }
+
+    /// Whether node `k` is free.
+    #[inline]
+    fn free(&self, k: usize) -> bool {
+        self.co[PER_NODE * k + slot::FREE] != T::zero()
+    }
+
+    /// `1/(12 A)` of row `j`.
+    #[inline]
+    fn scale(&self, j: usize) -> T {
+        self.scales[usize::from(j == 0 || j + 1 == self.nz)]
+    }
+}
+
+/// One point Gauss–Seidel/SOR sweep over the free nodes in the Couette
+/// direction ([`Scheme::PointSor`]); with `ESTIMATE`, returns the in-sweep
+/// residual estimate `max_k |R_k|/(12 A_k)`, each `R_k` taken just before
+/// node `k` is updated (0 otherwise).
 ///
 /// The pressurised trial is computed in residual form,
-/// `P* = P_k − R_k(P_k, 1)/a_k` with the Poiseuille terms as differences
-/// `C_f (P_k − P_nb)` like [`bigend_kernel::film::node_residual`], so that the
-/// update does not lose digits to a large absolute pressure level (a supply
-/// pressure far above the pressure variations).
+/// `P* = P_k − R_k(P_k, 1)/a_k` ([`full_residual`]).
 fn sweep<T: Real, const ESTIMATE: bool>(
-    grid: &Grid<T>,
-    co: &[T],
+    level: &Level<'_, T>,
     forward: bool,
     omega: T,
     p: &mut [T],
     r: &mut [T],
 ) -> T {
-    let nt = grid.n_theta();
-    let nz = grid.n_z();
-    let inv_scale_inner = T::one() / (cst::<T>(12.0) * grid.d_theta() * grid.d_zeta());
-    let inv_scale_edge = inv_scale_inner + inv_scale_inner;
+    let nz = level.nz;
     let mut proxy = T::zero();
-    for step in 0..nt {
-        let i = if forward { step } else { nt - 1 - step };
-        let next = grid.index(grid.next(i), 0);
-        let prev = grid.index(grid.prev(i), 0);
+    for_each_column(level.nt, nz, forward, |base, next, prev| {
         for j in 0..nz {
-            let k = grid.index(i, j);
-            let rec = &co[PER_NODE * k..PER_NODE * (k + 1)];
-            if rec[slot::FREE] == T::zero() {
+            let k = base + j;
+            let rec = level.rec(k);
+            if !level.free(k) {
                 continue;
             }
-            let cond = &rec[slot::CONDUCTANCE..slot::CONDUCTANCE + 4];
-            let cou = &rec[slot::COUETTE..slot::COUETTE + 2];
             let pk = p[k];
-            let (p_next, p_prev) = (p[next + j], p[prev + j]);
-            let p_low = if j > 0 { p[k - 1] } else { T::zero() };
-            let p_high = if j + 1 < nz { p[k + 1] } else { T::zero() };
-            // Couette inflow from upwind neighbours.
-            let inflow_next = if cou[0] < T::zero() {
-                cou[0] * (T::one() - r[next + j])
-            } else {
-                T::zero()
-            };
-            let inflow_prev = if cou[1] < T::zero() {
-                cou[1] * (T::one() - r[prev + j])
-            } else {
-                T::zero()
-            };
-            let inflow = inflow_next + inflow_prev;
-            // Residual of the pressurised trial θ_k = 1 at the current P_k. The
-            // terms of the neighbours just updated (previous column, row below)
-            // come last, off the critical path of the sweep's dependency chain.
-            let r_full = cond[0] * (pk - p_next)
-                + cond[3] * (pk - p_high)
-                + rec[slot::OUTFLOW]
-                + rec[slot::STORAGE_FULL]
-                + inflow
-                + cond[1] * (pk - p_prev)
-                + cond[2] * (pk - p_low);
+            let nb = neighbourhood(rec, p, r, (k, j, nz), (next, prev));
+            let r_full = full_residual(rec, pk, &nb);
             if ESTIMATE {
                 // R_k before the update (affine in θ_k with slope b_k).
-                let inv_scale = if grid.is_edge_row(j) {
-                    inv_scale_edge
-                } else {
-                    inv_scale_inner
-                };
-                proxy = proxy.max((r_full - rec[slot::THETA_COEF] * r[k]).abs() * inv_scale);
+                let res = (r_full - rec[slot::THETA_COEF] * r[k]).abs();
+                proxy = proxy.max(res * level.scale(j));
             }
             let step_full = r_full * rec[slot::INV_DIAG];
             if pk > step_full {
@@ -413,27 +524,488 @@ fn sweep<T: Real, const ESTIMATE: bool>(
                 let inv_b = rec[slot::INV_THETA_COEF];
                 if inv_b > T::zero() {
                     // R_k(0, θ) = b θ + c = 0.
-                    let c = inflow
+                    let cond = &rec[slot::CONDUCTANCE..slot::CONDUCTANCE + 4];
+                    let c = nb.inflow
                         - rec[slot::STORAGE_OLD]
-                        - (cond[0] * p_next
-                            + cond[1] * p_prev
-                            + cond[2] * p_low
-                            + cond[3] * p_high);
+                        - (cond[0] * nb.pressure[0]
+                            + cond[1] * nb.pressure[1]
+                            + cond[2] * nb.pressure[2]
+                            + cond[3] * nb.pressure[3]);
                     let theta = (-c * inv_b).min(T::one()).max(T::zero());
                     r[k] = T::one() - theta;
                 }
                 // b = 0 (steady, no Couette outflow): R_k = c = 0 for any θ; keep r.
             }
         }
-    }
+    });
     proxy
+}
+
+/// Trial states of the nodes of a line solve ([`line_sweep`]).
+mod trial {
+    /// A Dirichlet node: pressure and content fixed.
+    pub const FIXED: u8 = 0;
+    /// Pressurised: `θ = 1`, the pressure is unknown.
+    pub const FULL: u8 = 1;
+    /// Cavitated: `P = 0`, the content is unknown.
+    pub const VOID: u8 = 2;
+}
+
+/// Passes of the active-set iteration of one line solve at most.
+const LINE_PASSES: usize = 12;
+
+/// Scratch scalars of a line solve per axial node: the residuals of the
+/// pressurised trials, the pressures before the line solve, the pressure
+/// changes and the Thomas coefficients.
+const LINE_SCRATCH: usize = 4;
+
+/// `a_k = Σ_f C_f` of a record.
+#[inline]
+fn diagonal<T: Real>(rec: &[T]) -> T {
+    rec[slot::DIAG]
+}
+
+/// One axial-line node-switching sweep ([`Scheme::Multigrid`]): the columns
+/// in the Couette direction, each axial line solved at once for the current
+/// values of the neighbouring columns (module docs: a one-dimensional
+/// complementarity problem by primal–dual active sets, every pass one
+/// tridiagonal solve). With `ESTIMATE`, returns the in-sweep residual
+/// estimate `max_k |R_k|/(12 A_k)` of the state before each line's update.
+///
+/// `line` is scratch of [`LINE_SCRATCH`]` · Nz` scalars, `state` of `Nz` flags.
+fn line_sweep<T: Real, const ESTIMATE: bool>(
+    level: &Level<'_, T>,
+    forward: bool,
+    (p, r): (&mut [T], &mut [T]),
+    (line, state): (&mut [T], &mut [u8]),
+) -> T {
+    let nz = level.nz;
+    let (r0, rest) = line.split_at_mut(nz);
+    let (p0, rest) = rest.split_at_mut(nz);
+    let (delta, thomas_c) = rest.split_at_mut(nz);
+    let mut proxy = T::zero();
+    // R_k(P + δ, θ_k = 1) of a line node from its residual at P.
+    let shifted = |rec: &[T], r0: T, delta: &[T], j: usize| {
+        let low = if j > 0 { delta[j - 1] } else { T::zero() };
+        let high = if j + 1 < nz { delta[j + 1] } else { T::zero() };
+        r0 + diagonal(rec) * delta[j]
+            - rec[slot::CONDUCTANCE + 2] * low
+            - rec[slot::CONDUCTANCE + 3] * high
+    };
+    // The row (l, d, u, f) of line node j in its trial state.
+    let row = |state: u8, rec: &[T], r0: T, p0: T| match state {
+        trial::FULL => (
+            -rec[slot::CONDUCTANCE + 2],
+            rec[slot::DIAG],
+            -rec[slot::CONDUCTANCE + 3],
+            -r0,
+        ),
+        trial::VOID => (T::zero(), T::one(), T::zero(), -p0),
+        _ => (T::zero(), T::one(), T::zero(), T::zero()),
+    };
+    for_each_column(level.nt, nz, forward, |base, next, prev| {
+        let col = &level.co[PER_NODE * base..PER_NODE * (base + nz)];
+        // Residuals of the pressurised trials, trial states, and the
+        // forward elimination of the first line solve, in one pass.
+        let (mut c_prev, mut x_prev) = (T::zero(), T::zero());
+        for (j, rec) in col.chunks_exact(PER_NODE).enumerate() {
+            let k = base + j;
+            let pk = p[k];
+            p0[j] = pk;
+            let st = if rec[slot::FREE] == T::zero() {
+                r0[j] = T::zero();
+                trial::FIXED
+            } else {
+                let nb = neighbourhood(rec, p, r, (k, j, nz), (next, prev));
+                let rf = full_residual(rec, pk, &nb);
+                r0[j] = rf;
+                if ESTIMATE {
+                    let res = (rf - rec[slot::THETA_COEF] * r[k]).abs();
+                    proxy = proxy.max(res * level.scale(j));
+                }
+                if r[k] == T::zero() {
+                    trial::FULL
+                } else {
+                    trial::VOID
+                }
+            };
+            state[j] = st;
+            let (l, d, u, f) = row(st, rec, r0[j], pk);
+            let inv = T::one() / (d - l * c_prev);
+            c_prev = u * inv;
+            x_prev = (f - l * x_prev) * inv;
+            thomas_c[j] = c_prev;
+            delta[j] = x_prev;
+        }
+        for j in (0..nz - 1).rev() {
+            let next_delta = delta[j + 1];
+            delta[j] -= thomas_c[j] * next_delta;
+        }
+        for pass in 1..=LINE_PASSES {
+            if pass > 1 {
+                thomas(
+                    |j| {
+                        row(
+                            state[j],
+                            &col[PER_NODE * j..PER_NODE * (j + 1)],
+                            r0[j],
+                            p0[j],
+                        )
+                    },
+                    thomas_c,
+                    delta,
+                );
+            }
+            // Test the switching conditions and write the line; a node that
+            // switches is written after the next pass (or, after the last
+            // pass, in the admissible state P = 0, θ = 1).
+            let last = pass == LINE_PASSES;
+            let mut switched = false;
+            for j in 0..nz {
+                let k = base + j;
+                match state[j] {
+                    trial::FULL => {
+                        let pn = p0[j] + delta[j];
+                        if pn > T::zero() {
+                            p[k] = pn;
+                            r[k] = T::zero();
+                        } else {
+                            state[j] = trial::VOID;
+                            switched = true;
+                            if last {
+                                p[k] = T::zero();
+                                r[k] = T::zero();
+                            }
+                        }
+                    }
+                    trial::VOID => {
+                        let rec = level.rec(k);
+                        let w = shifted(rec, r0[j], delta, j);
+                        if w < T::zero() {
+                            state[j] = trial::FULL;
+                            switched = true;
+                        }
+                        if w >= T::zero() || last {
+                            // R_k(0, θ) = R_k(0, 1) − b (1 − θ) = 0.
+                            p[k] = T::zero();
+                            let inv_b = rec[slot::INV_THETA_COEF];
+                            if inv_b > T::zero() {
+                                r[k] = (w * inv_b).min(T::one()).max(T::zero());
+                            }
+                            // b = 0 (steady, no Couette outflow): R_k = c = 0 for any θ; keep r.
+                        }
+                    }
+                    _ => {}
+                }
+            }
+            if !switched {
+                break;
+            }
+        }
+    });
+    proxy
+}
+
+/// Scratch of the coarse-grid correction: the operators, corrections and
+/// right-hand sides of all coarse levels, and the line scratch.
+struct CoarseLevels<'a, T> {
+    /// 9-point operators of the coarse levels, level after level.
+    operators: &'a mut [T],
+    /// Corrections of the coarse levels.
+    corrections: &'a mut [T],
+    /// Right-hand sides of the coarse levels.
+    rhs: &'a mut [T],
+    /// Line scratch, `2 Nz` scalars.
+    scratch: &'a mut [T],
+    /// Membership of every node in `S` at the last correction (2 before the
+    /// first one on a level).
+    built_for: &'a mut [u8],
+    /// Membership changes since the operators were built.
+    stale: usize,
+}
+
+/// The coarse operators are rebuilt once more than this fraction (its
+/// inverse) of the pressurised nodes have changed state since the last build.
+const STALE_FRACTION: usize = 32;
+
+/// Scalars of the coarse-grid correction of a grid: for every coarse node its
+/// record, correction and right-hand side.
+fn coarse_memory(nt: usize, nz: usize) -> usize {
+    (multigrid::RECORD + 2) * multigrid::coarse_column_total(nt) * nz
+}
+
+/// A level is given a coarser level for the nested start while it has an
+/// even number of columns and the coarser one would have at least this many.
+const NESTED_MIN_COLUMNS: usize = 12;
+
+/// Cycles on every coarser level of the nested start.
+const NESTED_CYCLES: usize = 2;
+
+/// Columns of all coarser levels of the nested start of a grid of `nt` columns.
+fn nested_column_total(nt: usize) -> usize {
+    let mut n = nt;
+    let mut total = 0;
+    while n.is_multiple_of(2) && n / 2 >= NESTED_MIN_COLUMNS {
+        n /= 2;
+        total += n;
+    }
+    total
+}
+
+/// Coarse-grid correction of the pressure on the pressurised nodes `S`
+/// (free, `θ = 1`, `P > 0`): one V-cycle on the coarse levels for
+/// `A_SS δ = −R_S` (the Poiseuille operator of the free nodes with every node
+/// outside `S` held), then `P ← max(P + δ, 0)` on `S` (module docs). The
+/// coarse operators are rebuilt only when `S` has changed since the last
+/// build.
+fn correct<T: Real>(level: &Level<'_, T>, p: &mut [T], r: &[T], mg: &mut CoarseLevels<'_, T>) {
+    use multigrid::{STENCIL, entry};
+    let (nt, nz) = (level.nt, level.nz);
+    let nc = multigrid::coarse_columns(nt);
+    // Update the membership flags; count the changes since the last build.
+    let (mut members, mut flips, mut first) = (0usize, 0usize, false);
+    for (k, flag) in mg.built_for[..nt * nz].iter_mut().enumerate() {
+        let member = u8::from(level.free(k) && r[k] == T::zero() && p[k] > T::zero());
+        first |= *flag > 1;
+        flips += usize::from(*flag != member);
+        members += usize::from(member);
+        *flag = member;
+    }
+    mg.stale += flips;
+    let changed = first || mg.stale * STALE_FRACTION > members;
+    if changed {
+        mg.stale = 0;
+    }
+    let in_s = &mg.built_for[..nt * nz];
+    let p_ro = &*p;
+    if changed {
+        multigrid::galerkin(
+            nt,
+            nz,
+            |i, j| {
+                let (base, next, prev) = column(nt, nz, i);
+                let k = base + j;
+                let mut s = [T::zero(); STENCIL];
+                if in_s[k] == 0 {
+                    return s;
+                }
+                let rec = level.rec(k);
+                let cond = &rec[slot::CONDUCTANCE..slot::CONDUCTANCE + 4];
+                s[entry(0, 0)] = diagonal(rec);
+                let links = [
+                    (next + j, entry(1, 0), true),
+                    (prev + j, entry(-1, 0), true),
+                    (k.wrapping_sub(1), entry(0, -1), j > 0),
+                    (k + 1, entry(0, 1), j + 1 < nz),
+                ];
+                for (c, (nb, e, present)) in cond.iter().zip(links) {
+                    if present && in_s[nb] != 0 {
+                        s[e] = -*c;
+                    }
+                }
+                s
+            },
+            mg.operators,
+        );
+        multigrid::build_hierarchy(nc, nz, mg.operators);
+    }
+    multigrid::restrict(
+        (nt, nz),
+        |i, values| {
+            let (base, next, prev) = column(nt, nz, i);
+            for (j, v) in values.iter_mut().enumerate() {
+                let k = base + j;
+                *v = if in_s[k] == 0 {
+                    T::zero()
+                } else {
+                    let rec = level.rec(k);
+                    let nb = neighbourhood(rec, p_ro, r, (k, j, nz), (next, prev));
+                    -full_residual(rec, p_ro[k], &nb)
+                };
+            }
+        },
+        mg.rhs,
+        mg.scratch,
+    );
+    multigrid::v_cycle((nc, nz), mg.operators, mg.corrections, mg.rhs, mg.scratch);
+    multigrid::prolong(nt, nz, mg.corrections, |i, j, v| {
+        let k = i * nz + j;
+        if in_s[k] != 0 {
+            p[k] = (p[k] + v).max(T::zero());
+        }
+    });
+}
+
+/// Fine-level line sweeps per multigrid cycle ([`cycle`]).
+const SWEEPS_PER_CYCLE: u32 = 3;
+
+/// Scratch of a multigrid solve: the coarse-grid correction and the line
+/// solves.
+struct MultigridScratch<'a, T> {
+    /// Coarse levels of the pressure correction.
+    levels: CoarseLevels<'a, T>,
+    /// Line-solve scalars, [`LINE_SCRATCH`]` · Nz`.
+    line: &'a mut [T],
+    /// Line-solve trial states, `Nz`.
+    state: &'a mut [u8],
+}
+
+/// One multigrid cycle on `level`: a line sweep, the coarse-grid correction
+/// and a second line sweep, whose in-sweep residual estimate is returned
+/// with `ESTIMATE` (0 otherwise).
+fn cycle<T: Real, const ESTIMATE: bool>(
+    level: &Level<'_, T>,
+    forward: bool,
+    (p, r): (&mut [T], &mut [T]),
+    mg: &mut MultigridScratch<'_, T>,
+) -> T {
+    line_sweep::<T, false>(level, forward, (p, r), (mg.line, mg.state));
+    line_sweep::<T, false>(level, forward, (p, r), (mg.line, mg.state));
+    correct(level, p, r, &mut mg.levels);
+    line_sweep::<T, ESTIMATE>(level, forward, (p, r), (mg.line, mg.state))
+}
+
+/// Writes the records of the coarser level of `fine` (every other column,
+/// the same rows) into `coarse`: a rediscretisation on the doubled
+/// circumferential spacing from the fine records (module docs). `fine.nt`
+/// must be even.
+fn coarsen_records<T: Real>(fine: &Level<'_, T>, coarse: &mut [T]) {
+    let (nt, nz) = (fine.nt, fine.nz);
+    let half: T = cst(0.5);
+    // Series conductance of two faces.
+    let series = |a: T, b: T| {
+        if a + b > T::zero() {
+            a * b / (a + b)
+        } else {
+            T::zero()
+        }
+    };
+    for ci in 0..nt / 2 {
+        let (i, _, _) = column(nt, nz, 2 * ci);
+        let (_, next, prev) = column(nt, nz, 2 * ci);
+        for j in 0..nz {
+            let (own, up, down) = (fine.rec(i + j), fine.rec(next + j), fine.rec(prev + j));
+            let rec = &mut coarse[PER_NODE * (ci * nz + j)..PER_NODE * (ci * nz + j + 1)];
+            rec.fill(T::zero());
+            rec[slot::FREE] = own[slot::FREE];
+            let cd = slot::CONDUCTANCE;
+            let cu = slot::COUETTE;
+            rec[cd] = series(own[cd], up[cd]);
+            rec[cd + 1] = series(own[cd + 1], down[cd + 1]);
+            for face in [cd + 2, cd + 3] {
+                rec[face] = own[face] + half * (up[face] + down[face]);
+            }
+            rec[cu] = half * (own[cu] + up[cu]);
+            rec[cu + 1] = half * (own[cu + 1] + down[cu + 1]);
+            let storage = |r: &[T]| (r[slot::THETA_COEF] - r[slot::OUTFLOW], r[slot::STORAGE_OLD]);
+            let ((g0, o0), (g1, o1), (g2, o2)) = (storage(own), storage(up), storage(down));
+            let s_gap = g0 + half * (g1 + g2);
+            let s_old = o0 + half * (o1 + o2);
+            let out = rec[cu].max(T::zero()) + rec[cu + 1].max(T::zero());
+            let b = out + s_gap;
+            let diag = (rec[cd] + rec[cd + 1]) + (rec[cd + 2] + rec[cd + 3]);
+            rec[slot::DIAG] = diag;
+            rec[slot::INV_DIAG] = T::one() / diag;
+            rec[slot::OUTFLOW] = out;
+            rec[slot::THETA_COEF] = b;
+            rec[slot::INV_THETA_COEF] = if b > T::zero() {
+                T::one() / b
+            } else {
+                T::zero()
+            };
+            rec[slot::STORAGE_FULL] = s_gap - s_old;
+            rec[slot::STORAGE_OLD] = s_old;
+        }
+    }
+}
+
+/// Nested start (module docs): solves the coarser levels of `level` from the
+/// coarsest up, [`NESTED_CYCLES`] cycles each, and interpolates the result to
+/// the free nodes of `level` as its initial state. `memory` holds the
+/// records and fields of the coarser levels, [`nested_column_total`] columns
+/// of `PER_NODE + 2` scalars per node.
+fn nested_start<T: Real>(
+    level: &Level<'_, T>,
+    forward: bool,
+    (p, r): (&mut [T], &mut [T]),
+    memory: &mut [T],
+    mg: &mut MultigridScratch<'_, T>,
+) {
+    let (nt, nz) = (level.nt, level.nz);
+    if !nt.is_multiple_of(2) || nt / 2 < NESTED_MIN_COLUMNS {
+        return;
+    }
+    let nc = nt / 2;
+    let m = nc * nz;
+    let (co, rest) = memory.split_at_mut(PER_NODE * m);
+    let (pc, rest) = rest.split_at_mut(m);
+    let (rc, rest) = rest.split_at_mut(m);
+    coarsen_records(level, co);
+    let coarse = Level {
+        nt: nc,
+        nz,
+        co: &*co,
+        scales: level.scales.map(|s| s * cst(0.5)),
+    };
+    for (k, (pk, rk)) in pc.iter_mut().zip(rc.iter_mut()).enumerate() {
+        // Coarse node k is fine node 2 k (whole columns): Dirichlet values carry over.
+        *pk = if coarse.free(k) {
+            T::zero()
+        } else {
+            p[k + (k / nz) * nz]
+        };
+        *rk = T::zero();
+    }
+    nested_start(&coarse, forward, (pc, rc), rest, mg);
+    mg.levels.built_for.fill(2);
+    for _ in 0..NESTED_CYCLES {
+        cycle::<T, false>(&coarse, forward, (pc, rc), mg);
+    }
+    mg.levels.built_for.fill(2);
+    let half: T = cst(0.5);
+    for i in 0..nt {
+        let (lo, hi) = (i / 2, (i + 1) % nt / 2);
+        for j in 0..nz {
+            let k = i * nz + j;
+            if !level.free(k) {
+                continue;
+            }
+            let (pk, rk) = if i.is_multiple_of(2) {
+                (pc[lo * nz + j], rc[lo * nz + j])
+            } else {
+                (
+                    half * (pc[lo * nz + j] + pc[hi * nz + j]),
+                    half * (rc[lo * nz + j] + rc[hi * nz + j]),
+                )
+            };
+            // An admissible state: P > 0 pressurised, else cavitated.
+            if pk > T::zero() {
+                p[k] = pk;
+                r[k] = T::zero();
+            } else {
+                p[k] = T::zero();
+                r[k] = rk.max(T::zero()).min(T::one());
+            }
+        }
+    }
 }
 
 impl<T: Real> CavitationModel<T> for PTheta {
     const NAME: &'static str = "p-theta";
 
     fn memory(&self, grid: &Grid<T>) -> MemReq {
-        MemReq::reals(PER_NODE * grid.len())
+        let (nt, nz) = (grid.n_theta(), grid.n_z());
+        let records = MemReq::reals(PER_NODE * grid.len());
+        match self.scheme {
+            Scheme::PointSor => records,
+            Scheme::Multigrid => records
+                .and(MemReq::reals(
+                    coarse_memory(nt, nz)
+                        + (LINE_SCRATCH + 2) * nz
+                        + (PER_NODE + 2) * nested_column_total(nt) * nz,
+                ))
+                .and(MemReq::flags(grid.len() + nz)),
+        }
     }
 
     fn solve(
@@ -443,7 +1015,7 @@ impl<T: Real> CavitationModel<T> for PTheta {
         mut memory: Memory<'_, T>,
     ) -> Result<FilmReport<T>, KernelError> {
         let grid = problem.grid;
-        let n = grid.len();
+        let (n, nt, nz) = (grid.len(), grid.n_theta(), grid.n_z());
         let (p, r) = prepare_fields(
             problem,
             fields,
@@ -459,17 +1031,57 @@ impl<T: Real> CavitationModel<T> for PTheta {
                 *pk = T::zero();
             }
         }
+        // A cold start: no pressure at any free node (before the Dirichlet values).
+        let cold = p.iter().all(|pk| *pk == T::zero());
         apply_dirichlet(problem, p, r);
         let co = memory.take_reals(PER_NODE * n)?;
         fill_coefficients(problem, co);
-        let co = &*co;
+        let level = Level {
+            nt,
+            nz,
+            co: &*co,
+            scales: residual_scales(grid),
+        };
+        // A bad fixed factor is reported before any work.
+        if self.scheme == Scheme::PointSor {
+            self.omega(grid, nt, None)?;
+        }
         let forward = problem.speed >= T::zero();
         let tol = problem.settings.tolerance;
         let limit = SWEEPS_PER_ITERATION.saturating_mul(problem.settings.max_iterations);
-        let interval = self.check_interval.max(1);
         let mut sweeps = 0u32;
-        // A bad fixed factor is reported before any work.
-        self.omega(grid, grid.n_theta(), None)?;
+        let mut multigrid = match self.scheme {
+            Scheme::PointSor => None,
+            Scheme::Multigrid => {
+                let coarse = multigrid::coarse_column_total(nt) * nz;
+                let mut mg = MultigridScratch {
+                    levels: CoarseLevels {
+                        operators: memory.take_reals(multigrid::RECORD * coarse)?,
+                        corrections: memory.take_reals(coarse)?,
+                        rhs: memory.take_reals(coarse)?,
+                        scratch: memory.take_reals(2 * nz)?,
+                        built_for: memory.take_flags(n)?,
+                        stale: 0,
+                    },
+                    line: memory.take_reals(LINE_SCRATCH * nz)?,
+                    state: memory.take_flags(nz)?,
+                };
+                mg.levels.built_for.fill(2);
+                if cold {
+                    let nested =
+                        memory.take_reals((PER_NODE + 2) * nested_column_total(nt) * nz)?;
+                    nested_start(&level, forward, (p, r), nested, &mut mg);
+                }
+                Some(mg)
+            }
+        };
+        // Sweeps per unit of work: a cycle, or one SOR sweep. No unit is
+        // started that would exceed the budget.
+        let step = if multigrid.is_some() {
+            SWEEPS_PER_CYCLE
+        } else {
+            1
+        };
         loop {
             let norms = residual_norms(problem, p, r);
             let (mass, comp) = (norms.mass, norms.complementarity);
@@ -481,26 +1093,35 @@ impl<T: Real> CavitationModel<T> for PTheta {
                     complementarity_residual: comp,
                 });
             }
-            if sweeps >= limit || !mass.is_finite() {
+            if sweeps + step > limit || !mass.is_finite() {
                 return Err(KernelError::NotConverged {
                     solver: Solver::Film,
                     iterations: sweeps,
                     residual: to_f64(mass.max(comp)),
                 });
             }
-            // Batches of sweeps until the in-sweep residual estimate says a
-            // full test is worth making (or PROXY_BATCHES batches have passed).
+            // Batches of sweeps (or cycles) until the in-sweep residual
+            // estimate says a full test is worth making (or PROXY_BATCHES
+            // batches have passed).
             for _ in 0..PROXY_BATCHES {
-                let (m_theta, m_zeta) = pressurised_extent(grid, co, r);
-                let omega = self.omega(grid, m_theta, m_zeta)?;
-                let batch = interval.min(limit - sweeps);
-                for _ in 1..batch {
-                    sweep::<T, false>(grid, co, forward, omega, p, r);
-                }
-                // The last sweep of a batch is plain Gauss–Seidel (see the module docs).
-                let proxy = sweep::<T, true>(grid, co, forward, T::one(), p, r);
-                sweeps += batch;
-                if proxy <= cst::<T>(PROXY_FACTOR) * tol || sweeps >= limit || !proxy.is_finite() {
+                let proxy = if let Some(mg) = &mut multigrid {
+                    sweeps += SWEEPS_PER_CYCLE;
+                    cycle::<T, true>(&level, forward, (p, r), mg)
+                } else {
+                    let (m_theta, m_zeta) = pressurised_extent(grid, level.co, r);
+                    let omega = self.omega(grid, m_theta, m_zeta)?;
+                    let batch = self.check_interval.max(1).min(limit - sweeps);
+                    for _ in 1..batch {
+                        sweep::<T, false>(&level, forward, omega, p, r);
+                    }
+                    sweeps += batch;
+                    // The last sweep of a batch is plain Gauss–Seidel (see the module docs).
+                    sweep::<T, true>(&level, forward, T::one(), p, r)
+                };
+                if proxy <= cst::<T>(PROXY_FACTOR) * tol
+                    || sweeps + step > limit
+                    || !proxy.is_finite()
+                {
                     break;
                 }
             }
@@ -537,9 +1158,11 @@ mod tests {
     ) -> Result<Solved, KernelError> {
         let mut p = [0.0; N];
         let mut r = [0.0; N];
-        let (mut reals, mut indices, mut flags) = ([0.0; 16384], [0usize; N], [0u8; N]);
+        let (mut reals, mut indices, mut flags) = ([0.0; 16384], [0usize; N], [0u8; 2 * N]);
         let need = model.memory(problem.grid);
-        assert!(need.reals <= reals.len() && need.indices <= indices.len());
+        assert!(
+            need.reals <= reals.len() && need.indices <= indices.len() && need.flags <= flags.len()
+        );
         let report = model.solve(
             problem,
             &mut FilmFields {
@@ -607,7 +1230,9 @@ mod tests {
         };
         // No flow at all: the supply pressure everywhere (b_k = 0 nodes included).
         let (p, r, _) = solve(&PTheta::default(), &problem).unwrap();
-        assert!(p.iter().all(|v| (v - 2.0).abs() < 1e-9) && r.iter().all(|v| *v == 0.0));
+        // The mass tolerance 1e-10 leaves a pressure error of a few 1e-9 on
+        // this sealed ring (its smoothest mode is weakly damped).
+        assert!(p.iter().all(|v| (v - 2.0).abs() < 1e-8) && r.iter().all(|v| *v == 0.0));
         // A gap opening fast from 0.8 to 0.9 drains the film far from the groove.
         let content = [0.9; N];
         let opened = [1.0; N];
@@ -642,6 +1267,7 @@ mod tests {
             conditions: None,
         };
         let bad = PTheta {
+            scheme: Scheme::PointSor,
             relaxation: Relaxation::Fixed(2.0),
             ..PTheta::default()
         };
@@ -652,6 +1278,7 @@ mod tests {
             })
         );
         let fixed = PTheta {
+            scheme: Scheme::PointSor,
             relaxation: Relaxation::Fixed(1.5),
             check_interval: 0,
         };
@@ -670,16 +1297,30 @@ mod tests {
             ),
             Err(KernelError::BufferTooSmall { .. })
         ));
-        // One iteration unit buys SWEEPS_PER_ITERATION sweeps, not enough for 1e-300.
+        // One iteration unit buys SWEEPS_PER_ITERATION sweeps, not enough for
+        // 1e-300: SOR uses them all, multigrid the whole cycles that fit.
         problem.settings.tolerance = 1e-300;
         problem.settings.max_iterations = 1;
+        let sor = PTheta {
+            scheme: Scheme::PointSor,
+            ..PTheta::default()
+        };
         assert!(matches!(
-            solve(&PTheta::default(), &problem),
+            solve(&sor, &problem),
             Err(KernelError::NotConverged {
                 solver: Solver::Film,
                 iterations: SWEEPS_PER_ITERATION,
                 ..
             })
+        ));
+        let cycles = SWEEPS_PER_ITERATION / SWEEPS_PER_CYCLE;
+        assert!(matches!(
+            solve(&PTheta::default(), &problem),
+            Err(KernelError::NotConverged {
+                solver: Solver::Film,
+                iterations,
+                ..
+            }) if iterations == cycles * SWEEPS_PER_CYCLE
         ));
     }
 }

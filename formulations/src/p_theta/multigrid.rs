@@ -1,0 +1,501 @@
+//! Linear multigrid of the p-θ pressure correction: semi-coarsening in `θ`,
+//! axial line Gauss–Seidel, Galerkin coarse operators (see the module docs of
+//! [`super`]).
+//!
+//! A level has `n` columns (periodic in `θ`) of `Nz` nodes, numbered
+//! axial-fastest like the fine grid. Its operator is a 9-point stencil per
+//! node, [`STENCIL`] scalars, entry `(a, b)` (offset `a` in `θ`, `b` in `ζ`,
+//! each in `−1..=1`) at [`entry`]`(a, b)`. A node whose centre entry is zero
+//! is *inactive*: its row and column are zero and its unknown stays 0.
+//!
+//! The next coarser level keeps the even columns, `n_c = ⌈n/2⌉` (an odd `n`
+//! puts two coarse columns side by side across `θ = 0`, which the Galerkin
+//! product handles like any other pair), with linear interpolation in `θ`
+//! and none in `ζ`: column `2I` takes coarse column `I`, an odd column `i`
+//! the mean of its two even neighbours. The coarse operator is
+//! `A_c = Pᵀ A P`, again a 9-point stencil; a level is coarsened while it has
+//! at least [`MIN_COARSENED`] columns, so every coarse level has at least 4
+//! and its three `θ` offsets are distinct columns.
+
+use bigend_kernel::Real;
+use bigend_kernel::scalar::cst;
+
+/// Scalars of a 9-point stencil.
+pub const STENCIL: usize = 9;
+
+/// Scalars per node of a level record: the stencil, then the line factors.
+pub const RECORD: usize = STENCIL + 2;
+
+/// Record slot of the eliminated upper coefficient of the line factors.
+const UPPER: usize = STENCIL;
+
+/// Record slot of the inverse pivot of the line factors.
+const INV_PIVOT: usize = STENCIL + 1;
+
+/// A level with at least this many columns gets a coarser level.
+pub const MIN_COARSENED: usize = 8;
+
+/// Line Gauss–Seidel sweeps on the coarsest level (alternating directions).
+const COARSEST_SWEEPS: usize = 6;
+
+/// Offset of stencil entry `(a, b)` (`θ` and `ζ` offsets, each `−1`, `0` or `1`).
+#[inline]
+pub const fn entry(a: isize, b: isize) -> usize {
+    ((a + 1) * 3 + (b + 1)).unsigned_abs()
+}
+
+/// Columns of the coarse level of a level with `n` columns.
+#[inline]
+pub const fn coarse_columns(n: usize) -> usize {
+    n.div_ceil(2)
+}
+
+/// Total columns of all coarse levels below a fine level of `n_theta`
+/// columns (the fine level itself not counted).
+pub fn coarse_column_total(n_theta: usize) -> usize {
+    let mut n = n_theta;
+    let mut total = 0;
+    while n >= MIN_COARSENED {
+        n = coarse_columns(n);
+        total += n;
+    }
+    total
+}
+
+/// The coarse columns that interpolate to column `i` of a level of `n`
+/// columns, with their weights: one for an even column, two halves for an
+/// odd one (the second may wrap round to coarse column 0).
+#[inline]
+fn parents<T: Real>(i: usize, n: usize) -> [(usize, T); 2] {
+    if i.is_multiple_of(2) {
+        [(i / 2, T::one()), (i / 2, T::zero())]
+    } else {
+        let half = cst::<T>(0.5);
+        [((i - 1) / 2, half), (((i + 1) % n) / 2, half)]
+    }
+}
+
+/// Offset `a ∈ {−1, 0, 1}` of coarse column `to` seen from coarse column
+/// `from` on a ring of `n ≥ 3` columns.
+#[inline]
+fn ring_offset(from: usize, to: usize, n: usize) -> isize {
+    match (to + n - from) % n {
+        0 => 0,
+        1 => 1,
+        _ => -1,
+    }
+}
+
+/// Column `i + a` on a ring of `n` columns.
+#[inline]
+fn shift(i: usize, a: isize, n: usize) -> usize {
+    match a {
+        1 if i + 1 == n => 0,
+        1 => i + 1,
+        -1 if i == 0 => n - 1,
+        -1 => i - 1,
+        _ => i,
+    }
+}
+
+/// Writes the Galerkin operator `Pᵀ A P` of a level of `n` columns into
+/// the records of `coarse` ([`RECORD`] scalars per coarse node) and factors
+/// its lines ([`factor_lines`]); `fine(i, j)` is the 9-point stencil of fine
+/// node `(i, j)`.
+pub fn galerkin<T: Real>(
+    n: usize,
+    nz: usize,
+    fine: impl Fn(usize, usize) -> [T; STENCIL],
+    coarse: &mut [T],
+) {
+    let nc = coarse_columns(n);
+    let coarse = &mut coarse[..RECORD * nc * nz];
+    coarse.fill(T::zero());
+    for i in 0..n {
+        let from = parents::<T>(i, n);
+        let n_from = if i.is_multiple_of(2) { 1 } else { 2 };
+        // links[a][f][t]: stencil offset (in θ) and weight of the pair
+        // (parent f of column i, parent t of column i + a − 1).
+        let mut links = [[[(0usize, T::zero()); 2]; 2]; 3];
+        for (row, a) in links.iter_mut().zip(-1..=1) {
+            let to = parents::<T>(shift(i, a, n), n);
+            for (link, &(ci, wi)) in row.iter_mut().zip(&from) {
+                for (l, &(cj, wj)) in link.iter_mut().zip(&to) {
+                    *l = (
+                        entry(ring_offset(ci, cj, nc), -1),
+                        if wi * wj == T::zero() {
+                            T::zero()
+                        } else {
+                            wi * wj
+                        },
+                    );
+                }
+            }
+        }
+        for j in 0..nz {
+            let s = fine(i, j);
+            for (a, row) in links.iter().enumerate() {
+                for b in 0..3 {
+                    let v = s[3 * a + b];
+                    if v == T::zero() {
+                        continue;
+                    }
+                    for (f, link) in row.iter().enumerate().take(n_from) {
+                        let base = RECORD * (from[f].0 * nz + j) + b;
+                        for &(e, w) in link {
+                            if w != T::zero() {
+                                coarse[base + e] += w * v;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    factor_lines(nc, nz, coarse);
+}
+
+/// Writes the Thomas factors of every axial line of a level of `n` columns
+/// into its records: the eliminated upper coefficient `c_j` and the inverse
+/// pivot `1/(d_j − l_j c_{j−1})`; an inactive node gets the identity row.
+fn factor_lines<T: Real>(n: usize, nz: usize, level: &mut [T]) {
+    for i in 0..n {
+        let mut c_prev = T::zero();
+        for j in 0..nz {
+            let rec = &mut level[RECORD * (i * nz + j)..RECORD * (i * nz + j + 1)];
+            let d = rec[entry(0, 0)];
+            if d == T::zero() {
+                rec[UPPER] = T::zero();
+                rec[INV_PIVOT] = T::one();
+                c_prev = T::zero();
+            } else {
+                let inv = T::one() / (d - rec[entry(0, -1)] * c_prev);
+                c_prev = rec[entry(0, 1)] * inv;
+                rec[UPPER] = c_prev;
+                rec[INV_PIVOT] = inv;
+            }
+        }
+    }
+}
+
+/// Solves one tridiagonal line `l_j x_{j−1} + d_j x_j + u_j x_{j+1} = f_j`,
+/// `j = 0 … nz−1` (Thomas algorithm, no pivoting: the lines of an M-matrix
+/// are diagonally dominant), `row(j) = (l_j, d_j, u_j, f_j)`; `c` is scratch
+/// of `nz` scalars, the solution goes to `x`.
+#[inline]
+pub fn thomas<T: Real>(row: impl Fn(usize) -> (T, T, T, T), c: &mut [T], x: &mut [T]) {
+    let nz = x.len();
+    let mut c_prev = T::zero();
+    let mut x_prev = T::zero();
+    for j in 0..nz {
+        let (l, d, u, f) = row(j);
+        let inv = T::one() / (d - l * c_prev);
+        c_prev = u * inv;
+        x_prev = (f - l * x_prev) * inv;
+        c[j] = c_prev;
+        x[j] = x_prev;
+    }
+    for j in (0..nz.saturating_sub(1)).rev() {
+        let next = x[j + 1];
+        x[j] -= c[j] * next;
+    }
+}
+
+/// Writes `out_j = f_j − Σ_{a = ±1, b} s_j(a, b) x(i + a, j + b)` for every
+/// node `j` of column `i` of a level of `n` columns: the right-hand side of
+/// the column's line equation for the current values of its neighbours.
+#[inline]
+fn line_rhs<T: Real>((n, nz, i): (usize, usize, usize), st: &[T], f: &[T], x: &[T], out: &mut [T]) {
+    let (base, next, prev) = (i * nz, shift(i, 1, n) * nz, shift(i, -1, n) * nz);
+    let (xn, xp) = (&x[next..next + nz], &x[prev..prev + nz]);
+    let records = st[RECORD * base..RECORD * (base + nz)].chunks_exact(RECORD);
+    for (j, ((o, s), fj)) in out[..nz]
+        .iter_mut()
+        .zip(records)
+        .zip(&f[base..base + nz])
+        .enumerate()
+    {
+        let mut acc = *fj - s[entry(1, 0)] * xn[j] - s[entry(-1, 0)] * xp[j];
+        if j > 0 {
+            acc -= s[entry(1, -1)] * xn[j - 1] + s[entry(-1, -1)] * xp[j - 1];
+        }
+        if j + 1 < nz {
+            acc -= s[entry(1, 1)] * xn[j + 1] + s[entry(-1, 1)] * xp[j + 1];
+        }
+        *o = acc;
+    }
+}
+
+/// One axial-line Gauss–Seidel sweep of `A x = f` on a level of `n` columns
+/// (`forward`: increasing `θ`), with the line factors of the records;
+/// `scratch` holds `nz` scalars. Inactive nodes keep `x = 0` (their
+/// right-hand side is 0).
+fn line_gauss_seidel<T: Real>(
+    (n, nz): (usize, usize),
+    st: &[T],
+    f: &[T],
+    x: &mut [T],
+    scratch: &mut [T],
+    forward: bool,
+) {
+    for step in 0..n {
+        let i = if forward { step } else { n - 1 - step };
+        line_rhs((n, nz, i), st, f, x, scratch);
+        let base = i * nz;
+        let records = &st[RECORD * base..RECORD * (base + nz)];
+        let col = &mut x[base..base + nz];
+        let mut x_prev = T::zero();
+        for ((xj, rhs), s) in col
+            .iter_mut()
+            .zip(&scratch[..nz])
+            .zip(records.chunks_exact(RECORD))
+        {
+            x_prev = (*rhs - s[entry(0, -1)] * x_prev) * s[INV_PIVOT];
+            *xj = x_prev;
+        }
+        for j in (0..nz - 1).rev() {
+            let upper = records[RECORD * j + UPPER];
+            col[j] -= upper * col[j + 1];
+        }
+    }
+}
+
+/// Builds the operators of all levels coarser than the first coarse level,
+/// whose records `st[..RECORD·n·nz]` (for `n` columns) are already written.
+pub fn build_hierarchy<T: Real>(n: usize, nz: usize, st: &mut [T]) {
+    if n < MIN_COARSENED {
+        return;
+    }
+    let (level, rest) = st.split_at_mut(RECORD * n * nz);
+    let level = &*level;
+    galerkin(
+        n,
+        nz,
+        |i, j| {
+            let k = RECORD * (i * nz + j);
+            let mut s = [T::zero(); STENCIL];
+            s.copy_from_slice(&level[k..k + STENCIL]);
+            s
+        },
+        rest,
+    );
+    build_hierarchy(coarse_columns(n), nz, rest);
+}
+
+/// Calls `add(i, j, v)` with the interpolation `v` of the coarse values
+/// `coarse(I, j)` to every node `(i, j)` of a level of `n` columns.
+#[inline]
+pub fn prolong<T: Real>(n: usize, nz: usize, coarse: &[T], mut add: impl FnMut(usize, usize, T)) {
+    for i in 0..n {
+        let [(c0, w0), (c1, w1)] = parents::<T>(i, n);
+        for j in 0..nz {
+            add(i, j, w0 * coarse[c0 * nz + j] + w1 * coarse[c1 * nz + j]);
+        }
+    }
+}
+
+/// Writes into `coarse` (`⌈n/2⌉` columns) the restriction `Pᵀ v` of the
+/// values `v` of a level of `n` columns, which `column(i, v_i)` writes
+/// column by column into `scratch` (`nz` scalars).
+#[inline]
+pub fn restrict<T: Real>(
+    (n, nz): (usize, usize),
+    mut column: impl FnMut(usize, &mut [T]),
+    coarse: &mut [T],
+    scratch: &mut [T],
+) {
+    let nc = coarse_columns(n);
+    let coarse = &mut coarse[..nc * nz];
+    coarse.fill(T::zero());
+    let values = &mut scratch[..nz];
+    for i in 0..n {
+        column(i, values);
+        let [(c0, w0), (c1, w1)] = parents::<T>(i, n);
+        for (j, v) in values.iter().enumerate() {
+            coarse[c0 * nz + j] += w0 * *v;
+        }
+        if w1 != T::zero() {
+            for (j, v) in values.iter().enumerate() {
+                coarse[c1 * nz + j] += w1 * *v;
+            }
+        }
+    }
+}
+
+/// One V(1,1) cycle for `A x = f` from `x = 0` on a level of `n` columns and
+/// all coarser ones: `st`, `x`, `f` hold this level first, then the coarser
+/// levels (records of [`RECORD`] scalars per node); `scratch` holds `nz`
+/// scalars. The coarsest level gets `COARSEST_SWEEPS` line sweeps.
+pub fn v_cycle<T: Real>(
+    (n, nz): (usize, usize),
+    st: &[T],
+    x: &mut [T],
+    f: &mut [T],
+    scratch: &mut [T],
+) {
+    let m = n * nz;
+    let (st_l, st_c) = st.split_at(RECORD * m);
+    let (x_l, x_c) = x.split_at_mut(m);
+    let (f_l, f_c) = f.split_at_mut(m);
+    x_l.fill(T::zero());
+    if n < MIN_COARSENED {
+        for sweep in 0..COARSEST_SWEEPS {
+            line_gauss_seidel((n, nz), st_l, f_l, x_l, scratch, sweep % 2 == 0);
+        }
+        return;
+    }
+    line_gauss_seidel((n, nz), st_l, f_l, x_l, scratch, true);
+    let x_l_ro = &*x_l;
+    let f_l_ro = &*f_l;
+    restrict(
+        (n, nz),
+        |i, res| {
+            // The residual f − A x of column i.
+            line_rhs((n, nz, i), st_l, f_l_ro, x_l_ro, res);
+            let base = i * nz;
+            for (j, v) in res.iter_mut().enumerate() {
+                let s = &st_l[RECORD * (base + j)..RECORD * (base + j) + STENCIL];
+                let low = if j > 0 {
+                    x_l_ro[base + j - 1]
+                } else {
+                    T::zero()
+                };
+                let high = if j + 1 < nz {
+                    x_l_ro[base + j + 1]
+                } else {
+                    T::zero()
+                };
+                *v -= s[entry(0, -1)] * low
+                    + s[entry(0, 0)] * x_l_ro[base + j]
+                    + s[entry(0, 1)] * high;
+            }
+        },
+        f_c,
+        scratch,
+    );
+    let nc = coarse_columns(n);
+    v_cycle((nc, nz), st_c, x_c, f_c, scratch);
+    let x_c = &*x_c;
+    prolong(n, nz, x_c, |i, j, v| {
+        let k = i * nz + j;
+        if st_l[RECORD * k + entry(0, 0)] != T::zero() {
+            x_l[k] += v;
+        }
+    });
+    line_gauss_seidel((n, nz), st_l, f_l, x_l, scratch, false);
+}
+
+#[cfg(test)]
+mod tests {
+    extern crate alloc;
+    use super::*;
+    use alloc::vec;
+    use alloc::vec::Vec;
+
+    /// Writes the records of a level of `n` columns from the stencils
+    /// `stencil(i, j)`, with its line factors.
+    fn set_level<T: Real>(
+        n: usize,
+        nz: usize,
+        stencil: impl Fn(usize, usize) -> [T; STENCIL],
+        level: &mut [T],
+    ) {
+        for i in 0..n {
+            for j in 0..nz {
+                let k = RECORD * (i * nz + j);
+                level[k..k + STENCIL].copy_from_slice(&stencil(i, j));
+            }
+        }
+        factor_lines(n, nz, level);
+    }
+
+    /// The 5-point Laplacian (unit conductances) on `n × nz` with Dirichlet
+    /// rows 0 and nz−1 (inactive).
+    fn laplacian(n: usize, nz: usize) -> impl Fn(usize, usize) -> [f64; STENCIL] {
+        move |_i, j| {
+            let mut s = [0.0; STENCIL];
+            if j == 0 || j + 1 == nz {
+                return s;
+            }
+            s[entry(0, 0)] = 4.0;
+            s[entry(1, 0)] = -1.0;
+            s[entry(-1, 0)] = -1.0;
+            if j > 1 {
+                s[entry(0, -1)] = -1.0;
+            }
+            if j + 2 < nz {
+                s[entry(0, 1)] = -1.0;
+            }
+            let _ = n;
+            s
+        }
+    }
+
+    #[test]
+    fn galerkin_keeps_zero_row_sums() {
+        // Linear interpolation prolongs constants to constants, so a row of
+        // Pᵀ A P sums to (Pᵀ A 1)_I: zero where the rows of A sum to zero
+        // (row 2 of nz = 5, both axial neighbours active).
+        for n in [8usize, 9, 13] {
+            let nz = 5;
+            let nc = coarse_columns(n);
+            let mut c = vec![0.0; RECORD * nc * nz];
+            galerkin(n, nz, laplacian(n, nz), &mut c);
+            for ci in 0..nc {
+                let s = &c[RECORD * (ci * nz + 2)..RECORD * (ci * nz + 2) + STENCIL];
+                let total: f64 = s.iter().sum();
+                assert!(total.abs() < 1e-12, "n {n}: coarse row sum {total}");
+            }
+        }
+    }
+
+    #[test]
+    fn v_cycles_converge_fast_on_a_periodic_laplacian() {
+        let (n, nz) = (64usize, 17usize);
+        let total = n + coarse_column_total(n);
+        let mut st = vec![0.0; RECORD * total * nz];
+        set_level(n, nz, laplacian(n, nz), &mut st);
+        build_hierarchy(n, nz, &mut st);
+        let mut f = vec![0.0; total * nz];
+        for i in 0..n {
+            for j in 1..nz - 1 {
+                f[i * nz + j] = ((i * 7 + j * 3) % 5) as f64 - 2.0;
+            }
+        }
+        let rhs: Vec<f64> = f[..n * nz].to_vec();
+        let mut u = vec![0.0; n * nz];
+        let mut x = vec![0.0; total * nz];
+        let mut scratch = vec![0.0; 2 * nz];
+        let residual = |u: &[f64]| {
+            let mut worst = 0.0f64;
+            let mut r = vec![0.0; n * nz];
+            for i in 0..n {
+                for j in 0..nz {
+                    let k = RECORD * (i * nz + j);
+                    let mut v = rhs[i * nz + j];
+                    for a in -1..=1 {
+                        for b in -1..=1isize {
+                            if let Some(jb) = j.checked_add_signed(b).filter(|&jb| jb < nz) {
+                                v -= st[k + entry(a, b)] * u[shift(i, a, n) * nz + jb];
+                            }
+                        }
+                    }
+                    r[i * nz + j] = v;
+                    worst = worst.max(v.abs());
+                }
+            }
+            (worst, r)
+        };
+        let (r0, _) = residual(&u);
+        for _ in 0..8 {
+            let (_, r) = residual(&u);
+            f[..n * nz].copy_from_slice(&r);
+            v_cycle((n, nz), &st, &mut x, &mut f, &mut scratch);
+            for k in 0..n * nz {
+                u[k] += x[k];
+            }
+        }
+        let (r8, _) = residual(&u);
+        assert!(r8 < 1e-6 * r0, "8 V-cycles: {r0:e} -> {r8:e}");
+    }
+}
