@@ -8,8 +8,9 @@
 //!   and Newton's method with backtracking (seed 000; Giacopini et al. 2010,
 //!   Woloszynski et al. 2015).
 //! * [`p_theta::PTheta`]: the same discrete film solved by Elrod–Adams p-θ
-//!   node-switching Gauss–Seidel/SOR sweeps in the Couette direction (Elrod
-//!   1981; Ausas et al. 2007, 2009).
+//!   node switching in the Couette direction (Elrod 1981; Ausas et al. 2007,
+//!   2009): multigrid cycles of axial-line sweeps with a coarse-grid pressure
+//!   correction (default), or point SOR sweeps.
 //! * [`linear_contact::LinearContact`]: linear complementarity asperity
 //!   contact with a contact threshold and compliance (seed 000).
 //! * [`greenwood_tripp::GreenwoodTripp`]: Greenwood–Tripp asperity contact

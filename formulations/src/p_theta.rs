@@ -50,15 +50,127 @@
 //! differences `C_f (P_k − P_nb)` like [`bigend_kernel::film::node_residual`]:
 //! a supply pressure far above the pressure variations then costs no digits.
 //!
-//! **Sweeps.** Nodes are visited column by column in the direction of the
-//! Couette flow (increasing `θ` for `Ω ≥ 0`, decreasing for `Ω < 0`), axial
-//! rows in order within a column. In the cavitated zone the equation is pure
+//! **Two schemes** apply this local rule. [`Scheme::Multigrid`] (the
+//! default) relaxes whole axial lines and corrects the pressure from coarser
+//! grids: its cost grows about linearly with the node count.
+//! [`Scheme::PointSor`] is the classic point relaxation with
+//! over-relaxation, cost about `N^1.5`, kept for comparison. Both visit the
+//! columns in the direction of the Couette flow (increasing `θ` for `Ω ≥ 0`,
+//! decreasing for `Ω < 0`): in the cavitated zone the equation is pure
 //! transport of `θ H`, and the upwind neighbour has already been updated, so
 //! the film content is carried round the whole ring in one sweep. Dirichlet
 //! nodes are written once with [`bigend_kernel::film::apply_dirichlet`]. The
-//! face coefficients (and `1/a_k`, `1/b_k`) are computed once per solve with
-//! [`bigend_kernel::film::for_each_face`] into the scratch slice
-//! (13 scalars per node).
+//! face coefficients (and `a_k`, `1/a_k`, `b_k`, `1/b_k`) are computed once
+//! per solve with [`bigend_kernel::film::for_each_face`] into the scratch
+//! slice (14 scalars per node).
+//!
+//! ## Multigrid
+//!
+//! A **cycle** is two axial-line sweeps, a coarse-grid correction of the
+//! pressure, and one more line sweep.
+//!
+//! **Line sweep.** With the values of the two neighbouring columns fixed
+//! (the upwind one already updated), the equations of the `Nz` nodes of a
+//! column couple only through the axial Poiseuille terms. With `R⁰_j` the
+//! residual of the pressurised trial `R_j(P, θ_j = 1)` at the current
+//! pressures and `δ` the change of the line's pressures,
+//!
+//! ```text
+//! w_j = R_j(P + δ, θ_j = 1) = R⁰_j + a_j δ_j − C_{j−1/2} δ_{j−1} − C_{j+1/2} δ_{j+1},
+//! pressurised:  w_j = 0,  P_j + δ_j ≥ 0;    cavitated:  P_j + δ_j = 0,  w_j ≥ 0,  r_j = w_j / b_j,
+//! ```
+//!
+//! a one-dimensional complementarity problem with a tridiagonal M-matrix
+//! (the local rule above, for a whole line at once). It is solved by primal–
+//! dual active sets: trial states from the current `r` (`r = 0`:
+//! pressurised), one tridiagonal solve (Thomas algorithm) with the rows of
+//! cavitated and Dirichlet nodes replaced by `δ_j = −P_j` and `δ_j = 0`;
+//! then a pressurised node with `P_j + δ_j ≤ 0` becomes cavitated and a
+//! cavitated node with `w_j < 0` (it would hold more than a full film)
+//! becomes pressurised, and the line is solved again, until no node switches
+//! (at most `LINE_PASSES` = 12 passes; on the test cases one pass almost
+//! everywhere, two where the line crosses a moving boundary). As in the
+//! point rule, the solve is in residual form (`δ`, `R⁰`), every iterate is
+//! admissible (`P ≥ 0`, `0 ≤ r ≤ 1`, `P r = 0`), and `θ` is exact.
+//!
+//! **Coarse-grid correction.** On the pressurised set `S` (free nodes with
+//! `θ = 1`, `P > 0`) the pressure error `δ` satisfies the linear problem
+//! `A_SS δ = −R_S`, `A_SS` the Poiseuille operator of `S` with every node
+//! outside `S` held (its conductances stay on the diagonal); `θ` and the
+//! Couette terms are frozen. One V(1,1) cycle on coarse levels solves it
+//! approximately, then `P ← max(P + δ, 0)` on `S` (the next line sweep sorts
+//! out nodes pushed to zero). The coarse levels coarsen in `θ` only (every
+//! other column, all axial rows; [`multigrid`]): line relaxation in `ζ` with
+//! coarsening in `θ` smooths for any ratio of circumferential to axial
+//! conductance, and every coarsening makes the axial coupling stronger,
+//! which the line solves take exactly. Interpolation is linear in `θ`, the
+//! coarse operators are Galerkin products `Pᵀ A P` (9-point stencils, lines
+//! factored once per build), the smoother is axial-line Gauss–Seidel (forward
+//! before, backward after the coarser correction), the coarsest level (fewer
+//! than 8 columns) gets 6 sweeps. The operators are rebuilt only once more
+//! than 1/32 of `S` has changed state since the last build (in practice in the
+//! first few cycles only).
+//!
+//! **Nested start.** From a cold start (no pressure at any free node) the
+//! cavity boundaries of the first iterate are far from their final place, and
+//! the truncated correction moves them by only a column or two per cycle
+//! (measured: 12 cycles at 96 × 24 growing to 21 at 768 × 192 on the default
+//! bearing). So a cold solve first builds coarser versions of the film itself
+//! — every other column, the circumferential conductances of the two fine
+//! faces in series, the axial conductances, Couette coefficients and storage
+//! terms of the fine columns `2I − 1, 2I, 2I + 1` with weights `½, 1, ½`: a
+//! rediscretisation on `2Δθ`, conservative like the fine one — while the
+//! column count is even and the coarser one has at least 12 columns, solves
+//! them from the coarsest up with 2 cycles each, and interpolates `P` and `r`
+//! linearly to the next finer level (`P > 0` → pressurised). A warm start
+//! (any pressure given) is used as it is.
+//!
+//! **Why lines.** Point Gauss–Seidel as the fine-grid smoother costs less
+//! per sweep, but its smoothing of circumferentially oscillating errors fails
+//! as the axial coupling grows (conductance ratio `(Δθ/Δζ)²`). Cold solves to
+//! 10⁻¹⁰, cycles with one point sweep before and after the correction vs.
+//! the line cycle above: default bearing 96 × 24 (ratio 0.56) 9 vs. 8;
+//! L/D = 0.3, 96 × 24 and 192 × 48 (ratio 6.2) 30 and 33 vs. 7 and 8; Ocvirk
+//! L/D = 1/8, 240 × 33 (ratio 11) 45 vs. 7.
+//!
+//! **Safeguard.** A multigrid solve that has not converged after
+//! `MAX_CYCLES` = 100 cycles, or whose residual has grown between two full
+//! tests, continues from its current (admissible) state with point SOR
+//! sweeps ([`Scheme::PointSor`] with [`PTheta::relaxation`]). Observed on
+//! the engine cycle `fixtures/hp-steel-12500.toml` for a few solves per
+//! cycle (there the outer load balance asks for a mass residual of 10⁻¹¹,
+//! near the rounding level of its high pressures; a few of those solves
+//! exhaust the sweep budget under either scheme); no steady verification
+//! case needs it.
+//!
+//! **Measured** (criterion, cold steady solves of the default bearing
+//! `fixtures/ld1-eps06.toml` at ε = 0.6, bench `scaling`, group
+//! `p_theta_scaling`, median; cycles to 10⁻¹⁰):
+//!
+//! | grid      | cycles | multigrid | point SOR (before) | speed-up |
+//! |-----------|--------|-----------|--------------------|----------|
+//! | 96 × 24   | 8      | 1.9 ms    | 3.3 ms             | 1.8      |
+//! | 192 × 48  | 8      | 8.0 ms    | 30 ms              | 3.8      |
+//! | 384 × 96  | 9      | 45 ms     | 289 ms             | 6.4      |
+//! | 768 × 192 | 9      | 180 ms    | 2.48 s             | 13.8     |
+//!
+//! Log-log slope of the medians against the node count: 1.11 (pairwise
+//! 1.04, 1.25, 1.00) against 1.60 for point SOR. The instruction count
+//! (callgrind) grows as `N^1.04` from 96 × 24 to 384 × 96; the wall-clock
+//! slope above that comes from memory traffic once the fields and records
+//! (about 43 scalars per node) leave the caches, and varies with the load of
+//! the (shared, 2-core) machine: the same group measured 305 ms at
+//! 768 × 192 in another run. Where the time goes at 96 × 24 (callgrind):
+//! line sweeps about 45 %, coarse-level line Gauss–Seidel and residuals
+//! 20 %, restriction and prolongation 15 %, Galerkin builds 8 %, the
+//! convergence tests 5 %. On the engine cycle `fixtures/hp-steel-12500.toml`
+//! (96 × 24, warm-started BDF2 steps, outer load balance at a film tolerance
+//! of 10⁻¹¹) the gain is small: 3 cycles in 72 s of CPU time against 87 s.
+//!
+//! ## Point SOR
+//!
+//! Nodes are visited column by column, axial rows in order within a column,
+//! each with the local rule and the pressure over-relaxed by `ω_p`.
 //!
 //! **Over-relaxation.** [`Relaxation::Auto`] takes, before every batch of
 //! sweeps, the optimal SOR factor of the model problem "Laplacian with the
@@ -95,24 +207,36 @@
 //! rounding level of the discrete operator (~10⁻¹¹ there) and costs nothing
 //! measurable in convergence.
 //!
+//! ## Both schemes
+//!
 //! **Convergence** is decided with [`bigend_kernel::film::residual_norms`],
 //! the measure the complementarity model reports: `max_k |R_k|/(12 A_k)` and
 //! `max_k |φ_FB(P_k, r_k)|` both below
-//! [`bigend_kernel::film::SolverSettings::tolerance`]. That test costs about
-//! two sweeps, so it is made once before the first sweep (a converged warm
-//! start costs nothing) and then only when the residual estimate of the
-//! closing Gauss–Seidel sweep of a batch (`max_k |R_k|/(12 A_k)` with each
-//! `R_k` taken just before node `k` is updated, free to compute) is below ten
-//! times the tolerance, or after eight batches without a test. A batch is
+//! [`bigend_kernel::film::SolverSettings::tolerance`]. So the converged
+//! state is the same discrete solution whatever the scheme, to that
+//! tolerance. The test costs about two sweeps, so it is made once before the
+//! first sweep (a converged warm start costs nothing) and then only when the
+//! residual estimate of the closing sweep of a batch or cycle
+//! (`max_k |R_k|/(12 A_k)` with each `R_k` taken just before node `k` (its
+//! line) is updated, free to compute) is below ten times the tolerance, or
+//! after eight batches or cycles without a test. An SOR batch is
 //! [`PTheta::check_interval`] sweeps (10 by default).
 //!
 //! **Iteration limit.** Relaxation needs far more sweeps than Newton needs
 //! iterations, so [`bigend_kernel::film::SolverSettings::max_iterations`] (a
 //! Newton count, 200 by default) is read as a budget of
 //! [`SWEEPS_PER_ITERATION`] sweeps each: at most
-//! `SWEEPS_PER_ITERATION · max_iterations` sweeps (200 000 by default), after
-//! which [`KernelError::NotConverged`] reports the sweeps done.
-//! [`FilmReport::iterations`] counts sweeps.
+//! `SWEEPS_PER_ITERATION · max_iterations` sweeps (200 000 by default; no
+//! multigrid cycle is started that would exceed it), after which
+//! [`KernelError::NotConverged`] reports the sweeps done.
+//! [`FilmReport::iterations`] counts sweeps on the grid of the problem (point
+//! sweeps, or line sweeps: 3 per cycle; the cycles of the nested start on
+//! coarser grids are not counted).
+//!
+//! **Memory** ([`CavitationModel::memory`]): 14 scalars per node for the
+//! coefficients; multigrid adds 13 per coarse-level node (about `Nθ Nz` in
+//! all) and 16 per nested-start node (about `Nθ Nz`), `4 Nz + 2 Nz` line
+//! scalars, and `Nθ Nz + Nz` flags: about 43 scalars per node.
 
 use bigend_kernel::Real;
 use bigend_kernel::error::{InputField, KernelError, Solver};
@@ -381,22 +505,31 @@ fn neighbourhood<T: Real>(
     (k, j, nz): (usize, usize, usize),
     (next, prev): (usize, usize),
 ) -> Neighbourhood<T> {
-    let cou = &rec[slot::COUETTE..slot::COUETTE + 2];
     let p_low = if j > 0 { p[k - 1] } else { T::zero() };
     let p_high = if j + 1 < nz { p[k + 1] } else { T::zero() };
-    let inflow_next = if cou[0] < T::zero() {
-        cou[0] * (T::one() - r[next + j])
-    } else {
-        T::zero()
-    };
-    let inflow_prev = if cou[1] < T::zero() {
-        cou[1] * (T::one() - r[prev + j])
-    } else {
-        T::zero()
+    neighbourhood_of(
+        rec,
+        [p[next + j], p[prev + j], p_low, p_high],
+        [r[next + j], r[prev + j]],
+    )
+}
+
+/// The [`Neighbourhood`] of a free node from its neighbour pressures (in the
+/// order of the conductance slots) and the void fractions of its `next` and
+/// `prev` neighbours.
+#[inline]
+fn neighbourhood_of<T: Real>(rec: &[T], pressure: [T; 4], r_nb: [T; 2]) -> Neighbourhood<T> {
+    let cou = &rec[slot::COUETTE..slot::COUETTE + 2];
+    let inflow = |q: T, r: T| {
+        if q < T::zero() {
+            q * (T::one() - r)
+        } else {
+            T::zero()
+        }
     };
     Neighbourhood {
-        pressure: [p[next + j], p[prev + j], p_low, p_high],
-        inflow: inflow_next + inflow_prev,
+        pressure,
+        inflow: inflow(cou[0], r_nb[0]) + inflow(cou[1], r_nb[1]),
     }
 }
 
@@ -608,22 +741,33 @@ fn line_sweep<T: Real, const ESTIMATE: bool>(
         // Residuals of the pressurised trials, trial states, and the
         // forward elimination of the first line solve, in one pass.
         let (mut c_prev, mut x_prev) = (T::zero(), T::zero());
+        let (pc, pn, pp) = (
+            &p[base..base + nz],
+            &p[next..next + nz],
+            &p[prev..prev + nz],
+        );
+        let (rc, rn, rp) = (
+            &r[base..base + nz],
+            &r[next..next + nz],
+            &r[prev..prev + nz],
+        );
         for (j, rec) in col.chunks_exact(PER_NODE).enumerate() {
-            let k = base + j;
-            let pk = p[k];
+            let pk = pc[j];
             p0[j] = pk;
             let st = if rec[slot::FREE] == T::zero() {
                 r0[j] = T::zero();
                 trial::FIXED
             } else {
-                let nb = neighbourhood(rec, p, r, (k, j, nz), (next, prev));
+                let p_low = if j > 0 { pc[j - 1] } else { T::zero() };
+                let p_high = if j + 1 < nz { pc[j + 1] } else { T::zero() };
+                let nb = neighbourhood_of(rec, [pn[j], pp[j], p_low, p_high], [rn[j], rp[j]]);
                 let rf = full_residual(rec, pk, &nb);
                 r0[j] = rf;
                 if ESTIMATE {
-                    let res = (rf - rec[slot::THETA_COEF] * r[k]).abs();
+                    let res = (rf - rec[slot::THETA_COEF] * rc[j]).abs();
                     proxy = proxy.max(res * level.scale(j));
                 }
-                if r[k] == T::zero() {
+                if rc[j] == T::zero() {
                     trial::FULL
                 } else {
                     trial::VOID
@@ -661,36 +805,40 @@ fn line_sweep<T: Real, const ESTIMATE: bool>(
             // pass, in the admissible state P = 0, θ = 1).
             let last = pass == LINE_PASSES;
             let mut switched = false;
-            for j in 0..nz {
-                let k = base + j;
-                match state[j] {
+            let (pc, rc) = (&mut p[base..base + nz], &mut r[base..base + nz]);
+            for (j, ((st, rec), (pk, rk))) in state[..nz]
+                .iter_mut()
+                .zip(col.chunks_exact(PER_NODE))
+                .zip(pc.iter_mut().zip(rc.iter_mut()))
+                .enumerate()
+            {
+                match *st {
                     trial::FULL => {
                         let pn = p0[j] + delta[j];
                         if pn > T::zero() {
-                            p[k] = pn;
-                            r[k] = T::zero();
+                            *pk = pn;
+                            *rk = T::zero();
                         } else {
-                            state[j] = trial::VOID;
+                            *st = trial::VOID;
                             switched = true;
                             if last {
-                                p[k] = T::zero();
-                                r[k] = T::zero();
+                                *pk = T::zero();
+                                *rk = T::zero();
                             }
                         }
                     }
                     trial::VOID => {
-                        let rec = level.rec(k);
                         let w = shifted(rec, r0[j], delta, j);
                         if w < T::zero() {
-                            state[j] = trial::FULL;
+                            *st = trial::FULL;
                             switched = true;
                         }
                         if w >= T::zero() || last {
                             // R_k(0, θ) = R_k(0, 1) − b (1 − θ) = 0.
-                            p[k] = T::zero();
+                            *pk = T::zero();
                             let inv_b = rec[slot::INV_THETA_COEF];
                             if inv_b > T::zero() {
-                                r[k] = (w * inv_b).min(T::one()).max(T::zero());
+                                *rk = (w * inv_b).min(T::one()).max(T::zero());
                             }
                             // b = 0 (steady, no Couette outflow): R_k = c = 0 for any θ; keep r.
                         }
@@ -717,11 +865,31 @@ struct CoarseLevels<'a, T> {
     rhs: &'a mut [T],
     /// Line scratch, `2 Nz` scalars.
     scratch: &'a mut [T],
-    /// Membership of every node in `S` at the last correction (2 before the
-    /// first one on a level).
-    built_for: &'a mut [u8],
+    /// Per node of the current level: 1 in `S` at the last correction, 0
+    /// free and not in `S`, [`HELD`] for a Dirichlet node.
+    membership: &'a mut [u8],
+    /// Whether the operators have been built for the current level.
+    built: bool,
     /// Membership changes since the operators were built.
     stale: usize,
+}
+
+/// Membership flag of a Dirichlet node ([`CoarseLevels::membership`]).
+const HELD: u8 = 2;
+
+impl<T: Real> CoarseLevels<'_, T> {
+    /// Prepares the correction for `level`: every free node outside `S`,
+    /// Dirichlet nodes held, operators to be built.
+    fn reset(&mut self, level: &Level<'_, T>) {
+        for (k, flag) in self.membership[..level.nt * level.nz]
+            .iter_mut()
+            .enumerate()
+        {
+            *flag = if level.free(k) { 0 } else { HELD };
+        }
+        self.built = false;
+        self.stale = 0;
+    }
 }
 
 /// The coarse operators are rebuilt once more than this fraction (its
@@ -763,20 +931,23 @@ fn correct<T: Real>(level: &Level<'_, T>, p: &mut [T], r: &[T], mg: &mut CoarseL
     let (nt, nz) = (level.nt, level.nz);
     let nc = multigrid::coarse_columns(nt);
     // Update the membership flags; count the changes since the last build.
-    let (mut members, mut flips, mut first) = (0usize, 0usize, false);
-    for (k, flag) in mg.built_for[..nt * nz].iter_mut().enumerate() {
-        let member = u8::from(level.free(k) && r[k] == T::zero() && p[k] > T::zero());
-        first |= *flag > 1;
+    let (mut members, mut flips) = (0usize, 0usize);
+    for ((flag, pk), rk) in mg.membership[..nt * nz].iter_mut().zip(&*p).zip(r) {
+        if *flag == HELD {
+            continue;
+        }
+        let member = u8::from(*rk == T::zero() && *pk > T::zero());
         flips += usize::from(*flag != member);
         members += usize::from(member);
         *flag = member;
     }
     mg.stale += flips;
-    let changed = first || mg.stale * STALE_FRACTION > members;
+    let changed = !mg.built || mg.stale * STALE_FRACTION > members;
     if changed {
         mg.stale = 0;
+        mg.built = true;
     }
-    let in_s = &mg.built_for[..nt * nz];
+    let in_s = &mg.membership[..nt * nz];
     let p_ro = &*p;
     if changed {
         multigrid::galerkin(
@@ -786,7 +957,7 @@ fn correct<T: Real>(level: &Level<'_, T>, p: &mut [T], r: &[T], mg: &mut CoarseL
                 let (base, next, prev) = column(nt, nz, i);
                 let k = base + j;
                 let mut s = [T::zero(); STENCIL];
-                if in_s[k] == 0 {
+                if in_s[k] != 1 {
                     return s;
                 }
                 let rec = level.rec(k);
@@ -799,7 +970,7 @@ fn correct<T: Real>(level: &Level<'_, T>, p: &mut [T], r: &[T], mg: &mut CoarseL
                     (k + 1, entry(0, 1), j + 1 < nz),
                 ];
                 for (c, (nb, e, present)) in cond.iter().zip(links) {
-                    if present && in_s[nb] != 0 {
+                    if present && in_s[nb] == 1 {
                         s[e] = -*c;
                     }
                 }
@@ -815,7 +986,7 @@ fn correct<T: Real>(level: &Level<'_, T>, p: &mut [T], r: &[T], mg: &mut CoarseL
             let (base, next, prev) = column(nt, nz, i);
             for (j, v) in values.iter_mut().enumerate() {
                 let k = base + j;
-                *v = if in_s[k] == 0 {
+                *v = if in_s[k] != 1 {
                     T::zero()
                 } else {
                     let rec = level.rec(k);
@@ -830,11 +1001,15 @@ fn correct<T: Real>(level: &Level<'_, T>, p: &mut [T], r: &[T], mg: &mut CoarseL
     multigrid::v_cycle((nc, nz), mg.operators, mg.corrections, mg.rhs, mg.scratch);
     multigrid::prolong(nt, nz, mg.corrections, |i, j, v| {
         let k = i * nz + j;
-        if in_s[k] != 0 {
+        if in_s[k] == 1 {
             p[k] = (p[k] + v).max(T::zero());
         }
     });
 }
+
+/// Multigrid cycles after which a solve not yet converged continues with
+/// point SOR sweeps (module docs).
+const MAX_CYCLES: u32 = 100;
 
 /// Fine-level line sweeps per multigrid cycle ([`cycle`]).
 const SWEEPS_PER_CYCLE: u32 = 3;
@@ -957,11 +1132,11 @@ fn nested_start<T: Real>(
         *rk = T::zero();
     }
     nested_start(&coarse, forward, (pc, rc), rest, mg);
-    mg.levels.built_for.fill(2);
+    mg.levels.reset(&coarse);
     for _ in 0..NESTED_CYCLES {
         cycle::<T, false>(&coarse, forward, (pc, rc), mg);
     }
-    mg.levels.built_for.fill(2);
+    mg.levels.reset(level);
     let half: T = cst(0.5);
     for i in 0..nt {
         let (lo, hi) = (i / 2, (i + 1) % nt / 2);
@@ -1060,13 +1235,14 @@ impl<T: Real> CavitationModel<T> for PTheta {
                         corrections: memory.take_reals(coarse)?,
                         rhs: memory.take_reals(coarse)?,
                         scratch: memory.take_reals(2 * nz)?,
-                        built_for: memory.take_flags(n)?,
+                        membership: memory.take_flags(n)?,
+                        built: false,
                         stale: 0,
                     },
                     line: memory.take_reals(LINE_SCRATCH * nz)?,
                     state: memory.take_flags(nz)?,
                 };
-                mg.levels.built_for.fill(2);
+                mg.levels.reset(&level);
                 if cold {
                     let nested =
                         memory.take_reals((PER_NODE + 2) * nested_column_total(nt) * nz)?;
@@ -1077,11 +1253,12 @@ impl<T: Real> CavitationModel<T> for PTheta {
         };
         // Sweeps per unit of work: a cycle, or one SOR sweep. No unit is
         // started that would exceed the budget.
-        let step = if multigrid.is_some() {
+        let mut step = if multigrid.is_some() {
             SWEEPS_PER_CYCLE
         } else {
             1
         };
+        let (mut cycles, mut last_mass) = (0u32, None);
         loop {
             let norms = residual_norms(problem, p, r);
             let (mass, comp) = (norms.mass, norms.complementarity);
@@ -1100,12 +1277,21 @@ impl<T: Real> CavitationModel<T> for PTheta {
                     residual: to_f64(mass.max(comp)),
                 });
             }
+            // Multigrid that stalls or diverges hands over to point SOR (module docs).
+            if multigrid.is_some()
+                && (cycles >= MAX_CYCLES || last_mass.is_some_and(|last| mass > last))
+            {
+                multigrid = None;
+                step = 1;
+            }
+            last_mass = Some(mass);
             // Batches of sweeps (or cycles) until the in-sweep residual
             // estimate says a full test is worth making (or PROXY_BATCHES
             // batches have passed).
             for _ in 0..PROXY_BATCHES {
                 let proxy = if let Some(mg) = &mut multigrid {
                     sweeps += SWEEPS_PER_CYCLE;
+                    cycles += 1;
                     cycle::<T, true>(&level, forward, (p, r), mg)
                 } else {
                     let (m_theta, m_zeta) = pressurised_extent(grid, level.co, r);
@@ -1298,29 +1484,23 @@ mod tests {
             Err(KernelError::BufferTooSmall { .. })
         ));
         // One iteration unit buys SWEEPS_PER_ITERATION sweeps, not enough for
-        // 1e-300: SOR uses them all, multigrid the whole cycles that fit.
+        // 1e-300: SOR uses them all, and so does multigrid, which hands over
+        // to SOR after MAX_CYCLES cycles.
         problem.settings.tolerance = 1e-300;
         problem.settings.max_iterations = 1;
         let sor = PTheta {
             scheme: Scheme::PointSor,
             ..PTheta::default()
         };
-        assert!(matches!(
-            solve(&sor, &problem),
-            Err(KernelError::NotConverged {
-                solver: Solver::Film,
-                iterations: SWEEPS_PER_ITERATION,
-                ..
-            })
-        ));
-        let cycles = SWEEPS_PER_ITERATION / SWEEPS_PER_CYCLE;
-        assert!(matches!(
-            solve(&PTheta::default(), &problem),
-            Err(KernelError::NotConverged {
-                solver: Solver::Film,
-                iterations,
-                ..
-            }) if iterations == cycles * SWEEPS_PER_CYCLE
-        ));
+        for model in [sor, PTheta::default()] {
+            assert!(matches!(
+                solve(&model, &problem),
+                Err(KernelError::NotConverged {
+                    solver: Solver::Film,
+                    iterations: SWEEPS_PER_ITERATION,
+                    ..
+                })
+            ));
+        }
     }
 }

@@ -19,7 +19,7 @@ pub enum Cavitation {
     /// Fischer–Burmeister complementarity with Newton's method
     /// ([`bigend_formulations::Complementarity`]).
     Complementarity,
-    /// Elrod–Adams p-θ with node switching and SOR sweeps
+    /// Elrod–Adams p-θ with node switching, multigrid cycles
     /// ([`bigend_formulations::PTheta`]).
     PTheta,
 }
