@@ -54,7 +54,7 @@
 //! default) relaxes whole axial lines and corrects the pressure from coarser
 //! grids: its cost grows about linearly with the node count.
 //! [`Scheme::PointSor`] is the classic point relaxation with
-//! over-relaxation, cost about `N^1.5`, kept for comparison. Both visit the
+//! over-relaxation, cost about `N^1.6`, kept for comparison. Both visit the
 //! columns in the direction of the Couette flow (increasing `θ` for `Ω ≥ 0`,
 //! decreasing for `Ω < 0`): in the cavitated zone the equation is pure
 //! transport of `θ H`, and the upwind neighbour has already been updated, so
@@ -88,8 +88,8 @@
 //! then a pressurised node with `P_j + δ_j ≤ 0` becomes cavitated and a
 //! cavitated node with `w_j < 0` (it would hold more than a full film)
 //! becomes pressurised, and the line is solved again, until no node switches
-//! (at most `LINE_PASSES` = 12 passes; on the test cases one pass almost
-//! everywhere, two where the line crosses a moving boundary). As in the
+//! (at most `LINE_PASSES` = 12 passes; a line whose nodes keep their states
+//! costs one). As in the
 //! point rule, the solve is in residual form (`δ`, `R⁰`), every iterate is
 //! admissible (`P ≥ 0`, `0 ≤ r ≤ 1`, `P r = 0`), and `θ` is exact.
 //!
@@ -100,12 +100,12 @@
 //! Couette terms are frozen. One V(1,1) cycle on coarse levels solves it
 //! approximately, then `P ← max(P + δ, 0)` on `S` (the next line sweep sorts
 //! out nodes pushed to zero). The coarse levels coarsen in `θ` only (every
-//! other column, all axial rows; [`multigrid`]): line relaxation in `ζ` with
-//! coarsening in `θ` smooths for any ratio of circumferential to axial
-//! conductance, and every coarsening makes the axial coupling stronger,
-//! which the line solves take exactly. Interpolation is linear in `θ`, the
-//! coarse operators are Galerkin products `Pᵀ A P` (9-point stencils, lines
-//! factored once per build), the smoother is axial-line Gauss–Seidel (forward
+//! other column, all axial rows; `p_theta/multigrid.rs`): line relaxation
+//! in `ζ` with coarsening in `θ` smooths for any ratio of circumferential to
+//! axial conductance, and every coarsening makes the axial coupling
+//! stronger, which the line solves take exactly. Interpolation is linear in
+//! `θ`, the coarse operators are Galerkin products `Pᵀ A P` (9-point
+//! stencils, lines factored once per build), the smoother is axial-line Gauss–Seidel (forward
 //! before, backward after the coarser correction), the coarsest level (fewer
 //! than 8 columns) gets 6 sweeps. The operators are rebuilt only once more
 //! than 1/32 of `S` has changed state since the last build (in practice in the
@@ -114,8 +114,8 @@
 //! **Nested start.** From a cold start (no pressure at any free node) the
 //! cavity boundaries of the first iterate are far from their final place, and
 //! the truncated correction moves them by only a column or two per cycle
-//! (measured: 12 cycles at 96 × 24 growing to 21 at 768 × 192 on the default
-//! bearing). So a cold solve first builds coarser versions of the film itself
+//! (measured with one line sweep before the correction: 12 cycles at
+//! 96 × 24 growing to 21 at 768 × 192 on the default bearing). So a cold solve first builds coarser versions of the film itself
 //! — every other column, the circumferential conductances of the two fine
 //! faces in series, the axial conductances, Couette coefficients and storage
 //! terms of the fine columns `2I − 1, 2I, 2I + 1` with weights `½, 1, ½`: a
@@ -282,7 +282,7 @@ pub enum Scheme {
     Multigrid,
     /// Point node-switching SOR sweeps with over-relaxation
     /// [`PTheta::relaxation`], in batches of [`PTheta::check_interval`]
-    /// sweeps: the classic Elrod–Adams relaxation, cost about `N^1.5`.
+    /// sweeps: the classic Elrod–Adams relaxation, cost about `N^1.6`.
     PointSor,
 }
 
