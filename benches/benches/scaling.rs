@@ -1,10 +1,12 @@
-//! Scaling of the linear solver of the complementarity Newton system with
-//! the grid: cold-start steady solves of the default bearing
+//! Scaling of the film solvers with the grid: cold-start steady solves of
+//! the default bearing
 //! (`fixtures/ld1-eps06.toml`: L/D = 1, D = 50 mm, c = 50 µm,
 //! μ = 0.01 Pa s, 3000 rpm, flooded groove at 180° at 0 Pa, ambient edges,
 //! prescribed position ε = 0.6 along θ = 0; default tolerances) at
 //! 96 × 24, 192 × 48, 384 × 96 and 768 × 192 nodes:
 //!
+//! * `p_theta_scaling`: the p-θ (Elrod–Adams) formulation (multigrid
+//!   cycles of axial-line sweeps by default);
 //! * `linear_scaling/multigrid`: `Complementarity::with_linear(Multigrid)`,
 //!   GMRES preconditioned by the aggregation multigrid K-cycle (the
 //!   harness's choice above 1024 nodes);
@@ -17,22 +19,23 @@
 //!   (up to 384 × 96), for the choice of the ordering; only with
 //!   `BIGEND_BENCH_ORDERING=1`.
 //!
-//! One solve per sample (flat sampling), 10 samples. Set
+//! The fitted exponent `b` of `time ∝ N^b` is the log-log slope of the
+//! medians (`log₄(t₂/t₁)` between neighbours). One solve per sample (flat
+//! sampling), 10 samples. Set
 //! `BIGEND_BENCH_QUICK=1` for a short run (CI smoke test: the two small
 //! grids only).
 
 use core::hint::black_box;
 use core::time::Duration;
 
-use bigend_formulations::Complementarity;
-use bigend_formulations::linear::LinearSolver;
 use bigend_formulations::linear::sparse_lu::{Method, Ordering, SparseLu};
 use bigend_formulations::multigrid::Multigrid;
+use bigend_formulations::{Complementarity, PTheta};
 use bigend_kernel::bearing::{Bearing, BearingSpec, OperatingPoint, SupplySpec};
 use bigend_kernel::film::SolverSettings;
 use bigend_kernel::gap::{BoreProfile, Clearance};
 use bigend_kernel::grid::AxialBoundary;
-use bigend_kernel::models::{NoContact, NoDamage};
+use bigend_kernel::models::{CavitationModel, NoContact, NoDamage};
 use bigend_kernel::workspace::Workspace;
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, SamplingMode, criterion_group, criterion_main};
@@ -47,11 +50,8 @@ const OMEGA: f64 = 3000.0 * core::f64::consts::PI / 30.0;
 const GRIDS: [(usize, usize); 4] = [(96, 24), (192, 48), (384, 96), (768, 192)];
 const BLOCK_CYCLIC_MAX: usize = 384 * 96;
 
-fn bearing<L: LinearSolver<f64>>(
-    model: Complementarity<L>,
-    nt: usize,
-    nz: usize,
-) -> Bearing<f64, Complementarity<L>> {
+/// The default bearing on an `nt × nz` grid with cavitation model `model`.
+fn bearing<C: CavitationModel<f64>>(model: C, nt: usize, nz: usize) -> Bearing<f64, C> {
     let spec = BearingSpec {
         diameter: 0.05,
         length: 0.05,
@@ -79,13 +79,13 @@ fn bearing<L: LinearSolver<f64>>(
 }
 
 /// Benches cold steady solves at ε = 0.6 on the grids up to `max_nodes`,
-/// with the linear solver made by `linear` (a fresh one per grid: the
+/// with the cavitation model made by `model` (a fresh one per grid: the
 /// sparse LU's symbolic analysis is then done in the first, warm-up, solve).
-fn scaling<L: LinearSolver<f64>>(
+fn scaling<C: CavitationModel<f64>>(
     group: &mut BenchmarkGroup<'_, WallTime>,
     label: &str,
     max_nodes: usize,
-    linear: impl Fn() -> L,
+    model: impl Fn() -> C,
 ) {
     let quick = std::env::var_os("BIGEND_BENCH_QUICK").is_some();
     let op = OperatingPoint::steady(OMEGA);
@@ -94,7 +94,7 @@ fn scaling<L: LinearSolver<f64>>(
         if nt * nz > max_nodes || (quick && nt * nz > 192 * 48) {
             continue;
         }
-        let b = bearing(Complementarity::with_linear(linear()), nt, nz);
+        let b = bearing(model(), nt, nz);
         let mut ws = Workspace::new(&b);
         group.bench_function(format!("{label}/{nt}x{nz}"), |bench| {
             bench.iter(|| {
@@ -110,29 +110,34 @@ fn scaling<L: LinearSolver<f64>>(
     }
 }
 
-fn benches(c: &mut Criterion) {
-    let mut group = c.benchmark_group("linear_scaling");
+/// A group of flat-sampled, 10-sample benches.
+fn group<'c>(c: &'c mut Criterion, name: &str) -> BenchmarkGroup<'c, WallTime> {
+    let mut group = c.benchmark_group(name);
     group
         .sampling_mode(SamplingMode::Flat)
         .sample_size(10)
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(2));
-    scaling(&mut group, "multigrid", usize::MAX, || Multigrid);
-    scaling(&mut group, "block-cyclic", BLOCK_CYCLIC_MAX, || {
-        bigend_formulations::linear::BlockCyclic
+    group
+}
+
+fn benches(c: &mut Criterion) {
+    let mut p_theta = group(c, "p_theta_scaling");
+    scaling(&mut p_theta, "p-theta", usize::MAX, PTheta::default);
+    p_theta.finish();
+    let mut linear = group(c, "linear_scaling");
+    let with = Complementarity::with_linear;
+    scaling(&mut linear, "multigrid", usize::MAX, || with(Multigrid));
+    scaling(&mut linear, "block-cyclic", BLOCK_CYCLIC_MAX, Complementarity::new);
+    scaling(&mut linear, "sparse-lu", usize::MAX, || {
+        with(SparseLu::<f64>::default())
     });
-    scaling(
-        &mut group,
-        "sparse-lu",
-        usize::MAX,
-        SparseLu::<f64>::default,
-    );
     if std::env::var_os("BIGEND_BENCH_ORDERING").is_some() {
-        scaling(&mut group, "sparse-lu-colamd", 384 * 96, || {
-            SparseLu::<f64>::new(Ordering::Colamd, Method::Supernodal)
+        scaling(&mut linear, "sparse-lu-colamd", 384 * 96, || {
+            with(SparseLu::<f64>::new(Ordering::Colamd, Method::Supernodal))
         });
     }
-    group.finish();
+    linear.finish();
 }
 
 criterion_group!(scaling_benches, benches);
