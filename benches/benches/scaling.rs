@@ -126,15 +126,21 @@ fn benches(c: &mut Criterion) {
     scaling(&mut p_theta, "p-theta", usize::MAX, PTheta::default);
     p_theta.finish();
     let mut linear = group(c, "linear_scaling");
-    let with = Complementarity::with_linear;
-    scaling(&mut linear, "multigrid", usize::MAX, || with(Multigrid));
-    scaling(&mut linear, "block-cyclic", BLOCK_CYCLIC_MAX, Complementarity::new);
+    scaling(&mut linear, "multigrid", usize::MAX, || {
+        Complementarity::with_linear(Multigrid)
+    });
+    scaling(
+        &mut linear,
+        "block-cyclic",
+        BLOCK_CYCLIC_MAX,
+        Complementarity::new,
+    );
     scaling(&mut linear, "sparse-lu", usize::MAX, || {
-        with(SparseLu::<f64>::default())
+        Complementarity::with_linear(SparseLu::<f64>::default())
     });
     if std::env::var_os("BIGEND_BENCH_ORDERING").is_some() {
         scaling(&mut linear, "sparse-lu-colamd", 384 * 96, || {
-            with(SparseLu::<f64>::new(Ordering::Colamd, Method::Supernodal))
+            Complementarity::with_linear(SparseLu::<f64>::new(Ordering::Colamd, Method::Supernodal))
         });
     }
     linear.finish();
