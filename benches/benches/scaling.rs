@@ -25,26 +25,19 @@
 //! `BIGEND_BENCH_QUICK=1` for a short run (CI smoke test: the two small
 //! grids only).
 
+use bigend_benches::{CLEARANCE, OMEGA, default_bearing};
 use core::hint::black_box;
 use core::time::Duration;
 
 use bigend_formulations::linear::sparse_lu::{Method, Ordering, SparseLu};
 use bigend_formulations::multigrid::Multigrid;
 use bigend_formulations::{Complementarity, PTheta};
-use bigend_kernel::bearing::{Bearing, BearingSpec, OperatingPoint, SupplySpec};
+use bigend_kernel::bearing::{Bearing, OperatingPoint};
 use bigend_kernel::film::SolverSettings;
-use bigend_kernel::gap::{BoreProfile, Clearance};
-use bigend_kernel::grid::AxialBoundary;
-use bigend_kernel::models::{CavitationModel, NoContact, NoDamage};
+use bigend_kernel::models::{CavitationModel, NoContact};
 use bigend_kernel::workspace::Workspace;
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, SamplingMode, criterion_group, criterion_main};
-
-/// Radial clearance of the bench bearing, m.
-const CLEARANCE: f64 = 50e-6;
-
-/// Journal speed, rad/s (3000 rpm).
-const OMEGA: f64 = 3000.0 * core::f64::consts::PI / 30.0;
 
 /// The grids, and the largest `n_θ n_z` of the block-cyclic LU.
 const GRIDS: [(usize, usize); 4] = [(96, 24), (192, 48), (384, 96), (768, 192)];
@@ -52,30 +45,7 @@ const BLOCK_CYCLIC_MAX: usize = 384 * 96;
 
 /// The default bearing on an `nt × nz` grid with cavitation model `model`.
 fn bearing<C: CavitationModel<f64>>(model: C, nt: usize, nz: usize) -> Bearing<f64, C> {
-    let spec = BearingSpec {
-        diameter: 0.05,
-        length: 0.05,
-        clearance: Clearance::fixed(CLEARANCE),
-        profile: BoreProfile::default(),
-        viscosity: 0.01,
-        ambient_pressure: 0.0,
-    };
-    let groove = [SupplySpec::AxialGroove {
-        angle: core::f64::consts::PI,
-        pressure: 0.0,
-    }];
-    Bearing::new(
-        spec,
-        nt,
-        nz,
-        AxialBoundary::Ambient,
-        &groove,
-        SolverSettings::default(),
-        model,
-        NoContact,
-        NoDamage,
-    )
-    .expect("valid bench bearing")
+    default_bearing(model, NoContact, SolverSettings::default(), nt, nz)
 }
 
 /// Benches cold steady solves at ε = 0.6 on the grids up to `max_nodes`,

@@ -16,27 +16,20 @@
 //!
 //! Set `BIGEND_BENCH_QUICK=1` for a short run (CI smoke test).
 
+use bigend_benches::{CLEARANCE, OMEGA, default_bearing};
 use core::hint::black_box;
 use core::time::Duration;
 
 use bigend_formulations::greenwood_tripp::{F52, GreenwoodTripp, composite_modulus};
 use bigend_formulations::multigrid::Multigrid;
 use bigend_formulations::{Complementarity, LinearContact, PTheta};
-use bigend_kernel::bearing::{Bearing, BearingSpec, OperatingPoint, SupplySpec};
+use bigend_kernel::bearing::{Bearing, OperatingPoint};
 use bigend_kernel::film::{LoadBalance, SolverSettings};
 use bigend_kernel::flow_factors::{FlowFactors, GammaRule};
-use bigend_kernel::gap::{BoreProfile, Clearance};
-use bigend_kernel::grid::AxialBoundary;
-use bigend_kernel::models::{AsperityModel, CavitationModel, NoContact, NoDamage};
+use bigend_kernel::models::{AsperityModel, CavitationModel, NoContact};
 use bigend_kernel::workspace::Workspace;
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, criterion_group, criterion_main};
-
-/// Radial clearance of the bench bearing, m.
-const CLEARANCE: f64 = 50e-6;
-
-/// Journal speed, rad/s (3000 rpm).
-const OMEGA: f64 = 3000.0 * core::f64::consts::PI / 30.0;
 
 fn bearing<C: CavitationModel<f64>>(model: C, nt: usize, nz: usize) -> Bearing<f64, C> {
     bearing_with(model, NoContact, SolverSettings::default(), nt, nz)
@@ -49,30 +42,7 @@ fn bearing_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     nt: usize,
     nz: usize,
 ) -> Bearing<f64, C, A> {
-    let spec = BearingSpec {
-        diameter: 0.05,
-        length: 0.05,
-        clearance: Clearance::fixed(CLEARANCE),
-        profile: BoreProfile::default(),
-        viscosity: 0.01,
-        ambient_pressure: 0.0,
-    };
-    let groove = [SupplySpec::AxialGroove {
-        angle: core::f64::consts::PI,
-        pressure: 0.0,
-    }];
-    Bearing::new(
-        spec,
-        nt,
-        nz,
-        AxialBoundary::Ambient,
-        &groove,
-        settings,
-        model,
-        asperity,
-        NoDamage,
-    )
-    .expect("valid bench bearing")
+    default_bearing(model, asperity, settings, nt, nz)
 }
 
 /// Short runs with `BIGEND_BENCH_QUICK` (CI smoke test), 20 samples otherwise.

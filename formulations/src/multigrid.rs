@@ -136,16 +136,7 @@ impl<'w, T: Real> Level<'w, T> {
     }
 
     fn stencil(&self) -> Stencil<'_, T> {
-        Stencil {
-            n_theta: self.n_theta,
-            n_z: self.n_z,
-            centre: self.a[0],
-            z_next: self.a[1],
-            z_prev: self.a[2],
-            theta_next: self.a[3],
-            theta_prev: self.a[4],
-            elliptic: &[],
-        }
+        stencil_of(self.n_theta, self.n_z, &self.a)
     }
 
     /// Marks the elliptic rows with an off-diagonal coefficient.
@@ -188,37 +179,30 @@ impl<'w, T: Real> Level<'w, T> {
     /// `v[step] = A z[step]`.
     fn stencil_apply_z(&mut self, step: usize) {
         let Self { a, z, v, .. } = self;
-        let stencil = Stencil {
-            n_theta: self.n_theta,
-            n_z: self.n_z,
-            centre: a[0],
-            z_next: a[1],
-            z_prev: a[2],
-            theta_next: a[3],
-            theta_prev: a[4],
-            elliptic: &[],
-        };
-        stencil.apply(z[step], v[step]);
+        stencil_of(self.n_theta, self.n_z, a).apply(z[step], v[step]);
     }
 
     /// `r = b − A x`.
     fn residual(&mut self) {
-        let n = self.n_theta * self.n_z;
         let Self { a, x, b, r, .. } = self;
-        let stencil = Stencil {
-            n_theta: self.n_theta,
-            n_z: self.n_z,
-            centre: a[0],
-            z_next: a[1],
-            z_prev: a[2],
-            theta_next: a[3],
-            theta_prev: a[4],
-            elliptic: &[],
-        };
-        stencil.apply(x, r);
-        for k in 0..n {
-            r[k] = b[k] - r[k];
+        stencil_of(self.n_theta, self.n_z, a).apply(x, r);
+        for (rk, bk) in r.iter_mut().zip(b.iter()) {
+            *rk = *bk - *rk;
         }
+    }
+}
+
+/// The stencil of a level's five coefficient arrays.
+fn stencil_of<'a, T>(n_theta: usize, n_z: usize, a: &'a [&mut [T]; 5]) -> Stencil<'a, T> {
+    Stencil {
+        n_theta,
+        n_z,
+        centre: a[0],
+        z_next: a[1],
+        z_prev: a[2],
+        theta_next: a[3],
+        theta_prev: a[4],
+        elliptic: &[],
     }
 }
 

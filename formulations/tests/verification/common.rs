@@ -86,6 +86,32 @@ pub fn solve_at<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     .expect("steady solve converges")
 }
 
+/// The film of the default bearing (L/D = 1, groove at the largest gap,
+/// ε = 0.6, cold start) on `nt × nz` under `model`: pressure, void fraction
+/// and the film solve's report.
+pub fn default_film<C: CavitationModel<f64>>(
+    model: C,
+    nt: usize,
+    nz: usize,
+) -> (Vec<f64>, Vec<f64>, bigend_kernel::film::FilmReport<f64>) {
+    let groove = [SupplySpec::AxialGroove {
+        angle: core::f64::consts::PI,
+        pressure: 0.0,
+    }];
+    let b = bearing(model, DIAMETER, nt, nz, AxialBoundary::Ambient, &groove);
+    let mut ws = Workspace::new(&b);
+    let (mut state, mut scratch) = ws.split();
+    let s = b
+        .solve_position(
+            &OperatingPoint::steady(OMEGA),
+            [0.6 * CLEARANCE, 0.0],
+            &mut state,
+            &mut scratch,
+        )
+        .expect("steady solve converges");
+    (ws.pressure.to_vec(), ws.void_fraction.to_vec(), s.film)
+}
+
 /// Relative difference `|a − b| / |b|`.
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()

@@ -10,40 +10,14 @@
 
 use bigend_formulations::Complementarity;
 use bigend_formulations::multigrid::Multigrid;
-use bigend_kernel::bearing::{OperatingPoint, SupplySpec};
-use bigend_kernel::film::FilmReport;
-use bigend_kernel::grid::AxialBoundary;
-use bigend_kernel::models::CavitationModel;
-use bigend_kernel::workspace::Workspace;
 
-use crate::common::{CLEARANCE, OMEGA, bearing};
-
-/// The default bearing (L/D = 1, ε = 0.6, groove at the largest gap):
-/// pressure field and film report.
-fn film<C: CavitationModel<f64>>(model: C, nt: usize, nz: usize) -> (Vec<f64>, FilmReport<f64>) {
-    let groove = [SupplySpec::AxialGroove {
-        angle: core::f64::consts::PI,
-        pressure: 0.0,
-    }];
-    let b = bearing(model, 0.05, nt, nz, AxialBoundary::Ambient, &groove);
-    let mut ws = Workspace::new(&b);
-    let (mut state, mut scratch) = ws.split();
-    let s = b
-        .solve_position(
-            &OperatingPoint::steady(OMEGA),
-            [0.6 * CLEARANCE, 0.0],
-            &mut state,
-            &mut scratch,
-        )
-        .expect("steady solve converges");
-    (state.pressure.to_vec(), s.film)
-}
+use crate::common::default_film;
 
 #[test]
 fn multigrid_matches_block_cyclic() {
     for (nt, nz) in [(48, 12), (96, 24), (192, 48)] {
-        let (p_direct, direct) = film(Complementarity::new(), nt, nz);
-        let (p_mg, mg) = film(Complementarity::with_linear(Multigrid), nt, nz);
+        let (p_direct, _, direct) = default_film(Complementarity::new(), nt, nz);
+        let (p_mg, _, mg) = default_film(Complementarity::with_linear(Multigrid), nt, nz);
         let peak = p_direct.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let diff = p_direct
             .iter()

@@ -5,32 +5,15 @@
 
 use bigend_formulations::Complementarity;
 use bigend_formulations::linear::sparse_lu::{Method, Ordering, SparseLu};
-use bigend_kernel::bearing::{OperatingPoint, SupplySpec};
-use bigend_kernel::grid::AxialBoundary;
 use bigend_kernel::models::CavitationModel;
-use bigend_kernel::workspace::Workspace;
 
-use crate::common::{CLEARANCE, DIAMETER, OMEGA, bearing};
+use crate::common::default_film;
 
 /// Pressure and void fraction of the default bearing on `nt × nz` under `model`.
 fn film<C: CavitationModel<f64>>(model: C, nt: usize, nz: usize) -> (Vec<f64>, Vec<f64>) {
-    let groove = [SupplySpec::AxialGroove {
-        angle: core::f64::consts::PI,
-        pressure: 0.0,
-    }];
-    let b = bearing(model, DIAMETER, nt, nz, AxialBoundary::Ambient, &groove);
-    let mut ws = Workspace::new(&b);
-    let (mut state, mut scratch) = ws.split();
-    let s = b
-        .solve_position(
-            &OperatingPoint::steady(OMEGA),
-            [0.6 * CLEARANCE, 0.0],
-            &mut state,
-            &mut scratch,
-        )
-        .expect("steady solve converges");
-    assert!(s.film.mass_residual <= 1e-10 && s.film.complementarity_residual <= 1e-10);
-    (ws.pressure.to_vec(), ws.void_fraction.to_vec())
+    let (p, r, report) = default_film(model, nt, nz);
+    assert!(report.mass_residual <= 1e-10 && report.complementarity_residual <= 1e-10);
+    (p, r)
 }
 
 #[test]
