@@ -103,6 +103,8 @@ struct Level<'w, T> {
     ksol: &'w mut [T],
     z: [&'w mut [T]; 2],
     v: [&'w mut [T]; 2],
+    /// `1/c_k`, 0 where the centre is 0 (such a row is left alone).
+    inv_centre: &'w mut [T],
     /// 1 for a row with an off-diagonal coefficient (in the coarse space).
     coupled: &'w mut [u8],
 }
@@ -131,6 +133,7 @@ impl<'w, T: Real> Level<'w, T> {
             ksol: memory.take_reals(n)?,
             z: [memory.take_reals(n)?, memory.take_reals(n)?],
             v: [memory.take_reals(n)?, memory.take_reals(n)?],
+            inv_centre: memory.take_reals(n)?,
             coupled: memory.take_flags(n)?,
         })
     }
@@ -151,8 +154,8 @@ impl<'w, T: Real> Level<'w, T> {
     /// or backward (the reverse order).
     fn sweep(&mut self, forward: bool) {
         let (nt, nz) = (self.n_theta, self.n_z);
-        let [c, zn, zp, tn, tp] = &self.a;
-        let (x, b) = (&mut *self.x, &*self.b);
+        let [_, zn, zp, tn, tp] = &self.a;
+        let (x, b, inv) = (&mut *self.x, &*self.b, &*self.inv_centre);
         for step in 0..nt {
             let i = if forward { step } else { nt - 1 - step };
             let row = i * nz;
@@ -161,7 +164,7 @@ impl<'w, T: Real> Level<'w, T> {
             for jj in 0..nz {
                 let j = if forward { jj } else { nz - 1 - jj };
                 let k = row + j;
-                if c[k] == T::zero() {
+                if inv[k] == T::zero() {
                     continue;
                 }
                 let mut v = b[k] - tn[k] * x[next + j] - tp[k] * x[prev + j];
@@ -171,7 +174,7 @@ impl<'w, T: Real> Level<'w, T> {
                 if j > 0 {
                     v -= zp[k] * x[k - 1];
                 }
-                x[k] = v / c[k];
+                x[k] = v * inv[k];
             }
         }
     }
@@ -302,7 +305,7 @@ impl<T: Real> LinearSolver<T> for Multigrid {
         let mut req = MemReq::default();
         for &(nt, nz) in &sizes {
             req = req
-                .and(MemReq::reals(14 * nt * nz))
+                .and(MemReq::reals(15 * nt * nz))
                 .and(MemReq::flags(nt * nz));
         }
         let &(nt, nz) = sizes.last().unwrap_or(&(grid.n_theta(), grid.n_z()));
@@ -345,6 +348,15 @@ impl<T: Real> Factorization<T> for MultigridFactors<'_, T> {
         for l in 1..self.levels.len() {
             let (done, rest) = self.levels.split_at_mut(l);
             galerkin(&done[l - 1], &mut rest[0]);
+        }
+        for level in self.levels.iter_mut() {
+            for (inv, c) in level.inv_centre.iter_mut().zip(level.a[0].iter()) {
+                *inv = if *c == T::zero() {
+                    T::zero()
+                } else {
+                    T::one() / *c
+                };
+            }
         }
         let last = self.levels.len() - 1;
         self.coarsest.factor(&self.levels[last].stencil())
