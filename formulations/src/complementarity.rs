@@ -90,7 +90,7 @@ use bigend_kernel::film::{
     for_each_face, node_residual, prepare_fields, residual_norms,
 };
 use bigend_kernel::grid::Grid;
-use bigend_kernel::krylov::{gmres, gmres_memory};
+use bigend_kernel::krylov::{dot, gmres, gmres_memory, norm};
 use bigend_kernel::memory::{MemReq, Memory};
 use bigend_kernel::models::CavitationModel;
 use bigend_kernel::scalar::{cst, to_f64};
@@ -529,11 +529,6 @@ fn add_columns<T: Real>(y: &mut [T], a: [&[T]; 2], c: [T; 2]) {
     }
 }
 
-/// `Σ a_k b_k`.
-fn dot<T: Real>(a: &[T], b: &[T]) -> T {
-    a.iter().zip(b).fold(T::zero(), |s, (x, y)| s + *x * *y)
-}
-
 /// Newton on the film, bordered by the load balance when `bordered` (module docs).
 fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
     linear: &L,
@@ -810,11 +805,6 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
             T::zero()
         },
     }))
-}
-
-/// `‖a‖₂`.
-fn norm<T: Real>(a: &[T]) -> T {
-    dot(a, a).sqrt()
 }
 
 /// How the Newton iteration ended.

@@ -52,6 +52,7 @@
 use bigend_kernel::Real;
 use bigend_kernel::error::KernelError;
 use bigend_kernel::grid::Grid;
+use bigend_kernel::krylov::{axpy, dot};
 use bigend_kernel::memory::{MemReq, Memory};
 use heapless::Vec;
 
@@ -446,18 +447,6 @@ fn krylov_solve<T: Real>(
     let level = &mut levels[0];
     level.x.copy_from_slice(level.ksol);
     Ok(())
-}
-
-/// `y += a x`.
-fn axpy<T: Real>(y: &mut [T], a: T, x: &[T]) {
-    for (yk, xk) in y.iter_mut().zip(x) {
-        *yk += a * *xk;
-    }
-}
-
-/// `Σ a_k b_k`.
-fn dot<T: Real>(a: &[T], b: &[T]) -> T {
-    a.iter().zip(b).fold(T::zero(), |s, (x, y)| s + *x * *y)
 }
 
 #[cfg(test)]

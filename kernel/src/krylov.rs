@@ -118,9 +118,7 @@ pub fn gmres<T: Real, E: From<KernelError>>(
             let vi = &done[i * n..(i + 1) * n];
             let hij = dot(next, vi);
             hessenberg[h(i, k)] = hij;
-            for (w, v) in next.iter_mut().zip(vi) {
-                *w -= hij * *v;
-            }
+            axpy(next, -hij, vi);
         }
         let sub = norm(next);
         if sub > T::zero() {
@@ -162,9 +160,7 @@ pub fn gmres<T: Real, E: From<KernelError>>(
         g[i] = if d == T::zero() { T::zero() } else { yi / d };
     }
     for (i, yi) in g[..k].iter().enumerate() {
-        for (xj, z) in x.iter_mut().zip(&preconditioned[i * n..(i + 1) * n]) {
-            *xj += *yi * *z;
-        }
+        axpy(x, *yi, &preconditioned[i * n..(i + 1) * n]);
     }
     Ok(KrylovReport {
         iterations: u32::try_from(k).unwrap_or(u32::MAX),
@@ -173,14 +169,21 @@ pub fn gmres<T: Real, E: From<KernelError>>(
     })
 }
 
-/// `Σ a_i b_i`.
-fn dot<T: Real>(a: &[T], b: &[T]) -> T {
+/// `Σ a_i b_i` (in order).
+pub fn dot<T: Real>(a: &[T], b: &[T]) -> T {
     a.iter().zip(b).fold(T::zero(), |s, (x, y)| s + *x * *y)
 }
 
 /// `‖a‖₂`.
-fn norm<T: Real>(a: &[T]) -> T {
+pub fn norm<T: Real>(a: &[T]) -> T {
     dot(a, a).sqrt()
+}
+
+/// `y += a x`.
+pub fn axpy<T: Real>(y: &mut [T], a: T, x: &[T]) {
+    for (yk, xk) in y.iter_mut().zip(x) {
+        *yk += a * *xk;
+    }
 }
 
 #[cfg(test)]
