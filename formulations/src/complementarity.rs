@@ -153,7 +153,7 @@ const ETA_MAX: f64 = 1e-1;
 
 /// Per-node arrays, carved out of the caller's memory.
 struct Buffers<'s, T> {
-    /// The reduced Jacobian, then the node weights of the merit.
+    /// The reduced Jacobian.
     centre: &'s mut [T],
     z_next: &'s mut [T],
     z_prev: &'s mut [T],
@@ -315,8 +315,23 @@ fn fb_gradient<T: Real>(a: T, b: T) -> (T, T) {
     }
 }
 
-/// Assembles the reduced Newton system `A u = b` at `(p, r)` into `buf`,
-/// with the merit's row weights.
+/// The merit's row weights of `problem`: `1/(12 A_k)` on free nodes, 1 on
+/// fixed ones (they depend on the grid and the node conditions only).
+fn fill_row_weights<T: Real>(problem: &FilmProblem<'_, T>, weight: &mut [T]) {
+    let grid = problem.grid;
+    let twelve: T = cst(12.0);
+    for i in 0..grid.n_theta() {
+        for j in 0..grid.n_z() {
+            weight[grid.index(i, j)] = if problem.condition(i, j) == NodeCondition::Free {
+                T::one() / (twelve * grid.area(j))
+            } else {
+                T::one()
+            };
+        }
+    }
+}
+
+/// Assembles the reduced Newton system `A u = b` at `(p, r)` into `buf`.
 fn assemble<T: Real>(problem: &FilmProblem<'_, T>, p: &[T], r: &[T], buf: &mut Buffers<'_, T>) {
     let grid = problem.grid;
     let (nt, nz) = (grid.n_theta(), grid.n_z());
@@ -356,17 +371,14 @@ fn assemble<T: Real>(problem: &FilmProblem<'_, T>, p: &[T], r: &[T], buf: &mut B
             }
         }
     }
-    let twelve: T = cst(12.0);
     for i in 0..nt {
         for j in 0..nz {
             let k = grid.index(i, j);
             if problem.condition(i, j) != NodeCondition::Free {
                 buf.centre[k] = T::one();
-                buf.weight[k] = T::one();
                 buf.rhs[k] = T::zero();
                 continue;
             }
-            buf.weight[k] = T::one() / (twelve * grid.area(j));
             let mut rhs = -node_residual(problem, p, r, i, j);
             // Raw Jacobian entries of the mass row: self, then each face.
             let mut jp_self = T::zero();
@@ -545,6 +557,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
     let (p, r) = prepare_fields(&border.problem(), fields, &mem, need)?;
     apply_dirichlet(&border.problem(), p, r);
     let mut buf = Buffers::carve(n, &mut mem)?;
+    fill_row_weights(&border.problem(), buf.weight);
     let mut lu = linear.factors(&grid, &mut mem)?;
     let mut bb = if bordered {
         Some(BorderBuffers::carve(n, &mut mem)?)
