@@ -817,6 +817,8 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
         } else {
             T::zero()
         },
+        elastic_iterations: 0,
+        elastic_residual: T::zero(),
     }))
 }
 

@@ -22,6 +22,7 @@ use std::time::Instant;
 
 use bigend_kernel::KernelError;
 use bigend_kernel::bearing::{Bearing, SupplySpec};
+use bigend_kernel::elastic::Elastic;
 use bigend_kernel::models::{AsperityModel, CavitationModel};
 use bigend_kernel::stepper::{StepInputs, StepReport, StepState, StepTarget, Stepper};
 use bigend_kernel::workspace::Workspace;
@@ -301,6 +302,7 @@ impl<C: CavitationModel<f64>, A: AsperityModel<f64>> Drive<'_, C, A> {
             journal_speed: omega_rel,
             dt: (to - from).to_radians() / self.cycle.omega(),
             supplies: &self.supplies,
+            elastic: Elastic::RIGID,
         };
         match stepper.step(self.bearing, &inputs, state) {
             Ok(report) => {
@@ -382,7 +384,7 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     };
     drive.place_supplies(0.0);
     stepper
-        .start(&bearing, &drive.supplies, &mut state)
+        .start(&bearing, &drive.supplies, &Elastic::RIGID, &mut state)
         .map_err(kernel)?;
     let steps = cycle.steps_per_cycle;
     let c = bearing.clearance();

@@ -293,6 +293,7 @@ pub fn kernel_key(err: &KernelError, case: &Case) -> String {
             InputField::ReciprocatingMass => "engine.reciprocating_mass".into(),
             InputField::RotatingMass => "engine.rotating_mass".into(),
             InputField::CrankSpeed => "engine.speed_rpm".into(),
+            InputField::Compliance => "elastic".into(),
             // Not case inputs: the harness built them.
             InputField::TimeStep | InputField::Field => table.into(),
         },

@@ -127,6 +127,44 @@ pub struct CoupledReport<T> {
     pub krylov_iterations: u32,
     /// Final `|F|` over the prescribed load, `|W(e) − W|/|W|`.
     pub load_residual: T,
+    /// Iterations of the partitioned elastic iteration ([`crate::elastic`];
+    /// 0 for a rigid bore).
+    pub elastic_iterations: u32,
+    /// Final `max |C f − δ| / c` of the elastic iteration (0 for a rigid bore).
+    pub elastic_residual: T,
+}
+
+impl<T: Real> CoupledReport<T> {
+    /// The report of a single film solve without border.
+    pub fn single(film: FilmReport<T>) -> Self {
+        Self {
+            film,
+            iterations: 0,
+            film_solves: 1,
+            film_iterations: film.iterations,
+            factorizations: film.factorizations,
+            krylov_iterations: film.krylov_iterations,
+            load_residual: T::zero(),
+            elastic_iterations: 0,
+            elastic_residual: T::zero(),
+        }
+    }
+
+    /// Adds the counts of `later` (a later solve of the same problem) and
+    /// takes its film report and load residual.
+    pub fn then(self, later: Self) -> Self {
+        Self {
+            film: later.film,
+            iterations: self.iterations + later.iterations,
+            film_solves: self.film_solves + later.film_solves,
+            film_iterations: self.film_iterations + later.film_iterations,
+            factorizations: self.factorizations + later.factorizations,
+            krylov_iterations: self.krylov_iterations + later.krylov_iterations,
+            load_residual: later.load_residual,
+            elastic_iterations: later.elastic_iterations,
+            elastic_residual: later.elastic_residual,
+        }
+    }
 }
 
 /// `|v|` of a 2-vector.
@@ -209,6 +247,8 @@ pub fn solve_outer<T: Real, C: CavitationModel<T>, B: BorderedFilm<T>>(
                 factorizations,
                 krylov_iterations,
                 load_residual: norm2(f) / scale,
+                elastic_iterations: 0,
+                elastic_residual: T::zero(),
             });
         }
         save(saved, fields);

@@ -62,6 +62,8 @@ pub enum InputField {
     TimeStep,
     /// Solver settings (tolerances, iteration limits).
     SolverSettings,
+    /// Elastic compliance or gap offset ([`crate::elastic`]).
+    Compliance,
     /// A caller-provided field (gap, pressure, void fraction, elastic displacement) has a bad length or value.
     Field,
 }
@@ -95,6 +97,7 @@ impl fmt::Display for InputField {
             Self::CrankSpeed => f.write_str("crank speed"),
             Self::TimeStep => f.write_str("time step"),
             Self::SolverSettings => f.write_str("solver settings"),
+            Self::Compliance => f.write_str("elastic compliance"),
             Self::Field => f.write_str("field"),
         }
     }
@@ -107,6 +110,8 @@ pub enum Solver {
     Film,
     /// The load balance on the journal position.
     LoadBalance,
+    /// The partitioned iteration of film and elastic deflection ([`crate::elastic`]).
+    Elastic,
 }
 
 impl fmt::Display for Solver {
@@ -114,6 +119,7 @@ impl fmt::Display for Solver {
         f.write_str(match self {
             Self::Film => "film",
             Self::LoadBalance => "load balance",
+            Self::Elastic => "elastic deflection",
         })
     }
 }

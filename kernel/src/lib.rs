@@ -67,6 +67,7 @@ extern crate alloc;
 
 pub mod bearing;
 pub mod coupled;
+pub mod elastic;
 pub mod error;
 pub mod film;
 pub mod flow_factors;

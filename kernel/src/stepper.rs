@@ -6,7 +6,7 @@
 //! the state ([`StepState`]: the film fields and the journal position).
 //!
 //! ```text
-//! stepper.start(&bearing, supplies, &mut state)?;         // initial film: history level 1
+//! stepper.start(&bearing, supplies, &elastic, &mut state)?;   // initial film: history level 1
 //! loop {
 //!     let report = stepper.step(&bearing, &inputs, &mut state)?;   // solve, state updated
 //!     stepper.commit(&state);                                       // history shifts
@@ -34,14 +34,22 @@
 //! step is a good warm start. The start guess of the position is the linear
 //! extrapolation of the last two committed positions.
 //!
-//! A failed step puts the state's pressure, void fraction and position back
+//! With a compliance ([`StepInputs::elastic`]) every step is the partitioned
+//! iteration of [`crate::elastic`]; the state's deflection is its start
+//! (the last step's) and its result. The storage term sees the deformed gap,
+//! so the squeeze of the deforming bore is in the mass balance.
+//!
+//! A failed step puts the state's pressure, void fraction, deflection and position back
 //! as they were at the last commit (the gap and contact pressure are
 //! refilled by the next solve), so the caller can retry, for example with a
 //! shorter step.
 //! Nothing here allocates: the stepper carves all it needs from the
 //! [`Memory`] given to [`Stepper::new`] ([`Stepper::memory`] says how much).
 
-use crate::bearing::{Bearing, Equilibrium, FilmState, OperatingPoint, SteadySolution, SupplySpec};
+use crate::bearing::{
+    Bearing, Equilibrium, FilmRequest, FilmState, OperatingPoint, SteadySolution, SupplySpec,
+};
+use crate::elastic::Elastic;
 use crate::coupled::{CoupledReport, norm2};
 use crate::error::{InputField, KernelError};
 use crate::film::{TimeTerm, liquid_content};
@@ -79,6 +87,9 @@ pub struct StepInputs<'a, T> {
     pub dt: T,
     /// Supply regions at the end of the step (a crankpin hole moves every step).
     pub supplies: &'a [SupplySpec<T>],
+    /// Compliance and gap offset (inertia deformation, bore shape) at the
+    /// end of the step ([`crate::elastic`]; [`Elastic::RIGID`] for none).
+    pub elastic: Elastic<'a, T>,
 }
 
 /// The caller-owned state of a bearing in time: film fields and journal position.
@@ -119,6 +130,7 @@ pub struct Stepper<'m, T> {
     /// Film fields at the last commit (restored after a failed step).
     saved_pressure: &'m mut [T],
     saved_void: &'m mut [T],
+    saved_deflection: &'m mut [T],
     /// Positions `x = e/c` at the last two commits, and the last step, dimensionless.
     x_now: [T; 2],
     x_prev: [T; 2],
@@ -130,19 +142,29 @@ pub struct Stepper<'m, T> {
 }
 
 /// Scalars per node the stepper keeps besides the bearing's memory.
-const PER_NODE: usize = 5;
+const PER_NODE: usize = 6;
 
 impl<'m, T: Real> Stepper<'m, T> {
-    /// Memory a stepper needs for `bearing`: its history (`5 N`) and the
-    /// bearing's solve memory.
+    /// Memory a stepper needs for `bearing` with rigid surfaces: its history
+    /// (`6 N`) and the bearing's solve memory.
     pub fn memory<C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>>(
         bearing: &Bearing<T, C, A, D>,
     ) -> MemReq {
-        MemReq::reals(PER_NODE * bearing.grid().len()).and(bearing.memory())
+        Self::memory_with(bearing, &Elastic::RIGID)
+    }
+
+    /// Memory a stepper needs for `bearing` with steps of elastic inputs
+    /// like `elastic` (the same compliance; [`Bearing::memory_with`]).
+    pub fn memory_with<C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>>(
+        bearing: &Bearing<T, C, A, D>,
+        elastic: &Elastic<'_, T>,
+    ) -> MemReq {
+        MemReq::reals(PER_NODE * bearing.grid().len()).and(bearing.memory_with(elastic))
     }
 
     /// A stepper for `bearing` with reference speed `reference_speed`
-    /// (rad/s, positive; fixed for the run) on `memory`.
+    /// (rad/s, positive; fixed for the run) on `memory` (at least
+    /// [`Stepper::memory`]; [`Stepper::memory_with`] for elastic steps).
     ///
     /// # Errors
     /// [`InputField::Speed`] for a bad reference speed;
@@ -168,6 +190,7 @@ impl<'m, T: Real> Stepper<'m, T> {
             history: memory.take_reals(n)?,
             saved_pressure: memory.take_reals(n)?,
             saved_void: memory.take_reals(n)?,
+            saved_deflection: memory.take_reals(n)?,
             x_now: [T::zero(); 2],
             x_prev: [T::zero(); 2],
             dt_prev: T::zero(),
@@ -187,22 +210,25 @@ impl<'m, T: Real> Stepper<'m, T> {
 
     /// Takes `state` as the initial condition: the film fields as they are
     /// (e.g. a flooded film, or a steady solution) at `state.displacement`,
-    /// with supplies `supplies` there; fills the gap and the contact pressure
-    /// and commits it as history level 1.
+    /// with supplies `supplies` and the state's deflection plus the offset
+    /// of `elastic` there; fills the gap and the contact pressure and
+    /// commits it as history level 1.
     ///
     /// # Errors
-    /// Buffer errors, a bad supply, or a displacement at the wall.
+    /// Buffer errors, a bad supply or elastic input, or a displacement at the wall.
     pub fn start<C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>>(
         &mut self,
         bearing: &Bearing<T, C, A, D>,
         supplies: &[SupplySpec<T>],
+        elastic: &Elastic<'_, T>,
         state: &mut StepState<'_, T>,
     ) -> Result<(), KernelError> {
         bearing.check_state(&state.film)?;
+        elastic.validate(bearing.grid().len())?;
         let op = self.operating_point(T::zero());
         let regions = bearing.supplies_of(&op, supplies)?;
         let x = bearing.border_of(state.displacement);
-        bearing.fill_film_gap(&op, &regions, x, &mut state.film, &mut self.memory)?;
+        bearing.fill_film_gap(&op, &regions, elastic, x, &mut state.film, &mut self.memory)?;
         self.x_now = x;
         self.x_prev = x;
         self.levels = 1;
@@ -249,23 +275,20 @@ impl<'m, T: Real> Stepper<'m, T> {
             }
             StepTarget::Displacement(e) => (bearing.border_of(e), None),
         };
-        let time = TimeTerm::Transient {
-            dt,
-            lead,
-            history: self.history,
-        };
-        // From the second step on the fields are the last converged step's.
-        let warm = self.levels >= 2;
-        let result = bearing.solve_film(
-            &op,
-            &regions,
-            time,
+        let request = FilmRequest {
+            op: &op,
+            supplies: &regions,
+            time: TimeTerm::Transient {
+                dt,
+                lead,
+                history: self.history,
+            },
             x,
             load,
-            warm,
-            &mut state.film,
-            &mut self.memory,
-        );
+            // From the second step on the fields are the last converged step's.
+            warm: self.levels >= 2,
+        };
+        let result = bearing.solve_film(&request, &inputs.elastic, &mut state.film, &mut self.memory);
         match result {
             Ok(Equilibrium { solution, balance }) => {
                 state.displacement = solution.displacement;
@@ -356,6 +379,7 @@ impl<'m, T: Real> Stepper<'m, T> {
         let f = &state.film;
         self.saved_pressure.copy_from_slice(&f.pressure[..n]);
         self.saved_void.copy_from_slice(&f.void_fraction[..n]);
+        self.saved_deflection.copy_from_slice(&f.deflection[..n]);
         liquid_content(
             bearing.average_flow().as_ref(),
             &f.gap[..n],
@@ -373,6 +397,7 @@ impl<'m, T: Real> Stepper<'m, T> {
         let n = bearing.grid().len();
         state.film.pressure[..n].copy_from_slice(self.saved_pressure);
         state.film.void_fraction[..n].copy_from_slice(self.saved_void);
+        state.film.deflection[..n].copy_from_slice(self.saved_deflection);
         state.displacement = bearing.displacement_of(self.x_now);
     }
 }

@@ -21,6 +21,8 @@ pub struct Workspace<T> {
     pub gap: Vec<T>,
     /// Asperity contact pressure per node, Pa.
     pub asperity_pressure: Vec<T>,
+    /// Elastic deflection per node, m.
+    pub deflection: Vec<T>,
     /// Solver memory: scalars, indices, flags.
     pub memory: OwnedMemory<T>,
 }
@@ -62,6 +64,7 @@ impl<T: Real> Workspace<T> {
             void_fraction: vec![T::zero(); n],
             gap: vec![T::one(); n],
             asperity_pressure: vec![T::zero(); n],
+            deflection: vec![T::zero(); n],
             memory: OwnedMemory::new(req),
         }
     }
@@ -81,6 +84,7 @@ impl<T: Real> Workspace<T> {
                 void_fraction: &mut self.void_fraction,
                 gap: &mut self.gap,
                 asperity_pressure: &mut self.asperity_pressure,
+                deflection: &mut self.deflection,
             },
             self.memory.borrow(),
         )

@@ -3,6 +3,7 @@
 //! rotating load against the static one.
 
 use bigend_formulations::{Complementarity, PTheta};
+use bigend_kernel::elastic::Elastic;
 use bigend_kernel::bearing::{Bearing, OperatingPoint, SupplySpec};
 use bigend_kernel::grid::AxialBoundary;
 use bigend_kernel::models::CavitationModel;
@@ -32,7 +33,7 @@ fn run<C: CavitationModel<f64>>(
         film,
         displacement: [0.0, 0.0],
     };
-    stepper.start(b, supplies, &mut state).expect("start");
+    stepper.start(b, supplies, &Elastic::RIGID, &mut state).expect("start");
     let mut eps = Vec::with_capacity(steps);
     for step in 1..=steps {
         let inputs = StepInputs {
@@ -40,6 +41,7 @@ fn run<C: CavitationModel<f64>>(
             journal_speed: omega,
             dt,
             supplies,
+            elastic: Elastic::RIGID,
         };
         match stepper.step(b, &inputs, &mut state) {
             Ok(report) => {

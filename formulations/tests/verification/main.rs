@@ -9,6 +9,7 @@ mod average_flow;
 mod common;
 mod contact;
 mod cycle;
+mod elastic;
 mod friction;
 mod inverse;
 mod linear_solvers;

@@ -6,6 +6,7 @@
 //! issue's, and leaves room for 200 steps at a film tolerance of 1e-10.
 
 use bigend_formulations::{Complementarity, PTheta};
+use bigend_kernel::elastic::Elastic;
 use bigend_kernel::bearing::{Bearing, OperatingPoint, SupplySpec};
 use bigend_kernel::grid::AxialBoundary;
 use bigend_kernel::models::CavitationModel;
@@ -123,7 +124,7 @@ fn conserves_mass_along<C: CavitationModel<f64>>(
         film,
         displacement: position(0.0),
     };
-    stepper.start(b, &supplies, &mut state).expect("start");
+    stepper.start(b, &supplies, &Elastic::RIGID, &mut state).expect("start");
     let mut was_cavitated = vec![false; n];
     let mut volumes = vec![v0];
     let mut inflow = 0.0;
@@ -140,6 +141,7 @@ fn conserves_mass_along<C: CavitationModel<f64>>(
             journal_speed: OMEGA,
             dt,
             supplies: &supplies,
+            elastic: Elastic::RIGID,
         };
         let sol = stepper
             .step(b, &inputs, &mut state)

@@ -10,6 +10,7 @@
 //! discretisation error at 180 nodes is far smaller.
 
 use bigend_formulations::{Complementarity, PTheta};
+use bigend_kernel::elastic::Elastic;
 use bigend_kernel::bearing::{OperatingPoint, SupplySpec};
 use bigend_kernel::grid::AxialBoundary;
 use bigend_kernel::models::CavitationModel;
@@ -42,12 +43,13 @@ fn check<C: CavitationModel<f64>>(model: C) {
         film,
         displacement: [(eps * CLEARANCE) - e_dot * dt, 0.0],
     };
-    stepper.start(&b, &supply, &mut state).expect("start");
+    stepper.start(&b, &supply, &Elastic::RIGID, &mut state).expect("start");
     let inputs = StepInputs {
         target: StepTarget::Displacement([eps * CLEARANCE, 0.0]),
         journal_speed: 0.0,
         dt,
         supplies: &supply,
+        elastic: Elastic::RIGID,
     };
     let sol = stepper
         .step(&b, &inputs, &mut state)

@@ -14,6 +14,7 @@
 
 use super::{Bearing, FilmState, OperatingPoint};
 use crate::coupled::{BORDER_FD_STEP, BorderedFilm, norm2};
+use crate::elastic::Elastic;
 use crate::error::{InputField, KernelError};
 use crate::film::{
     AverageFlow, FilmProblem, NODE_FREE, SolverSettings, TimeTerm, apply_dirichlet,
@@ -36,13 +37,17 @@ pub(crate) struct GapLaw<'a, T, A> {
     asperity: &'a A,
     /// `1/p_ref`, Pa⁻¹: asperity pressure in the film's pressure unit.
     inv_p_ref: T,
+    /// Elastic deflection and offset per node, m ([`crate::elastic`]).
+    elastic: Option<&'a [T]>,
 }
 
 impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
     /// Checks that border `x` leaves a positive film gap at every node: a
     /// positive rigid gap (uniform along z, so one node per column), unless
     /// the contact model keeps the film open by itself
-    /// ([`AsperityModel::film_gap_floor`]).
+    /// ([`AsperityModel::film_gap_floor`]) or an elastic field shapes the
+    /// gap (then [`fill_gap`] checks every node: a deforming bore may take
+    /// the journal past `|x| = 1`).
     ///
     /// # Errors
     /// [`InputField::Eccentricity`] for `|x| ≥ 1` (rigid surfaces) or a
@@ -54,8 +59,9 @@ impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
                 field: InputField::Eccentricity,
             });
         }
-        if self.asperity.film_gap_floor().is_some() {
-            // The contact keeps the film open wherever the journal is.
+        if self.asperity.film_gap_floor().is_some() || self.elastic.is_some() {
+            // The contact keeps the film open wherever the journal is, or
+            // the elastic gap is checked node by node.
             return Ok(());
         }
         if norm2(x) >= T::one() {
@@ -94,7 +100,7 @@ impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
             clearance: self.clearance,
             displacement: [x[0] * self.clearance, x[1] * self.clearance],
             profile: self.profile,
-            elastic: None,
+            elastic: self.elastic,
             may_close: self.asperity.film_gap_floor().is_some(),
         };
         fill_gap(self.grid, &inputs, gap)?;
@@ -181,11 +187,18 @@ pub(crate) struct SetupBuffers<'a, T> {
     pub(crate) conditions: &'a [u8],
     /// The fields are the last step's converged film ([`BorderedFilm::warm`]).
     pub(crate) warm: bool,
+    /// Elastic deflection and offset per node, m (frozen for this setup).
+    pub(crate) elastic: Option<&'a [T]>,
 }
 
 impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Bearing<T, C, A, D> {
-    /// The gap law of this bearing at operating point `op`.
-    fn gap_law(&self, op: &OperatingPoint<T>) -> GapLaw<'_, T, A> {
+    /// The gap law of this bearing at operating point `op` with elastic
+    /// field `elastic` (m per node).
+    fn gap_law<'a>(
+        &'a self,
+        op: &OperatingPoint<T>,
+        elastic: Option<&'a [T]>,
+    ) -> GapLaw<'a, T, A> {
         GapLaw {
             grid: &self.grid,
             radius: self.radius,
@@ -193,23 +206,27 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
             profile: &self.spec.profile,
             asperity: &self.asperity,
             inv_p_ref: T::one() / self.pressure_scale(op),
+            elastic,
         }
     }
 
-    /// Fills the gap and contact pressure of `film` at border `x`, and writes
-    /// the Dirichlet values of supplies `supplies` (dimensionless) into its
+    /// Fills the gap and contact pressure of `film` at border `x` (with the
+    /// film's deflection and the offset of `elastic`), and writes the
+    /// Dirichlet values of supplies `supplies` (dimensionless) into its
     /// fields: an initial condition for the stepper.
     pub(crate) fn fill_film_gap(
         &self,
         op: &OperatingPoint<T>,
         supplies: &[SupplyRegion<T>],
+        elastic: &Elastic<'_, T>,
         x: [T; 2],
         film: &mut FilmState<'_, T>,
         memory: &mut Memory<'_, T>,
     ) -> Result<(), KernelError> {
-        self.gap_law(op)
-            .fill(x, film.gap, Some(&mut *film.asperity_pressure))?;
         let mut mem = memory.reborrow();
+        let field = elastic_field(elastic, film.deflection, &mut mem)?;
+        self.gap_law(op, field.as_deref())
+            .fill(x, film.gap, Some(&mut *film.asperity_pressure))?;
         let conditions = mem.take_flags(self.grid.len())?;
         fill_conditions(&self.grid, supplies, conditions)?;
         let problem = FilmProblem {
@@ -250,7 +267,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
         let tolerance = (self.settings.load_tolerance * norm2(target)).max(film_precision);
         let mut setup = FilmSetup {
             ctx: FilmContext {
-                law: self.gap_law(op),
+                law: self.gap_law(op, buffers.elastic),
                 supplies,
                 conditions: buffers.conditions,
                 ambient: self.spec.ambient_pressure / p_ref,
@@ -295,9 +312,11 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
     }
 
     fn room(&self) -> Option<T> {
-        match self.ctx.law.asperity.film_gap_floor() {
-            Some(_) => None,
-            None => Some(T::one() - norm2(self.x)),
+        match (self.ctx.law.asperity.film_gap_floor(), self.ctx.law.elastic) {
+            (Some(_), _) => None,
+            (None, None) => Some(T::one() - norm2(self.x)),
+            // A move of the journal by |Δx| closes no gap by more than |Δx|.
+            (None, Some(_)) => self.gap.iter().copied().reduce(|a, b| a.min(b)),
         }
     }
 
@@ -383,4 +402,25 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
         }
         Ok(dfdx)
     }
+}
+
+/// The elastic field of the gap, `δ + δ_off` (m per node), on memory taken
+/// from `memory`; `None` for a rigid gap without offset.
+pub(crate) fn elastic_field<'m, T: Real>(
+    elastic: &Elastic<'_, T>,
+    deflection: &[T],
+    memory: &mut Memory<'m, T>,
+) -> Result<Option<&'m mut [T]>, KernelError> {
+    if elastic.is_rigid() {
+        return Ok(None);
+    }
+    let n = deflection.len();
+    let field = memory.take_reals(n)?;
+    field.copy_from_slice(deflection);
+    if let Some(offset) = elastic.offset {
+        for (f, o) in field.iter_mut().zip(offset) {
+            *f += *o;
+        }
+    }
+    Ok(Some(field))
 }

@@ -12,6 +12,7 @@
 //! Transient steps are the [`crate::stepper`]'s.
 
 pub(crate) mod film_setup;
+mod partitioned;
 pub mod solution;
 
 pub use solution::{CAVITATED_THRESHOLD, SteadySolution};
@@ -28,7 +29,8 @@ use crate::memory::{MemReq, Memory};
 use crate::models::{AsperityModel, CavitationModel, DamageLaw, NoContact, NoDamage};
 use crate::scalar::{Real, cst};
 use crate::supply::{Supplies, SupplyRegion, SupplyShape, push_supply};
-use film_setup::SetupBuffers;
+use crate::elastic::Elastic;
+use film_setup::{SetupBuffers, elastic_field};
 
 /// Result of the prescribed-load problem.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -186,6 +188,10 @@ pub struct FilmState<'a, T> {
     pub gap: &'a mut [T],
     /// Asperity contact pressure per node, Pa (written by the solve).
     pub asperity_pressure: &'a mut [T],
+    /// Elastic deflection `C (p + p_asp)` per node, m, without the offset
+    /// ([`crate::elastic`]); on entry the start of the elastic iteration,
+    /// written by the solve (zero for a rigid bore).
+    pub deflection: &'a mut [T],
 }
 
 /// A bearing with its formulations: `C` cavitation, `A` asperity contact, `D` damage.
@@ -356,10 +362,18 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
     /// the cavitation model's (for a bordered solve), the face cache (`6 N`),
     /// a perturbed gap (`N`) and the node mask (`N` flags).
     pub fn memory(&self) -> MemReq {
+        self.memory_with(&Elastic::RIGID)
+    }
+
+    /// Memory of the solves with elastic inputs `elastic`
+    /// ([`Bearing::solve_position_with`], [`Bearing::solve_load_with`]):
+    /// [`Bearing::memory`] and [`Elastic::memory`].
+    pub fn memory_with(&self, elastic: &Elastic<'_, T>) -> MemReq {
         let n = self.grid.len();
         self.cavitation
             .coupled_memory(&self.grid)
             .and(setup_memory(n))
+            .and(elastic.memory(n))
     }
 
     /// Solves the steady film for a prescribed journal displacement (m).
@@ -375,9 +389,25 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
         state: &mut FilmState<'_, T>,
         memory: &mut Memory<'_, T>,
     ) -> Result<SteadySolution<T>, KernelError> {
-        Ok(self
-            .solve_steady(op, displacement, None, state, memory)?
-            .solution)
+        self.solve_position_with(op, displacement, &Elastic::RIGID, state, memory)
+            .map(|e| e.solution)
+    }
+
+    /// [`Bearing::solve_position`] with elastic inputs `elastic` (memory
+    /// [`Bearing::memory_with`]); the report counts the elastic iterations.
+    ///
+    /// # Errors
+    /// As [`Bearing::solve_position`]; [`Elastic::validate`]'s errors and
+    /// [`KernelError::NotConverged`] (`Solver::Elastic`).
+    pub fn solve_position_with(
+        &self,
+        op: &OperatingPoint<T>,
+        displacement: [T; 2],
+        elastic: &Elastic<'_, T>,
+        state: &mut FilmState<'_, T>,
+        memory: &mut Memory<'_, T>,
+    ) -> Result<Equilibrium<T>, KernelError> {
+        self.solve_steady(op, displacement, None, elastic, state, memory)
     }
 
     /// Finds the journal displacement at which the film (and asperity
@@ -402,8 +432,27 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
         state: &mut FilmState<'_, T>,
         memory: &mut Memory<'_, T>,
     ) -> Result<Equilibrium<T>, KernelError> {
+        self.solve_load_with(op, load, start, &Elastic::RIGID, state, memory)
+    }
+
+    /// [`Bearing::solve_load`] with elastic inputs `elastic` (memory
+    /// [`Bearing::memory_with`]): film, contact, load balance and elastic
+    /// deflection solved together ([`crate::elastic`]).
+    ///
+    /// # Errors
+    /// As [`Bearing::solve_load`]; [`Elastic::validate`]'s errors and
+    /// [`KernelError::NotConverged`] (`Solver::Elastic`).
+    pub fn solve_load_with(
+        &self,
+        op: &OperatingPoint<T>,
+        load: [T; 2],
+        start: [T; 2],
+        elastic: &Elastic<'_, T>,
+        state: &mut FilmState<'_, T>,
+        memory: &mut Memory<'_, T>,
+    ) -> Result<Equilibrium<T>, KernelError> {
         check_load(load)?;
-        self.solve_steady(op, start, Some(load), state, memory)
+        self.solve_steady(op, start, Some(load), elastic, state, memory)
     }
 
     fn solve_steady(
@@ -411,35 +460,63 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
         op: &OperatingPoint<T>,
         displacement: [T; 2],
         load: Option<[T; 2]>,
+        elastic: &Elastic<'_, T>,
         state: &mut FilmState<'_, T>,
         memory: &mut Memory<'_, T>,
     ) -> Result<Equilibrium<T>, KernelError> {
         op.validate()?;
         let x = self.border_of(displacement);
         let supplies = self.supplies(op);
-        let time = TimeTerm::Steady;
-        self.solve_film(op, &supplies, time, x, load, false, state, memory)
+        let request = FilmRequest {
+            op,
+            supplies: &supplies,
+            time: TimeTerm::Steady,
+            x,
+            load,
+            warm: false,
+        };
+        self.solve_film(&request, elastic, state, memory)
     }
 
-    /// One film solve (steady or one transient step) at border `x` with
-    /// supplies `supplies` (dimensionless), for a prescribed position
-    /// (`load = None`) or a prescribed load (N, then `x` is the start);
-    /// `warm`: the fields are the last step's converged film.
-    #[allow(clippy::too_many_arguments)]
+    /// One film solve (steady or one transient step) of `request` with
+    /// elastic inputs `elastic`: one frozen-gap solve for a rigid bore,
+    /// the partitioned iteration of [`crate::elastic`] for a compliance.
     pub(crate) fn solve_film(
         &self,
-        op: &OperatingPoint<T>,
-        supplies: &[SupplyRegion<T>],
-        time: TimeTerm<'_, T>,
-        x: [T; 2],
-        load: Option<[T; 2]>,
-        warm: bool,
+        request: &FilmRequest<'_, T>,
+        elastic: &Elastic<'_, T>,
         state: &mut FilmState<'_, T>,
         memory: &mut Memory<'_, T>,
     ) -> Result<Equilibrium<T>, KernelError> {
         self.check_state(state)?;
-        memory.check(self.memory())?;
-        let mut mem = memory.reborrow();
+        elastic.validate(self.grid.len())?;
+        memory.check(self.memory_with(elastic))?;
+        if elastic.compliance.is_rigid() {
+            state.deflection.fill(T::zero());
+            let mut mem = memory.reborrow();
+            let field = elastic_field(elastic, state.deflection, &mut mem)?;
+            return self.solve_frozen(request, field.as_deref(), state, mem);
+        }
+        self.solve_partitioned(request, elastic, state, memory.reborrow())
+    }
+
+    /// One film solve of `request` at the frozen elastic field `field` (m
+    /// per node; `None` for a rigid gap).
+    pub(crate) fn solve_frozen(
+        &self,
+        request: &FilmRequest<'_, T>,
+        field: Option<&[T]>,
+        state: &mut FilmState<'_, T>,
+        mut mem: Memory<'_, T>,
+    ) -> Result<Equilibrium<T>, KernelError> {
+        let FilmRequest {
+            op,
+            supplies,
+            time,
+            x,
+            load,
+            warm,
+        } = *request;
         let n = self.grid.len();
         let conditions = mem.take_flags(n)?;
         fill_conditions(&self.grid, supplies, conditions)?;
@@ -450,6 +527,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
             work: mem.take_reals(n)?,
             conditions,
             warm,
+            elastic: field,
         };
         let mut setup = self.film_setup(op, supplies, time, x, load, buffers)?;
         let mut fields = FilmFields {
@@ -457,20 +535,11 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
             void_fraction: &mut *state.void_fraction,
         };
         let balance = match load {
-            None => {
-                let film = self
-                    .cavitation
-                    .solve(&setup.problem(), &mut fields, mem.reborrow())?;
-                CoupledReport {
-                    film,
-                    iterations: 0,
-                    film_solves: 1,
-                    film_iterations: film.iterations,
-                    factorizations: film.factorizations,
-                    krylov_iterations: film.krylov_iterations,
-                    load_residual: T::zero(),
-                }
-            }
+            None => CoupledReport::single(self.cavitation.solve(
+                &setup.problem(),
+                &mut fields,
+                mem.reborrow(),
+            )?),
             Some(_) => self
                 .cavitation
                 .solve_coupled(&mut setup, &mut fields, mem.reborrow())?,
@@ -531,8 +600,23 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
         check_len("pressure", state.pressure, n)?;
         check_len("void fraction", state.void_fraction, n)?;
         check_len("gap", state.gap, n)?;
-        check_len("asperity pressure", state.asperity_pressure, n)
+        check_len("asperity pressure", state.asperity_pressure, n)?;
+        check_len("deflection", state.deflection, n)
     }
+}
+
+/// One film solve's request: operating point, supplies (dimensionless),
+/// time term, border start `x = e/c`, prescribed load (N; `None`: the
+/// position `x` is prescribed) and whether the fields are the last step's
+/// converged film.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct FilmRequest<'a, T> {
+    pub(crate) op: &'a OperatingPoint<T>,
+    pub(crate) supplies: &'a [SupplyRegion<T>],
+    pub(crate) time: TimeTerm<'a, T>,
+    pub(crate) x: [T; 2],
+    pub(crate) load: Option<[T; 2]>,
+    pub(crate) warm: bool,
 }
 
 /// Memory of a film setup on `n` nodes besides the cavitation model's: face

@@ -1,0 +1,553 @@
+//! Elastic deformation of the bore (`PHYSICS.md` §5) and the partitioned
+//! iteration that solves it together with the film.
+//!
+//! ```text
+//! δ_el = C (p + p_asp) + δ_off(φ)
+//! h    = c − e_x cos θ − e_y sin θ + h_prof + δ_el
+//! ```
+//!
+//! * `C` ([`Compliance`]) maps the nodal radial forces `f_j = (p_j + p_asp,j) A_j`
+//!   (N; `A_j` the node area, m²) to nodal radial displacements (m, positive
+//!   opens the gap), symmetric positive semidefinite:
+//!   * [`Compliance::Rigid`]: `C = 0`;
+//!   * [`Compliance::Winkler`]: a column (Winkler) liner, `δ_k = k (p_k + p_asp,k)`
+//!     with `k = t_liner / E_eff` (m/Pa): local, no spreading;
+//!   * [`Compliance::Full`]: a dense `N × N` matrix (m/N), for small grids;
+//!   * [`Compliance::Modal`]: `C ≈ Ψ Λ Ψᵀ` with `m` shapes `Ψ` (`N × m`) and
+//!     values `Λ` (m/N): `O(N m)` per product instead of `O(N²)`.
+//! * `δ_off` ([`Elastic::offset`]): a pressure-independent extra gap per node
+//!   that the caller supplies per solve (m): the rod's distributed inertia
+//!   deformation at the step's crank angle, an imported bore shape, or both.
+//!
+//! ## The partitioned iteration
+//!
+//! The film, the contact and the load balance are solved at a frozen
+//! deflection `δ` (the cavitation model's coupled solve), which gives the
+//! pressures and so `G(δ) = C f(δ)`; the deflection is the fixed point
+//! `δ = G(δ)`. Plain substitution diverges once the film is stiff against
+//! the structure (`‖C ∂f/∂δ‖ > 1`, heavily loaded films), so the update is
+//! Anderson's acceleration ([`Anderson`], depth [`ANDERSON_DEPTH`]): with the
+//! residuals `r_k = G(δ_k) − δ_k` and the differences of the last iterates
+//! `ΔΔ`, `ΔR`,
+//!
+//! ```text
+//! γ      = argmin ‖r_k − ΔR γ‖₂
+//! δ_k+1  = δ_k + β r_k − (ΔΔ + β ΔR) γ
+//! ```
+//!
+//! a secant (multisecant Broyden) method on `δ` that needs nothing from the
+//! cavitation model but its solves, so both formulations use it unchanged.
+//! The mixing `β` starts at 1 and halves (history cleared) whenever the
+//! residual grows. The iteration stops when
+//!
+//! ```text
+//! max_k |G(δ)_k − δ_k| / c ≤ tolerance          (the film's own tolerance)
+//! ```
+//!
+//! and the solution is the film at the last `δ`: every film, contact and
+//! load-balance residual holds to its tolerance there, and the deflection
+//! is consistent with the pressures to the same tolerance in the gap
+//! (`CoupledReport::elastic_residual`).
+
+use crate::error::{InputField, KernelError, Solver, check_len};
+use crate::grid::Grid;
+use crate::memory::{MemReq, Memory};
+use crate::scalar::{Real, cst, to_f64};
+
+/// Depth (number of kept differences) of the Anderson acceleration.
+pub const ANDERSON_DEPTH: usize = 5;
+
+/// Iteration limit of the partitioned elastic iteration.
+pub const MAX_ELASTIC_ITERATIONS: u32 = 80;
+
+/// Smallest mixing factor `β` before the iteration gives up.
+const MIN_MIXING: f64 = 1.0 / 64.0;
+
+/// Growth of the residual over the last accepted iterate's beyond which an
+/// Anderson step is rejected: Anderson's residuals need not decrease
+/// monotonically, so a mild rise is let through.
+pub const GROWTH_LIMIT: f64 = 2.0;
+
+/// The radial compliance of bore and pin on the film grid (module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Compliance<'a, T> {
+    /// Rigid surfaces.
+    #[default]
+    Rigid,
+    /// Winkler (column) liner: `δ = per_pressure · (p + p_asp)`.
+    Winkler {
+        /// `t_liner / E_eff`, m/Pa (non-negative).
+        per_pressure: T,
+    },
+    /// Dense compliance `C` (`N × N`, row-major, m/N).
+    Full {
+        /// The matrix, row `i` at `matrix[i N .. (i + 1) N]`.
+        matrix: &'a [T],
+    },
+    /// Modal compliance `C ≈ Ψ Λ Ψᵀ`.
+    Modal {
+        /// `Ψ` column-major: mode `c` at `shapes[c N .. (c + 1) N]`.
+        shapes: &'a [T],
+        /// `Λ`, one value per mode, m/N (non-negative).
+        values: &'a [T],
+    },
+}
+
+impl<T: Real> Compliance<'_, T> {
+    /// Whether the compliance is [`Compliance::Rigid`].
+    pub fn is_rigid(&self) -> bool {
+        matches!(self, Self::Rigid)
+    }
+
+    /// Modes of a modal compliance (0 otherwise).
+    pub fn modes(&self) -> usize {
+        match self {
+            Self::Modal { values, .. } => values.len(),
+            _ => 0,
+        }
+    }
+
+    /// Checks sizes against `n` nodes and the values.
+    ///
+    /// # Errors
+    /// [`KernelError::BufferTooSmall`] for a matrix or shapes of the wrong
+    /// size; [`InputField::Compliance`] for a negative or non-finite value.
+    pub fn validate(&self, n: usize) -> Result<(), KernelError> {
+        let bad = Err(KernelError::InvalidInput {
+            field: InputField::Compliance,
+        });
+        match *self {
+            Self::Rigid => Ok(()),
+            Self::Winkler { per_pressure } => {
+                if per_pressure >= T::zero() && per_pressure.is_finite() {
+                    Ok(())
+                } else {
+                    bad
+                }
+            }
+            Self::Full { matrix } => {
+                check_len("compliance matrix", matrix, n.saturating_mul(n))?;
+                if matrix.len() != n * n || matrix.iter().any(|c| !c.is_finite()) {
+                    return bad;
+                }
+                Ok(())
+            }
+            Self::Modal { shapes, values } => {
+                check_len("compliance shapes", shapes, n.saturating_mul(values.len()))?;
+                let finite = shapes.iter().all(|s| s.is_finite());
+                let positive = values.iter().all(|v| *v >= T::zero() && v.is_finite());
+                if values.is_empty()
+                    || shapes.len() != n * values.len()
+                    || !finite
+                    || !positive
+                {
+                    return bad;
+                }
+                Ok(())
+            }
+        }
+    }
+
+    /// Scratch of [`Compliance::deflect`]: the modal amplitudes.
+    pub fn memory(&self) -> MemReq {
+        MemReq::reals(self.modes())
+    }
+
+    /// `out = C f` for the nodal pressures `pressure` (Pa) on `grid` of a
+    /// bore of radius `radius` (m): the elastic deflection, m.
+    ///
+    /// # Errors
+    /// [`KernelError::BufferTooSmall`] for short slices or scratch.
+    pub fn deflect(
+        &self,
+        grid: &Grid<T>,
+        radius: T,
+        pressure: &[T],
+        out: &mut [T],
+        mut memory: Memory<'_, T>,
+    ) -> Result<(), KernelError> {
+        let n = grid.len();
+        check_len("pressure", pressure, n)?;
+        check_len("deflection", out, n)?;
+        let out = &mut out[..n];
+        let r2 = radius * radius;
+        let force = |k: usize| pressure[k] * grid.area(k % grid.n_z()) * r2;
+        match *self {
+            Self::Rigid => out.fill(T::zero()),
+            Self::Winkler { per_pressure } => {
+                for (o, p) in out.iter_mut().zip(pressure) {
+                    *o = per_pressure * *p;
+                }
+            }
+            Self::Full { matrix } => {
+                for (i, o) in out.iter_mut().enumerate() {
+                    let row = &matrix[i * n..(i + 1) * n];
+                    *o = row
+                        .iter()
+                        .enumerate()
+                        .fold(T::zero(), |s, (k, c)| s + *c * force(k));
+                }
+            }
+            Self::Modal { shapes, values } => {
+                let amplitudes = memory.take_reals(values.len())?;
+                for ((a, shape), value) in amplitudes
+                    .iter_mut()
+                    .zip(shapes.chunks_exact(n))
+                    .zip(values)
+                {
+                    let projection = shape
+                        .iter()
+                        .enumerate()
+                        .fold(T::zero(), |s, (k, v)| s + *v * force(k));
+                    *a = *value * projection;
+                }
+                out.fill(T::zero());
+                for (a, shape) in amplitudes.iter().zip(shapes.chunks_exact(n)) {
+                    for (o, v) in out.iter_mut().zip(shape) {
+                        *o += *a * *v;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The elastic inputs of a solve: compliance and pressure-independent offset.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Elastic<'a, T> {
+    /// The compliance of bore and pin.
+    pub compliance: Compliance<'a, T>,
+    /// Extra gap per node, m (positive opens): inertia deformation at this
+    /// step, an imported bore shape; `None` for none.
+    pub offset: Option<&'a [T]>,
+}
+
+impl<'a, T: Real> Elastic<'a, T> {
+    /// Rigid surfaces without offset.
+    pub const RIGID: Self = Self {
+        compliance: Compliance::Rigid,
+        offset: None,
+    };
+
+    /// Whether the gap has anything besides the rigid geometry.
+    pub fn is_rigid(&self) -> bool {
+        self.compliance.is_rigid() && self.offset.is_none()
+    }
+
+    /// Checks the compliance and the offset against `n` nodes.
+    ///
+    /// # Errors
+    /// As [`Compliance::validate`]; [`KernelError::BufferTooSmall`] for a
+    /// short offset and [`InputField::Compliance`] for a non-finite one.
+    pub fn validate(&self, n: usize) -> Result<(), KernelError> {
+        self.compliance.validate(n)?;
+        if let Some(offset) = self.offset {
+            check_len("elastic offset", offset, n)?;
+            if offset[..n].iter().any(|d| !d.is_finite()) {
+                return Err(KernelError::InvalidInput {
+                    field: InputField::Compliance,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Memory of a solve with these inputs on `n` nodes besides the rigid
+    /// solve's: the gap offset (`N`) when there is any, and for a
+    /// compliance the pressures, the new deflection and the Anderson
+    /// history ([`Anderson::memory`]) and [`Compliance::memory`].
+    pub fn memory(&self, n: usize) -> MemReq {
+        let offset = if self.is_rigid() {
+            MemReq::default()
+        } else {
+            MemReq::reals(n)
+        };
+        if self.compliance.is_rigid() {
+            return offset;
+        }
+        offset
+            .and(MemReq::reals(2 * n))
+            .and(Anderson::<T>::memory(n))
+            .and(self.compliance.memory())
+    }
+}
+
+/// Anderson acceleration of a fixed point `x = G(x)` on caller memory (module docs).
+#[derive(Debug)]
+pub struct Anderson<'m, T> {
+    /// Differences of the iterates, `ANDERSON_DEPTH` columns of `n`.
+    dx: &'m mut [T],
+    /// Differences of the residuals, same layout.
+    dr: &'m mut [T],
+    /// The last iterate and residual.
+    x_last: &'m mut [T],
+    r_last: &'m mut [T],
+    /// Columns in use and the next column to overwrite.
+    used: usize,
+    next: usize,
+    /// Whether `x_last`, `r_last` hold an iterate.
+    primed: bool,
+    mixing: T,
+    last_norm: T,
+}
+
+impl<'m, T: Real> Anderson<'m, T> {
+    /// Memory on `n` unknowns: `2 (depth + 1) n`.
+    pub const fn memory(n: usize) -> MemReq {
+        MemReq::reals(2 * (ANDERSON_DEPTH + 1) * n)
+    }
+
+    /// An empty history for `n` unknowns on `memory`.
+    ///
+    /// # Errors
+    /// [`KernelError::BufferTooSmall`] when `memory` is short of [`Anderson::memory`].
+    pub fn new(n: usize, memory: &mut Memory<'m, T>) -> Result<Self, KernelError> {
+        Ok(Self {
+            dx: memory.take_reals(ANDERSON_DEPTH * n)?,
+            dr: memory.take_reals(ANDERSON_DEPTH * n)?,
+            x_last: memory.take_reals(n)?,
+            r_last: memory.take_reals(n)?,
+            used: 0,
+            next: 0,
+            primed: false,
+            mixing: T::one(),
+            last_norm: T::zero(),
+        })
+    }
+
+    /// The current mixing factor `β`.
+    pub fn mixing(&self) -> T {
+        self.mixing
+    }
+
+    /// Given the iterate `x` and its image `g = G(x)`, overwrites `x` with
+    /// the next iterate. `norm` is the size of the residual `g − x` the
+    /// caller measures. When it grew by more than [`GROWTH_LIMIT`] over the
+    /// last accepted iterate's, the history is cleared, `β` halves, and the
+    /// next iterate is a damped step from the last accepted one instead.
+    ///
+    /// # Errors
+    /// [`KernelError::NotConverged`] (`Solver::Elastic`) when the mixing
+    /// would fall below its floor (the residual keeps growing).
+    pub fn update(&mut self, x: &mut [T], g: &[T], norm: T) -> Result<(), KernelError> {
+        let n = self.x_last.len();
+        if self.primed && norm > self.last_norm * cst(GROWTH_LIMIT) {
+            self.mixing *= cst(0.5);
+            self.used = 0;
+            self.next = 0;
+            if self.mixing < cst(MIN_MIXING) {
+                return Err(KernelError::NotConverged {
+                    solver: Solver::Elastic,
+                    iterations: 0,
+                    residual: to_f64(norm),
+                });
+            }
+            for ((x, last), r) in x.iter_mut().zip(self.x_last.iter()).zip(self.r_last.iter()) {
+                *x = *last + self.mixing * *r;
+            }
+            return Ok(());
+        }
+        if self.primed {
+            let c = self.next;
+            let dx = &mut self.dx[c * n..(c + 1) * n];
+            let dr = &mut self.dr[c * n..(c + 1) * n];
+            for k in 0..n {
+                dx[k] = x[k] - self.x_last[k];
+                dr[k] = (g[k] - x[k]) - self.r_last[k];
+            }
+            self.next = (c + 1) % ANDERSON_DEPTH;
+            self.used = (self.used + 1).min(ANDERSON_DEPTH);
+        }
+        for k in 0..n {
+            self.x_last[k] = x[k];
+            self.r_last[k] = g[k] - x[k];
+        }
+        self.primed = true;
+        self.last_norm = norm;
+        let gamma = self.coefficients();
+        let beta = self.mixing;
+        for k in 0..n {
+            let mut step = beta * self.r_last[k];
+            for (c, g) in gamma.iter().enumerate().take(self.used) {
+                step -= *g * (self.dx[c * n + k] + beta * self.dr[c * n + k]);
+            }
+            x[k] = self.x_last[k] + step;
+        }
+        Ok(())
+    }
+
+    /// `γ = argmin ‖r − ΔR γ‖` by the normal equations (at most
+    /// [`ANDERSON_DEPTH`] unknowns), dropping to fewer columns while the
+    /// Gram matrix is numerically singular.
+    fn coefficients(&mut self) -> [T; ANDERSON_DEPTH] {
+        let n = self.x_last.len();
+        let mut gamma = [T::zero(); ANDERSON_DEPTH];
+        while self.used > 0 {
+            let m = self.used;
+            let mut gram = [[T::zero(); ANDERSON_DEPTH]; ANDERSON_DEPTH];
+            let mut rhs = [T::zero(); ANDERSON_DEPTH];
+            for a in 0..m {
+                let da = &self.dr[a * n..(a + 1) * n];
+                rhs[a] = dot(da, self.r_last);
+                for b in 0..=a {
+                    let v = dot(da, &self.dr[b * n..(b + 1) * n]);
+                    gram[a][b] = v;
+                    gram[b][a] = v;
+                }
+            }
+            if cholesky_solve(&mut gram, &mut rhs, m) {
+                gamma[..m].copy_from_slice(&rhs[..m]);
+                return gamma;
+            }
+            // Keep the newest columns only: restart the history.
+            self.used = 0;
+            self.next = 0;
+        }
+        gamma
+    }
+}
+
+fn dot<T: Real>(a: &[T], b: &[T]) -> T {
+    a.iter().zip(b).fold(T::zero(), |s, (x, y)| s + *x * *y)
+}
+
+/// Solves `a x = b` for a symmetric positive definite `m × m` block in
+/// place (`b` becomes `x`); `false` when a pivot is not safely positive
+/// (relative to the diagonal, `10⁻¹²`).
+fn cholesky_solve<T: Real>(
+    a: &mut [[T; ANDERSON_DEPTH]; ANDERSON_DEPTH],
+    b: &mut [T; ANDERSON_DEPTH],
+    m: usize,
+) -> bool {
+    let scale = (0..m).fold(T::zero(), |s, i| s.max(a[i][i]));
+    if !(scale > T::zero() && scale.is_finite()) {
+        return false;
+    }
+    for j in 0..m {
+        let mut d = a[j][j];
+        for k in 0..j {
+            d -= a[j][k] * a[j][k];
+        }
+        if !(d > scale * cst(1e-12)) {
+            return false;
+        }
+        let d = d.sqrt();
+        a[j][j] = d;
+        for i in j + 1..m {
+            let mut s = a[i][j];
+            for k in 0..j {
+                s -= a[i][k] * a[j][k];
+            }
+            a[i][j] = s / d;
+        }
+    }
+    for i in 0..m {
+        let mut s = b[i];
+        for k in 0..i {
+            s -= a[i][k] * b[k];
+        }
+        b[i] = s / a[i][i];
+    }
+    for i in (0..m).rev() {
+        let mut s = b[i];
+        for k in i + 1..m {
+            s -= a[k][i] * b[k];
+        }
+        b[i] = s / a[i][i];
+    }
+    true
+}
+
+#[cfg(test)]
+mod tests {
+    extern crate std;
+    use super::*;
+    use crate::grid::AxialBoundary;
+
+    /// A linear contraction `G(x) = A x + b` with a spread of rates: the
+    /// accelerated iteration reaches the fixed point far sooner than plain
+    /// substitution (which needs ~ log(1e-12)/log(0.95) ≈ 540 iterations).
+    #[test]
+    fn anderson_solves_a_slow_linear_fixed_point() {
+        const N: usize = 6;
+        let rates = [0.95, -0.9, 0.5, 0.2, 0.8, -0.3];
+        let b = [1.0, 2.0, -1.0, 0.5, 0.25, -2.0];
+        let exact: [f64; N] = core::array::from_fn(|i| b[i] / (1.0 - rates[i]));
+        let mut reals = [0.0; 2 * (ANDERSON_DEPTH + 1) * N];
+        let (mut indices, mut flags) = ([0usize; 0], [0u8; 0]);
+        let mut memory = Memory::new(&mut reals, &mut indices, &mut flags);
+        let mut mixer = Anderson::new(N, &mut memory).unwrap();
+        let mut x = [0.0; N];
+        let mut iterations = 0;
+        loop {
+            let g: [f64; N] = core::array::from_fn(|i| rates[i] * x[i] + b[i]);
+            let norm = (0..N).fold(0.0f64, |m, i| m.max((g[i] - x[i]).abs()));
+            if norm < 1e-12 {
+                break;
+            }
+            mixer.update(&mut x, &g, norm).unwrap();
+            iterations += 1;
+            assert!(iterations < 40, "not converged: {x:?}");
+        }
+        for i in 0..N {
+            assert!((x[i] - exact[i]).abs() < 1e-10, "{i}: {} vs {}", x[i], exact[i]);
+        }
+    }
+
+    #[test]
+    fn modal_with_all_modes_equals_the_full_matrix_and_winkler_is_local() {
+        let g = Grid::<f64>::new(8, 3, 1.0, AxialBoundary::Ambient).unwrap();
+        let n = g.len();
+        // Two modes Ψ (N × 2) and values: C = Ψ Λ Ψᵀ built densely.
+        let shapes: std::vec::Vec<f64> = (0..2 * n).map(|i| ((i * 7 % 11) as f64) - 5.0).collect();
+        let values = [2e-9, 5e-10];
+        let mut full = std::vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                full[i * n + j] = (0..2)
+                    .map(|c| shapes[c * n + i] * values[c] * shapes[c * n + j])
+                    .sum();
+            }
+        }
+        let p: std::vec::Vec<f64> = (0..n).map(|k| 1e6 * (1.0 + k as f64)).collect();
+        let radius = 0.02;
+        let run = |c: Compliance<'_, f64>| {
+            c.validate(n).unwrap();
+            let mut out = std::vec![0.0; n];
+            let mut reals = [0.0; 2];
+            let (mut i, mut f) = ([0usize; 0], [0u8; 0]);
+            c.deflect(&g, radius, &p, &mut out, Memory::new(&mut reals, &mut i, &mut f))
+                .unwrap();
+            out
+        };
+        let modal = run(Compliance::Modal {
+            shapes: &shapes,
+            values: &values,
+        });
+        let dense = run(Compliance::Full { matrix: &full });
+        let scale = dense.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+        assert!(scale > 0.0);
+        for (a, b) in modal.iter().zip(&dense) {
+            assert!((a - b).abs() <= 1e-12 * scale, "{a} vs {b}");
+        }
+        let winkler = run(Compliance::Winkler { per_pressure: 1e-13 });
+        for (d, p) in winkler.iter().zip(&p) {
+            assert!((d - 1e-13 * p).abs() < 1e-25);
+        }
+        assert!(
+            Compliance::Winkler {
+                per_pressure: -1.0f64
+            }
+            .validate(n)
+            .is_err()
+        );
+        assert!(
+            Compliance::Full {
+                matrix: &full[..n]
+            }
+            .validate(n)
+            .is_err()
+        );
+    }
+}
