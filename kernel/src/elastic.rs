@@ -136,11 +136,7 @@ impl<T: Real> Compliance<'_, T> {
                 check_len("compliance shapes", shapes, n.saturating_mul(values.len()))?;
                 let finite = shapes.iter().all(|s| s.is_finite());
                 let positive = values.iter().all(|v| *v >= T::zero() && v.is_finite());
-                if values.is_empty()
-                    || shapes.len() != n * values.len()
-                    || !finite
-                    || !positive
-                {
+                if values.is_empty() || shapes.len() != n * values.len() || !finite || !positive {
                     return bad;
                 }
                 Ok(())
@@ -491,7 +487,12 @@ mod tests {
             assert!(iterations < 40, "not converged: {x:?}");
         }
         for i in 0..N {
-            assert!((x[i] - exact[i]).abs() < 1e-10, "{i}: {} vs {}", x[i], exact[i]);
+            assert!(
+                (x[i] - exact[i]).abs() < 1e-10,
+                "{i}: {} vs {}",
+                x[i],
+                exact[i]
+            );
         }
     }
 
@@ -517,8 +518,14 @@ mod tests {
             let mut out = std::vec![0.0; n];
             let mut reals = [0.0; 2];
             let (mut i, mut f) = ([0usize; 0], [0u8; 0]);
-            c.deflect(&g, radius, &p, &mut out, Memory::new(&mut reals, &mut i, &mut f))
-                .unwrap();
+            c.deflect(
+                &g,
+                radius,
+                &p,
+                &mut out,
+                Memory::new(&mut reals, &mut i, &mut f),
+            )
+            .unwrap();
             out
         };
         let modal = run(Compliance::Modal {
@@ -531,7 +538,9 @@ mod tests {
         for (a, b) in modal.iter().zip(&dense) {
             assert!((a - b).abs() <= 1e-12 * scale, "{a} vs {b}");
         }
-        let winkler = run(Compliance::Winkler { per_pressure: 1e-13 });
+        let winkler = run(Compliance::Winkler {
+            per_pressure: 1e-13,
+        });
         for (d, p) in winkler.iter().zip(&p) {
             assert!((d - 1e-13 * p).abs() < 1e-25);
         }
@@ -542,12 +551,6 @@ mod tests {
             .validate(n)
             .is_err()
         );
-        assert!(
-            Compliance::Full {
-                matrix: &full[..n]
-            }
-            .validate(n)
-            .is_err()
-        );
+        assert!(Compliance::Full { matrix: &full[..n] }.validate(n).is_err());
     }
 }

@@ -49,8 +49,8 @@
 use crate::bearing::{
     Bearing, Equilibrium, FilmRequest, FilmState, OperatingPoint, SteadySolution, SupplySpec,
 };
-use crate::elastic::Elastic;
 use crate::coupled::{CoupledReport, norm2};
+use crate::elastic::Elastic;
 use crate::error::{InputField, KernelError};
 use crate::film::{TimeTerm, liquid_content};
 use crate::memory::{MemReq, Memory};
@@ -288,7 +288,8 @@ impl<'m, T: Real> Stepper<'m, T> {
             // From the second step on the fields are the last converged step's.
             warm: self.levels >= 2,
         };
-        let result = bearing.solve_film(&request, &inputs.elastic, &mut state.film, &mut self.memory);
+        let result =
+            bearing.solve_film(&request, &inputs.elastic, &mut state.film, &mut self.memory);
         match result {
             Ok(Equilibrium { solution, balance }) => {
                 state.displacement = solution.displacement;

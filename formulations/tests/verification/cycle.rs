@@ -3,8 +3,8 @@
 //! rotating load against the static one.
 
 use bigend_formulations::{Complementarity, PTheta};
-use bigend_kernel::elastic::Elastic;
 use bigend_kernel::bearing::{Bearing, OperatingPoint, SupplySpec};
+use bigend_kernel::elastic::Elastic;
 use bigend_kernel::grid::AxialBoundary;
 use bigend_kernel::models::CavitationModel;
 use bigend_kernel::stepper::{Integrator, StepInputs, StepState, StepTarget, Stepper};
@@ -33,7 +33,9 @@ fn run<C: CavitationModel<f64>>(
         film,
         displacement: [0.0, 0.0],
     };
-    stepper.start(b, supplies, &Elastic::RIGID, &mut state).expect("start");
+    stepper
+        .start(b, supplies, &Elastic::RIGID, &mut state)
+        .expect("start");
     let mut eps = Vec::with_capacity(steps);
     for step in 1..=steps {
         let inputs = StepInputs {

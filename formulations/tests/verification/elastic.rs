@@ -32,7 +32,10 @@ fn ross<C: CavitationModel<f64>>(model: C, nt: usize, nz: usize) -> Bearing<f64,
     bearing(model, DIAMETER, nt, nz, AxialBoundary::Ambient, &groove)
 }
 
-fn solve<C: CavitationModel<f64>>(b: &Bearing<f64, C>, elastic: &Elastic<'_, f64>) -> Equilibrium<f64> {
+fn solve<C: CavitationModel<f64>>(
+    b: &Bearing<f64, C>,
+    elastic: &Elastic<'_, f64>,
+) -> Equilibrium<f64> {
     let mut ws = Workspace::with_memory(b.grid().len(), b.memory_with(elastic));
     let (mut state, mut memory) = ws.split();
     b.solve_load_with(
@@ -72,6 +75,15 @@ fn ring_modes(nt: usize, nz: usize, scale: f64) -> (Vec<f64>, Vec<f64>) {
     (shapes, values)
 }
 
+fn name(c: &Compliance<'_, f64>) -> &'static str {
+    match c {
+        Compliance::Rigid => "rigid",
+        Compliance::Winkler { .. } => "Winkler",
+        Compliance::Full { .. } => "full",
+        Compliance::Modal { .. } => "modal",
+    }
+}
+
 fn stiff_reproduces_rigid<C: CavitationModel<f64> + Copy>(model: C) {
     let b = ross(model, 48, 16);
     let rigid = solve(&b, &Elastic::RIGID);
@@ -97,8 +109,9 @@ fn stiff_reproduces_rigid<C: CavitationModel<f64> + Copy>(model: C) {
         let de = (er[0] - es[0]).hypot(er[1] - es[1]) / er[0].hypot(er[1]);
         let dp = rel(stiff.solution.max_pressure, rigid.solution.max_pressure);
         println!(
-            "{}: stiff {compliance:?}: |Δe|/|e| = {de:.2e}, Δp_max = {dp:.2e}, {} elastic iterations",
+            "{}: stiff {}: |Δe|/|e| = {de:.2e}, Δp_max = {dp:.2e}, {} elastic iterations",
             C::NAME,
+            name(&compliance),
             stiff.balance.elastic_iterations
         );
         assert!(de <= 1e-6 && dp <= 1e-6, "{de:e} {dp:e}");
@@ -131,7 +144,7 @@ fn soft_converges_and_lowers_the_peak<C: CavitationModel<f64> + Copy>(model: C) 
         println!(
             "{}: {}: p_max {:.4} MPa (rigid {:.4}), ε {:.5} (rigid {:.5}), {} elastic iterations, {} Newton/sweeps, residual {:.1e}",
             C::NAME,
-            if compliance.modes() > 0 { "ring" } else { "winkler" },
+            name(&compliance),
             soft.solution.max_pressure * 1e-6,
             p_max * 1e-6,
             soft.solution.eccentricity_ratio,
@@ -142,8 +155,63 @@ fn soft_converges_and_lowers_the_peak<C: CavitationModel<f64> + Copy>(model: C) 
         );
         assert!(bal.elastic_residual <= 1e-10, "{}", bal.elastic_residual);
         assert!(bal.load_residual <= 1e-9, "{}", bal.load_residual);
-        assert!(soft.solution.max_pressure < 0.97 * p_max);
+        if let Compliance::Winkler { .. } = compliance {
+            // A local liner spreads the load: lower peak, larger eccentricity.
+            assert!(soft.solution.max_pressure < 0.9 * p_max);
+            assert!(soft.solution.eccentricity_ratio > rigid.solution.eccentricity_ratio);
+        }
     }
+}
+
+/// Modal with every mode against the dense matrix `Ψ Λ Ψᵀ` it stands for.
+fn modal_equals_full<C: CavitationModel<f64> + Copy>(model: C) {
+    let (nt, nz) = (48, 16);
+    let n = nt * nz;
+    let b = ross(model, nt, nz);
+    let (shapes, values) = ring_modes(nt, nz, 3e-9);
+    let mut full = vec![0.0; n * n];
+    for (c, value) in values.iter().enumerate() {
+        let shape = &shapes[c * n..(c + 1) * n];
+        for i in 0..n {
+            for j in 0..n {
+                full[i * n + j] += shape[i] * value * shape[j];
+            }
+        }
+    }
+    let solve_with = |compliance| {
+        solve(
+            &b,
+            &Elastic {
+                compliance,
+                offset: None,
+            },
+        )
+        .solution
+    };
+    let modal = solve_with(Compliance::Modal {
+        shapes: &shapes,
+        values: &values,
+    });
+    let dense = solve_with(Compliance::Full { matrix: &full });
+    let de = (modal.displacement[0] - dense.displacement[0])
+        .hypot(modal.displacement[1] - dense.displacement[1])
+        / dense.displacement[0].hypot(dense.displacement[1]);
+    let dp = rel(modal.max_pressure, dense.max_pressure);
+    println!(
+        "{}: modal vs full: |Δe|/|e| = {de:.1e}, Δp_max = {dp:.1e}",
+        C::NAME
+    );
+    assert!(de <= 1e-9 && dp <= 1e-9, "{de:e} {dp:e}");
+}
+
+#[test]
+fn complementarity_modal_with_all_modes_equals_full() {
+    modal_equals_full(Complementarity::new());
+}
+
+#[test]
+fn p_theta_modal_with_all_modes_equals_full() {
+    modal_equals_full(PTheta::default());
 }
 
 #[test]

@@ -6,8 +6,8 @@
 //! issue's, and leaves room for 200 steps at a film tolerance of 1e-10.
 
 use bigend_formulations::{Complementarity, PTheta};
-use bigend_kernel::elastic::Elastic;
 use bigend_kernel::bearing::{Bearing, OperatingPoint, SupplySpec};
+use bigend_kernel::elastic::Elastic;
 use bigend_kernel::grid::AxialBoundary;
 use bigend_kernel::models::CavitationModel;
 use bigend_kernel::stepper::{Integrator, StepInputs, StepState, StepTarget, Stepper};
@@ -124,7 +124,9 @@ fn conserves_mass_along<C: CavitationModel<f64>>(
         film,
         displacement: position(0.0),
     };
-    stepper.start(b, &supplies, &Elastic::RIGID, &mut state).expect("start");
+    stepper
+        .start(b, &supplies, &Elastic::RIGID, &mut state)
+        .expect("start");
     let mut was_cavitated = vec![false; n];
     let mut volumes = vec![v0];
     let mut inflow = 0.0;

@@ -18,8 +18,8 @@
 
 use bigend_formulations::multigrid::Multigrid;
 use bigend_formulations::{Complementarity, PTheta};
-use bigend_kernel::elastic::Elastic;
 use bigend_kernel::bearing::SupplySpec;
+use bigend_kernel::elastic::Elastic;
 use bigend_kernel::models::CavitationModel;
 use bigend_kernel::stepper::{Integrator, StepInputs, StepState, StepTarget, Stepper};
 use bigend_kernel::workspace::Workspace;
@@ -55,7 +55,9 @@ fn step_allocations<C: CavitationModel<f64>>(model: C, setup_steps: usize) -> u6
             pressure: 2e5,
         }]
     };
-    stepper.start(&b, &hole(0.0), &Elastic::RIGID, &mut state).expect("start");
+    stepper
+        .start(&b, &hole(0.0), &Elastic::RIGID, &mut state)
+        .expect("start");
     let dt = 2.0 * core::f64::consts::PI / OMEGA / 72.0;
     let mut step_at = |step: usize| {
         let t = step as f64 * dt;

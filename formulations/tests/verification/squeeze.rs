@@ -10,8 +10,8 @@
 //! discretisation error at 180 nodes is far smaller.
 
 use bigend_formulations::{Complementarity, PTheta};
-use bigend_kernel::elastic::Elastic;
 use bigend_kernel::bearing::{OperatingPoint, SupplySpec};
+use bigend_kernel::elastic::Elastic;
 use bigend_kernel::grid::AxialBoundary;
 use bigend_kernel::models::CavitationModel;
 use bigend_kernel::stepper::{Integrator, StepInputs, StepState, StepTarget, Stepper};
@@ -43,7 +43,9 @@ fn check<C: CavitationModel<f64>>(model: C) {
         film,
         displacement: [(eps * CLEARANCE) - e_dot * dt, 0.0],
     };
-    stepper.start(&b, &supply, &Elastic::RIGID, &mut state).expect("start");
+    stepper
+        .start(&b, &supply, &Elastic::RIGID, &mut state)
+        .expect("start");
     let inputs = StepInputs {
         target: StepTarget::Displacement([eps * CLEARANCE, 0.0]),
         journal_speed: 0.0,

@@ -194,11 +194,7 @@ pub(crate) struct SetupBuffers<'a, T> {
 impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Bearing<T, C, A, D> {
     /// The gap law of this bearing at operating point `op` with elastic
     /// field `elastic` (m per node).
-    fn gap_law<'a>(
-        &'a self,
-        op: &OperatingPoint<T>,
-        elastic: Option<&'a [T]>,
-    ) -> GapLaw<'a, T, A> {
+    fn gap_law<'a>(&'a self, op: &OperatingPoint<T>, elastic: Option<&'a [T]>) -> GapLaw<'a, T, A> {
         GapLaw {
             grid: &self.grid,
             radius: self.radius,

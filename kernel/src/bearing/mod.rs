@@ -18,6 +18,7 @@ pub mod solution;
 pub use solution::{CAVITATED_THRESHOLD, SteadySolution};
 
 use crate::coupled::{BorderedFilm, CoupledReport};
+use crate::elastic::Elastic;
 use crate::error::{InputField, KernelError, check_len};
 use crate::film::{
     AverageFlow, FACE_CACHE_PER_NODE, FilmFields, SolverSettings, TimeTerm, fill_conditions,
@@ -29,7 +30,6 @@ use crate::memory::{MemReq, Memory};
 use crate::models::{AsperityModel, CavitationModel, DamageLaw, NoContact, NoDamage};
 use crate::scalar::{Real, cst};
 use crate::supply::{Supplies, SupplyRegion, SupplyShape, push_supply};
-use crate::elastic::Elastic;
 use film_setup::{SetupBuffers, elastic_field};
 
 /// Result of the prescribed-load problem.
