@@ -1073,6 +1073,9 @@ mod tests {
             total_krylov_iterations: 1,
             total_film_solves: 1,
             step_halvings: 0,
+            elastic: "rigid",
+            elastic_modes: 0,
+            total_elastic_iterations: 0,
             wall_time: core::time::Duration::ZERO,
         };
         let cycle_summary =

@@ -23,6 +23,8 @@ use std::time::Instant;
 use bigend_kernel::KernelError;
 use bigend_kernel::bearing::{Bearing, SupplySpec};
 use bigend_kernel::elastic::Elastic;
+
+use crate::elastic;
 use bigend_kernel::models::{AsperityModel, CavitationModel};
 use bigend_kernel::stepper::{StepInputs, StepReport, StepState, StepTarget, Stepper};
 use bigend_kernel::workspace::Workspace;
@@ -73,6 +75,8 @@ pub struct CycleRow {
     pub cavitated_fraction: f64,
     /// Film iterations of the step (Newton iterations or sweeps, over its sub-steps).
     pub newton_iterations: u32,
+    /// Largest elastic deflection `max δ` at the end of the step, m (0 when rigid).
+    pub max_deflection_m: f64,
 }
 
 /// Cycle-averaged pressure maps on the film grid (last cycle), Pa.
@@ -123,6 +127,12 @@ pub struct CycleOutcome {
     pub total_film_solves: u64,
     /// Steps retried as two half steps.
     pub step_halvings: u32,
+    /// Compliance model (`elastic.model`).
+    pub elastic: &'static str,
+    /// Modes of a modal compliance (0 otherwise).
+    pub elastic_modes: usize,
+    /// Elastic (partitioned) iterations over all steps (0 when rigid).
+    pub total_elastic_iterations: u64,
     /// Wall time of setup and all cycles.
     pub wall_time: Duration,
 }
@@ -183,6 +193,7 @@ pub fn run_cycle(
             match &source {
                 SolveError::Kernel(k) => setup::kernel_key(k, case),
                 SolveError::TooLarge { .. } => "grid".into(),
+                SolveError::Input { key, .. } => key.clone(),
                 _ => "surface".into(),
             },
             String::new(),
@@ -237,6 +248,7 @@ fn base_supplies(case: &Case) -> Vec<(SupplySpec<f64>, Option<f64>)> {
 /// reusable buffer of this step's supplies.
 struct Drive<'a, C, A> {
     bearing: &'a Bearing<f64, C, A>,
+    elastic: Elastic<'a, f64>,
     cycle: &'a CycleInput,
     base: Vec<(SupplySpec<f64>, Option<f64>)>,
     supplies: Vec<SupplySpec<f64>>,
@@ -282,6 +294,7 @@ struct Counts {
     factorizations: u64,
     krylov_iterations: u64,
     film_solves: u64,
+    elastic_iterations: u64,
 }
 
 impl<C: CavitationModel<f64>, A: AsperityModel<f64>> Drive<'_, C, A> {
@@ -302,7 +315,7 @@ impl<C: CavitationModel<f64>, A: AsperityModel<f64>> Drive<'_, C, A> {
             journal_speed: omega_rel,
             dt: (to - from).to_radians() / self.cycle.omega(),
             supplies: &self.supplies,
-            elastic: Elastic::RIGID,
+            elastic: self.elastic,
         };
         match stepper.step(self.bearing, &inputs, state) {
             Ok(report) => {
@@ -311,6 +324,7 @@ impl<C: CavitationModel<f64>, A: AsperityModel<f64>> Drive<'_, C, A> {
                 counts.factorizations += u64::from(report.balance.factorizations);
                 counts.krylov_iterations += u64::from(report.balance.krylov_iterations);
                 counts.film_solves += u64::from(report.balance.film_solves);
+                counts.elastic_iterations += u64::from(report.balance.elastic_iterations);
                 Ok(report)
             }
             Err(_) if depth < self.max_depth => {
@@ -324,7 +338,7 @@ impl<C: CavitationModel<f64>, A: AsperityModel<f64>> Drive<'_, C, A> {
     }
 }
 
-fn row(crank_deg: f64, report: &StepReport<f64>, iterations: u64) -> CycleRow {
+fn row(crank_deg: f64, report: &StepReport<f64>, iterations: u64, deflection: &[f64]) -> CycleRow {
     let s = &report.solution;
     let asp = s.asperity_load[0].hypot(s.asperity_load[1]);
     CycleRow {
@@ -349,6 +363,7 @@ fn row(crank_deg: f64, report: &StepReport<f64>, iterations: u64) -> CycleRow {
         supply_flow_m3s: s.supply_flow,
         cavitated_fraction: s.cavitated_fraction,
         newton_iterations: u32::try_from(iterations).unwrap_or(u32::MAX),
+        max_deflection_m: deflection.iter().copied().fold(0.0, f64::max),
     }
 }
 
@@ -363,7 +378,8 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     let start = Instant::now();
     let bearing = setup::build_bearing(case, grid, cavitation, asperity).map_err(|e| (None, e))?;
     let n = bearing.grid().len();
-    let need = Stepper::memory(&bearing);
+    let data = elastic::build(case, bearing.grid(), bearing.radius()).map_err(|e| (None, e))?;
+    let need = Stepper::memory_with(&bearing, &data.elastic());
     check_memory(grid, n, need).map_err(|e| (None, e))?;
     let mut ws = Workspace::with_memory(n, need);
     let (film, memory) = ws.split();
@@ -376,6 +392,7 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     };
     let mut drive = Drive {
         bearing: &bearing,
+        elastic: data.elastic(),
         cycle,
         base: base_supplies(case),
         supplies: Vec::new(),
@@ -384,7 +401,7 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     };
     drive.place_supplies(0.0);
     stepper
-        .start(&bearing, &drive.supplies, &Elastic::RIGID, &mut state)
+        .start(&bearing, &drive.supplies, &drive.elastic, &mut state)
         .map_err(kernel)?;
     let steps = cycle.steps_per_cycle;
     let c = bearing.clearance();
@@ -429,7 +446,8 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
             totals.factorizations += counts.factorizations;
             totals.krylov_iterations += counts.krylov_iterations;
             totals.film_solves += counts.film_solves;
-            rows.push(row(to, &report, counts.iterations));
+            totals.elastic_iterations += counts.elastic_iterations;
+            rows.push(row(to, &report, counts.iterations, state.film.deflection));
             for (sum, p) in film_sum.iter_mut().zip(state.film.pressure.iter()) {
                 *sum += p * p_ref;
             }
@@ -483,6 +501,9 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         total_krylov_iterations: totals.krylov_iterations,
         total_film_solves: totals.film_solves,
         step_halvings: drive.halvings,
+        elastic: case.elastic.name(),
+        elastic_modes: data.modes(),
+        total_elastic_iterations: totals.elastic_iterations,
         wall_time: start.elapsed(),
     })
 }

@@ -82,6 +82,14 @@ pub struct CycleSummary {
     pub total_film_solves: u64,
     /// Steps retried as two half steps.
     pub step_halvings: u32,
+    /// Compliance model (`elastic.model`).
+    pub elastic: &'static str,
+    /// Modes of a modal compliance (0 otherwise).
+    pub elastic_modes: usize,
+    /// Elastic (partitioned) iterations over all steps (0 when rigid).
+    pub total_elastic_iterations: u64,
+    /// Largest elastic deflection over the last cycle, m (0 when rigid).
+    pub max_deflection_m: f64,
     /// Wall time of setup and all cycles, s.
     pub wall_time_s: f64,
 }
@@ -143,6 +151,10 @@ impl CycleSummary {
             total_krylov_iterations: outcome.total_krylov_iterations,
             total_film_solves: outcome.total_film_solves,
             step_halvings: outcome.step_halvings,
+            elastic: outcome.elastic,
+            elastic_modes: outcome.elastic_modes,
+            total_elastic_iterations: outcome.total_elastic_iterations,
+            max_deflection_m: rows.iter().map(|r| r.max_deflection_m).fold(0.0, f64::max),
             wall_time_s: outcome.wall_time.as_secs_f64(),
         }
     }
@@ -210,6 +222,18 @@ impl CycleSummary {
             line("GMRES iterations", self.total_krylov_iterations.to_string());
         }
         line("step halvings", self.step_halvings.to_string());
+        if self.elastic != "rigid" {
+            line(
+                "elastic deflection",
+                format!(
+                    "{} ({} modes): max {:.3} µm, {} elastic iterations",
+                    self.elastic,
+                    self.elastic_modes,
+                    self.max_deflection_m * 1e6,
+                    self.total_elastic_iterations
+                ),
+            );
+        }
         line("wall time", format!("{:.3} s", self.wall_time_s));
         format!(
             "{} (cycle, {}{}, asperity {}, flow factors {}, {} {}°, {:.0} rpm)\n{t}",

@@ -124,6 +124,11 @@ pub struct Summary {
     pub complementarity_residual: f64,
     /// Operating radial clearance `c_op`, m.
     pub operating_clearance_m: f64,
+    /// Cold (assembly) radial clearance, m.
+    pub cold_clearance_m: f64,
+    /// The elastic deformation (cases with `[elastic]` other than rigid).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub elastic: Option<ElasticSummary>,
     /// Newton iterations of the load balance (prescribed-load cases only).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub load_balance_iterations: Option<u32>,
@@ -139,6 +144,23 @@ pub struct Summary {
     pub film_iterations_total: Option<u32>,
     /// Wall time of setup and solve, s.
     pub wall_time_s: f64,
+}
+
+/// The elastic part of a steady summary.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ElasticSummary {
+    /// `elastic.model`.
+    pub model: &'static str,
+    /// Modes of a modal compliance (0 otherwise).
+    pub modes: usize,
+    /// Largest opening deflection, m.
+    pub max_deflection_m: f64,
+    /// Largest closing deflection (most negative), m.
+    pub min_deflection_m: f64,
+    /// Iterations of the partitioned elastic iteration.
+    pub iterations: u32,
+    /// Final `max |C f − δ| / c`.
+    pub residual: f64,
 }
 
 impl Summary {
@@ -200,6 +222,15 @@ impl Summary {
             mass_residual: s.film.mass_residual,
             complementarity_residual: s.film.complementarity_residual,
             operating_clearance_m: s.clearance,
+            cold_clearance_m: case.bearing.radial_clearance,
+            elastic: outcome.deformation.map(|d| ElasticSummary {
+                model: d.model,
+                modes: d.modes,
+                max_deflection_m: d.max_m,
+                min_deflection_m: d.min_m,
+                iterations: d.iterations,
+                residual: d.residual,
+            }),
             load_balance_iterations: balance.map(|b| b.iterations),
             load_residual: balance.map(|b| b.load_residual),
             film_solves: balance.map(|b| b.film_solves),
@@ -275,6 +306,11 @@ impl Summary {
         row("supply flow (net)", sci(self.supply_flow_m3s), "m3/s");
         row("cavitated fraction", fix(self.cavitated_fraction, 6), "");
         row("operating clearance", sci(self.operating_clearance_m), "m");
+        if let Some(e) = &self.elastic {
+            row("elastic deflection max", sci(e.max_deflection_m), "m");
+            row("elastic deflection min", sci(e.min_deflection_m), "m");
+            row("elastic iterations", e.iterations.to_string(), "");
+        }
         // Newton iterations (complementarity) or relaxation sweeps (p-θ).
         row("film iterations", self.newton_iterations.to_string(), "");
         if self.krylov_iterations > 0 {

@@ -29,6 +29,8 @@ use bigend_kernel::bearing::SteadySolution;
 use bigend_kernel::memory::MemReq;
 use bigend_kernel::models::{AsperityModel, CavitationModel};
 use bigend_kernel::workspace::Workspace;
+
+use crate::elastic;
 use bigend_kernel::{InputField, KernelError};
 
 use crate::case::{
@@ -75,6 +77,25 @@ pub enum SolveError {
     /// a cycle case, or a cycle run of a steady case).
     #[error("a {} case cannot be run this way", .0.name())]
     NotSteady(CaseKind),
+    /// A data file of the case (compliance, bore shape) is unreadable or
+    /// invalid; `key` is the case key that names it.
+    #[error("{message}")]
+    Input {
+        /// The case key (`elastic.matrix`, `bearing.profile.shape`).
+        key: String,
+        /// What is wrong, naming the file and line.
+        message: String,
+    },
+}
+
+impl SolveError {
+    /// The case key of an [`SolveError::Input`], if it is one.
+    pub fn input_key(&self) -> Option<&str> {
+        match self {
+            Self::Input { key, .. } => Some(key),
+            _ => None,
+        }
+    }
 }
 
 /// The result of the load balance of a prescribed-load case.
@@ -90,6 +111,46 @@ pub struct Balance {
     pub film_solves: u32,
     /// Film iterations (Newton iterations or sweeps) summed over all film solves.
     pub film_iterations: u32,
+}
+
+/// The elastic deformation of a solution and its iteration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Deformation {
+    /// The compliance model (`elastic.model`).
+    pub model: &'static str,
+    /// Modes of a modal compliance (0 otherwise).
+    pub modes: usize,
+    /// Largest opening deflection `max δ`, m (`C (p + p_asp)`, without the bore shape).
+    pub max_m: f64,
+    /// Largest closing deflection `min δ`, m.
+    pub min_m: f64,
+    /// Iterations of the partitioned elastic iteration.
+    pub iterations: u32,
+    /// Its final residual `max |C f − δ| / c`.
+    pub residual: f64,
+}
+
+impl Deformation {
+    /// The deformation of `deflection` (m per node) solved with `data`,
+    /// reported by `report`; `None` for a rigid bore.
+    pub fn of(
+        model: &'static str,
+        data: &elastic::ElasticData,
+        deflection: &[f64],
+        report: &bigend_kernel::coupled::CoupledReport<f64>,
+    ) -> Option<Self> {
+        if data.elastic().compliance.is_rigid() {
+            return None;
+        }
+        Some(Self {
+            model,
+            modes: data.modes(),
+            max_m: deflection.iter().copied().fold(f64::MIN, f64::max),
+            min_m: deflection.iter().copied().fold(f64::MAX, f64::min),
+            iterations: report.elastic_iterations,
+            residual: report.elastic_residual,
+        })
+    }
 }
 
 /// A solved steady case.
@@ -111,6 +172,8 @@ pub struct Outcome {
     pub solution: SteadySolution<f64>,
     /// Load-balance data, for a prescribed-load case.
     pub balance: Option<Balance>,
+    /// The elastic deformation, for a case with a compliance.
+    pub deformation: Option<Deformation>,
     /// Wall time of setup and solve.
     pub wall_time: Duration,
 }
@@ -183,26 +246,27 @@ pub fn solve_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     let start = Instant::now();
     let steady = case.steady.ok_or(SolveError::NotSteady(case.kind))?;
     let bearing = setup::build_bearing(case, grid, cavitation, asperity)?;
-    check_memory(grid, bearing.grid().len(), bearing.memory())?;
-    let mut ws = Workspace::new(&bearing);
+    let data = elastic::build(case, bearing.grid(), bearing.radius())?;
+    let elastic = data.elastic();
+    let need = bearing.memory_with(&elastic);
+    check_memory(grid, bearing.grid().len(), need)?;
+    let mut ws = Workspace::with_memory(bearing.grid().len(), need);
     let (mut state, mut memory) = ws.split();
     let op = setup::operating_point(&steady);
     let c_op = bearing.clearance();
-    let (solution, balance) = match steady.target {
+    let (solution, balance, report) = match steady.target {
         SteadyTarget::Position {
             eccentricity_ratio,
             angle_deg,
         } => {
             let e = setup::position_displacement(eccentricity_ratio, angle_deg, c_op);
-            (
-                bearing.solve_position(&op, e, &mut state, &mut memory)?,
-                None,
-            )
+            let eq = bearing.solve_position_with(&op, e, &elastic, &mut state, &mut memory)?;
+            (eq.solution, None, eq.balance)
         }
         SteadyTarget::Load { load_n } => {
             let e0 = setup::load_start(load_n, c_op, op.journal_speed);
             let eq = bearing
-                .solve_load(&op, load_n, e0, &mut state, &mut memory)
+                .solve_load_with(&op, load_n, e0, &elastic, &mut state, &mut memory)
                 .map_err(|e| match e {
                     // The start point is valid, so an eccentricity error comes
                     // from the kernel's own iterates reaching the wall.
@@ -219,9 +283,10 @@ pub fn solve_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
                 film_solves: eq.balance.film_solves,
                 film_iterations: eq.balance.film_iterations,
             };
-            (eq.solution, Some(balance))
+            (eq.solution, Some(balance), eq.balance)
         }
     };
+    let deformation = Deformation::of(case.elastic.name(), &data, &ws.deflection, &report);
     Ok(Outcome {
         grid,
         cavitation: case.cavitation,
@@ -231,6 +296,7 @@ pub fn solve_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         steady,
         solution,
         balance,
+        deformation,
         wall_time: start.elapsed(),
     })
 }
@@ -271,6 +337,7 @@ pub fn run_steady(
             SolveError::TooLarge { .. } => "grid".to_owned(),
             SolveError::MissingSurface(_) => "surface".to_owned(),
             SolveError::NotSteady(_) => "case.kind".to_owned(),
+            SolveError::Input { key, .. } => key.clone(),
         },
         context: context.to_owned(),
         source,

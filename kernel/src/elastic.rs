@@ -55,10 +55,13 @@ use crate::memory::{MemReq, Memory};
 use crate::scalar::{Real, cst, to_f64};
 
 /// Depth (number of kept differences) of the Anderson acceleration.
-pub const ANDERSON_DEPTH: usize = 5;
+pub const ANDERSON_DEPTH: usize = 16;
 
 /// Iteration limit of the partitioned elastic iteration.
 pub const MAX_ELASTIC_ITERATIONS: u32 = 80;
+
+/// Halvings of an elastic step whose film solve failed, before giving up.
+pub const MAX_RETREATS: u32 = 8;
 
 /// Smallest mixing factor `β` before the iteration gives up.
 const MIN_MIXING: f64 = 1.0 / 64.0;
@@ -66,7 +69,7 @@ const MIN_MIXING: f64 = 1.0 / 64.0;
 /// Growth of the residual over the last accepted iterate's beyond which an
 /// Anderson step is rejected: Anderson's residuals need not decrease
 /// monotonically, so a mild rise is let through.
-pub const GROWTH_LIMIT: f64 = 2.0;
+pub const GROWTH_LIMIT: f64 = 10.0;
 
 /// The radial compliance of bore and pin on the film grid (module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -251,7 +254,8 @@ impl<'a, T: Real> Elastic<'a, T> {
 
     /// Memory of a solve with these inputs on `n` nodes besides the rigid
     /// solve's: the gap offset (`N`) when there is any, and for a
-    /// compliance the pressures, the new deflection and the Anderson
+    /// compliance the pressures, the new deflection, the last accepted
+    /// film (pressure and void fraction, for a retreat) and the Anderson
     /// history ([`Anderson::memory`]) and [`Compliance::memory`].
     pub fn memory(&self, n: usize) -> MemReq {
         let offset = if self.is_rigid() {
@@ -263,7 +267,7 @@ impl<'a, T: Real> Elastic<'a, T> {
             return offset;
         }
         offset
-            .and(MemReq::reals(2 * n))
+            .and(MemReq::reals(4 * n))
             .and(Anderson::<T>::memory(n))
             .and(self.compliance.memory())
     }
@@ -369,6 +373,26 @@ impl<'m, T: Real> Anderson<'m, T> {
                 step -= *g * (self.dx[c * n + k] + beta * self.dr[c * n + k]);
             }
             x[k] = self.x_last[k] + step;
+        }
+        Ok(())
+    }
+
+    /// Halves the last step: `x ← x_last + (x − x_last)/2`, after the
+    /// solve at `x` failed (the history is kept: `x_last` is accepted).
+    ///
+    /// # Errors
+    /// [`KernelError::NotConverged`] (`Solver::Elastic`) before any iterate.
+    pub fn retreat(&mut self, x: &mut [T]) -> Result<(), KernelError> {
+        if !self.primed {
+            return Err(KernelError::NotConverged {
+                solver: Solver::Elastic,
+                iterations: 0,
+                residual: f64::INFINITY,
+            });
+        }
+        let half: T = cst(0.5);
+        for (x, last) in x.iter_mut().zip(self.x_last.iter()) {
+            *x = *last + half * (*x - *last);
         }
         Ok(())
     }

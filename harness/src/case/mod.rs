@@ -20,6 +20,7 @@
 mod checks;
 mod curve;
 mod cycle;
+mod elastic;
 mod input;
 mod issue;
 mod parse;
@@ -39,6 +40,7 @@ pub use cycle::{
     MAX_STEP_HALVINGS, MAX_STEPS_PER_CYCLE, OMEGA_REL_COLUMN, PRESSURE_COLUMNS, RelativeSpeed,
     integrator_name,
 };
+pub use elastic::{ELASTIC_MODELS, ElasticInput, MAX_RING_ORDER, Reduction};
 pub use input::{
     BearingInput, CaseKind, GridSize, MAX_AXIAL, MAX_CIRCUMFERENTIAL, Profile, SolverInput,
     SteadyInput, SteadyTarget, SupplyInput, SupplyKind, Thermal,
@@ -83,6 +85,11 @@ pub struct Case {
     pub cycle: Option<CycleInput>,
     /// Supply regions, at most [`MAX_SUPPLIES`](bigend_kernel::supply::MAX_SUPPLIES).
     pub supplies: Vec<SupplyInput>,
+    /// The compliance of bore and pin (`[elastic]`).
+    pub elastic: ElasticInput,
+    /// Imported bore shape (`bearing.profile.shape`, CSV `theta_deg,z_m,dh_m`),
+    /// resolved against the case file's folder.
+    pub bore_shape: Option<std::path::PathBuf>,
 }
 
 impl Case {

@@ -18,6 +18,45 @@ pub(super) struct RawCase {
     pub(super) load: Option<RawLoad>,
     pub(super) cycle: Option<RawCycle>,
     pub(super) supply: Option<Vec<RawSupply>>,
+    pub(super) elastic: Option<RawElastic>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a table")]
+pub(super) struct RawElastic {
+    pub(super) model: Option<String>,
+    pub(super) liner_thickness: Option<f64>,
+    pub(super) liner_modulus: Option<f64>,
+    pub(super) liner_poisson: Option<f64>,
+    pub(super) modulus: Option<f64>,
+    pub(super) ring_thickness: Option<f64>,
+    pub(super) ring_width: Option<f64>,
+    pub(super) ring_orders: Option<i64>,
+    pub(super) matrix: Option<String>,
+    pub(super) nodes: Option<String>,
+    pub(super) modes: Option<i64>,
+    pub(super) energy: Option<f64>,
+    pub(super) full: Option<bool>,
+}
+
+impl RawElastic {
+    /// Every key but `model`, with whether it is given.
+    pub(super) fn given(&self) -> [(&'static str, bool); 12] {
+        [
+            ("liner_thickness", self.liner_thickness.is_some()),
+            ("liner_modulus", self.liner_modulus.is_some()),
+            ("liner_poisson", self.liner_poisson.is_some()),
+            ("modulus", self.modulus.is_some()),
+            ("ring_thickness", self.ring_thickness.is_some()),
+            ("ring_width", self.ring_width.is_some()),
+            ("ring_orders", self.ring_orders.is_some()),
+            ("matrix", self.matrix.is_some()),
+            ("nodes", self.nodes.is_some()),
+            ("modes", self.modes.is_some()),
+            ("energy", self.energy.is_some()),
+            ("full", self.full.is_some()),
+        ]
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -54,6 +93,7 @@ pub(super) struct RawProfile {
     pub(super) lemon_angle_deg: Option<f64>,
     pub(super) crush_depth: Option<f64>,
     pub(super) crush_width: Option<f64>,
+    pub(super) shape: Option<String>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -11,6 +11,7 @@ use bigend_kernel::supply::MAX_SUPPLIES;
 use super::Case;
 use super::checks::{count, finite, in_range, non_negative, positive, required};
 use super::cycle::validate_cycle;
+use super::elastic::validate_elastic;
 use super::input::{
     BearingInput, CaseKind, GridSize, MAX_AXIAL, MAX_CIRCUMFERENTIAL, Profile, SolverInput,
     SteadyInput, SteadyTarget, SupplyInput, SupplyKind, Thermal,
@@ -53,10 +54,11 @@ pub(super) fn validate(raw: RawCase, also: &[Plugin], dir: &Path) -> Result<Case
         }
     };
 
-    let bearing = validate_bearing(
-        raw.bearing
-            .ok_or_else(|| CaseIssue::missing_table("bearing"))?,
-    )?;
+    let raw_bearing = raw
+        .bearing
+        .ok_or_else(|| CaseIssue::missing_table("bearing"))?;
+    let bore_shape = raw_bearing.profile.as_ref().and_then(|p| p.shape.clone());
+    let bearing = validate_bearing(raw_bearing)?;
 
     let lubricant = raw
         .lubricant
@@ -197,9 +199,12 @@ pub(super) fn validate(raw: RawCase, also: &[Plugin], dir: &Path) -> Result<Case
         ));
     }
 
+    let elastic = validate_elastic(raw.elastic, bearing.length, dir)?;
     Ok(Case {
         name,
         kind,
+        bore_shape: bore_shape.map(|s| dir.join(s)),
+        elastic,
         bearing,
         viscosity,
         grid,

@@ -51,7 +51,7 @@ fn valid_cycle_case_runs_and_writes_its_outputs() {
     let header = lines.next().expect("header");
     assert!(header.starts_with("crank_deg,wx_n,wy_n,ex_m,ey_m,eccentricity_ratio,min_film_m"));
     assert!(
-        header.ends_with("cavitated_fraction,newton_iterations"),
+        header.ends_with("cavitated_fraction,newton_iterations,max_deflection_m"),
         "{header}"
     );
     assert_eq!(lines.count(), 180, "one row per 4° step");

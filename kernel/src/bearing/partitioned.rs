@@ -5,7 +5,7 @@
 
 use super::{Bearing, Equilibrium, FilmRequest, FilmState};
 use crate::coupled::CoupledReport;
-use crate::elastic::{Anderson, Elastic, MAX_ELASTIC_ITERATIONS};
+use crate::elastic::{Anderson, Elastic, MAX_ELASTIC_ITERATIONS, MAX_RETREATS};
 use crate::error::{KernelError, Solver};
 use crate::memory::Memory;
 use crate::models::{AsperityModel, CavitationModel, DamageLaw};
@@ -27,20 +27,40 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
         let field = mem.take_reals(n)?;
         let pressure = mem.take_reals(n)?;
         let image = mem.take_reals(n)?;
+        let saved_pressure = mem.take_reals(n)?;
+        let saved_void = mem.take_reals(n)?;
         let mut mixer = Anderson::new(n, &mut mem)?;
         let mut request = *request;
         let p_ref = self.pressure_scale(request.op);
         let inv_c = T::one() / self.clearance;
         let mut totals: Option<CoupledReport<T>> = None;
         let mut residual = T::zero();
-        for iteration in 0..MAX_ELASTIC_ITERATIONS {
+        let mut retreats = 0;
+        let mut iteration = 0;
+        while iteration < MAX_ELASTIC_ITERATIONS {
             field.copy_from_slice(&state.deflection[..n]);
             if let Some(offset) = elastic.offset {
                 for (f, o) in field.iter_mut().zip(offset) {
                     *f += *o;
                 }
             }
-            let pass = self.solve_frozen(&request, Some(field), state, mem.reborrow())?;
+            saved_pressure.copy_from_slice(&state.pressure[..n]);
+            saved_void.copy_from_slice(&state.void_fraction[..n]);
+            let pass = match self.solve_frozen(&request, Some(field), state, mem.reborrow()) {
+                Ok(pass) => pass,
+                // An extrapolated deflection the film cannot carry: back
+                // to the last accepted one, half way.
+                Err(e) if iteration > 0 && retreats < MAX_RETREATS => {
+                    retreats += 1;
+                    state.pressure[..n].copy_from_slice(saved_pressure);
+                    state.void_fraction[..n].copy_from_slice(saved_void);
+                    mixer.retreat(&mut state.deflection[..n]).map_err(|_| e)?;
+                    continue;
+                }
+                Err(e) => return Err(e),
+            };
+            retreats = 0;
+            iteration += 1;
             for ((p, film), contact) in pressure
                 .iter_mut()
                 .zip(state.pressure.iter())
@@ -61,7 +81,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
                 return Ok(Equilibrium {
                     solution: pass.solution,
                     balance: CoupledReport {
-                        elastic_iterations: iteration + 1,
+                        elastic_iterations: iteration,
                         elastic_residual: residual,
                         ..report
                     },
@@ -72,7 +92,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
                 .update(&mut state.deflection[..n], image, residual)
                 .map_err(|_| KernelError::NotConverged {
                     solver: Solver::Elastic,
-                    iterations: iteration + 1,
+                    iterations: iteration,
                     residual: to_f64(residual),
                 })?;
             request.x = self.border_of(pass.solution.displacement);
