@@ -7,6 +7,7 @@
 mod agreement;
 mod average_flow;
 mod common;
+mod compliant_long_bearing;
 mod contact;
 mod cycle;
 mod friction;
