@@ -89,6 +89,16 @@
 //!
 //! # What the kernel is compared on, and the tolerances
 //!
+//! Two cases: **rigid** (`k = 0`, [`Bearing::solve_position`]) and a
+//! **Winkler liner** `k = t/E_eff = 0.75 mm / 250 MPa = 3e-12 m/Pa`
+//! (`K = 0.0471`, `k p_max,rigid = 0.30 c`; the liner lowers the peak by
+//! 31 %, from 4.969 to 3.415 MPa, and moves the rupture from 33.5° to
+//! 56.6°), [`Bearing::solve_position_with`] with [`Compliance::Winkler`].
+//! The kernel's deflection is checked against the Winkler law itself
+//! (`|δ − k p| ≤ 1e-9 c` at every node: the partitioned iteration stops at
+//! `max |C f − δ|/c ≤` the film tolerance 1e-10), and `Winkler { 0 }`
+//! through the elastic path against the rigid solve (load to 1e-9).
+//!
 //! Per grid: the load components `W_x`, `W_y` (relative to `|W|`), the peak
 //! pressure (vertex of the parabola through the largest node and its two
 //! neighbours, relative; the largest node itself carries a sampling error
@@ -97,31 +107,49 @@
 //! pressure vanishes quadratically there, so `√P` of the last two full
 //! nodes is extrapolated linearly to zero) and the reformation front
 //! (linear extrapolation of the first two full nodes), and the groove node's
-//! pressure (`= p_s` exactly: a Dirichlet node).
+//! pressure (`= p_s`: a Dirichlet node).
 //!
 //! The kernel's scheme (centred conductances and gap, upwinded content) is
 //! second order in the full film; the rupture and the reformation front fall
 //! between nodes, at a different fraction of a cell on each grid, so the
-//! error is `O(Δθ²)` with a constant that varies from grid to grid (observed
-//! for `W_x` and the nodal error; `W_y` converges at a clean order 2). The
-//! asserted tolerances are therefore:
+//! error is `O(Δθ²)` with a constant that varies from grid to grid (per-pair
+//! observed orders between 0.95 and 3.7 for the rigid `W_x` and nodal error,
+//! 1.1 … 3.0 for the Winkler `W_y`, which nearly cancels across θ = 0; the
+//! rigid `W_y` and the Winkler peak are regular, 1.95 … 2.08 and 1.8 …
+//! 2.2). The asserted tolerances are therefore:
 //!
-//! * on every grid, `error ≤ C Δθ²` (Δθ in rad) with a per-quantity `C`
-//!   ([`Bounds`]) about 1.5 × the largest observed `error/Δθ²`;
+//! * on every grid, `error ≤ C Δθ²` (Δθ in rad) with a per-quantity,
+//!   per-case `C` ([`Bounds`]) about 1.5 × the largest observed
+//!   `error/Δθ²` (the constants are listed at [`RIGID_BOUNDS`] and
+//!   [`WINKLER_BOUNDS`]);
 //! * over the whole sequence, the observed order `log(e₉₀/e₇₂₀)/log 8 ≥ 1.8`
-//!   for the load components, the peak and the nodal error;
-//! * for `W_y` (monotone, order 2.0): the Richardson extrapolation of the two
-//!   finest grids, `(4 W₇₂₀ − W₃₆₀)/3`, within 1e-6 of the reference
-//!   (relative to `|W|`; observed ~1e-8, the error constant's own `O(Δθ)`
-//!   variation through the sub-cell fronts);
-//! * rupture and front within `0.1 Δθ` of the reference on every grid;
+//!   for the load components, the peak and the nodal error (observed 1.87 …
+//!   2.44);
+//! * the Richardson extrapolation of the two finest grids,
+//!   `(4 e₇₂₀ − e₃₆₀)/3`, within 3e-5 of the reference for `W_x`, `W_y`,
+//!   peak (observed at most 1.5e-5: the irregular constants leave that
+//!   much), and within 1e-6 for the regular quantity of each case (rigid
+//!   `W_y`: observed 1.3e-7; Winkler peak: 2.4e-7), which pins the limit of
+//!   the kernel's sequence on the reference to about 1e-7;
+//! * rupture within `0.25 Δθ` and front within `0.1 Δθ` of the reference on
+//!   every grid (observed 0.18 Δθ and 0.005 Δθ; the rupture estimate from
+//!   two nodes of a quadratic touchdown is the cruder one);
 //! * the two formulations solve the same discrete problem: their loads
-//!   agree to 1e-8 relative on every grid (as in `agreement`).
+//!   agree to 1e-8 relative on every grid (as in `agreement`; observed
+//!   ~1e-14).
+//!
+//! A 0.05 % change of the reference's eccentricity already fails the first
+//! bound on the coarsest grid.
+//!
+//! [`Bearing::solve_position`]: bigend_kernel::bearing::Bearing::solve_position
+//! [`Bearing::solve_position_with`]: bigend_kernel::bearing::Bearing::solve_position_with
 
 use core::f64::consts::PI;
 
 use bigend_formulations::{Complementarity, PTheta};
 use bigend_kernel::bearing::{OperatingPoint, SteadySolution, SupplySpec};
+use bigend_kernel::elastic::{Compliance, Elastic};
+use bigend_kernel::film::SolverSettings;
 use bigend_kernel::grid::AxialBoundary;
 use bigend_kernel::models::CavitationModel;
 use bigend_kernel::workspace::Workspace;
@@ -211,11 +239,7 @@ impl LongBearing {
         let k2 = self.rhs(th + d / 2.0, axpy3(y, d / 2.0, k1), h_star);
         let k3 = self.rhs(th + d / 2.0, axpy3(y, d / 2.0, k2), h_star);
         let k4 = self.rhs(th + d, axpy3(y, d, k3), h_star);
-        let mut out = y;
-        for i in 0..3 {
-            out[i] += d / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        }
-        out
+        core::array::from_fn(|i| y[i] + d / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
     }
 
     /// The root of `event` within one step `d` from `(th, y)` (where the
@@ -514,33 +538,65 @@ fn measure(sol: &SteadySolution<f64>, p: &[f64], reference: &Reference) -> Measu
     }
 }
 
-/// Rigid kernel solve on `n × NZ`: the solution and the mid-row pressure.
-fn rigid_film<C: CavitationModel<f64>>(model: C, n: usize) -> (SteadySolution<f64>, Vec<f64>) {
+/// Kernel solve on `n × NZ` with a Winkler liner of compliance `k` (m/Pa;
+/// 0: the rigid solve [`bigend_kernel::bearing::Bearing::solve_position`]):
+/// the solution, the mid-row pressure, and for a liner the largest
+/// `|δ − k p|/c` over the nodes (the Winkler law as the kernel applied it).
+fn film<C: CavitationModel<f64>>(
+    model: C,
+    n: usize,
+    k: f64,
+) -> (SteadySolution<f64>, Vec<f64>, f64) {
     let groove = [SupplySpec::AxialGroove {
         angle: GROOVE,
         pressure: SUPPLY,
     }];
     let b = bearing(model, LENGTH, n, NZ, AxialBoundary::Sealed, &groove);
-    let mut ws = Workspace::new(&b);
+    let op = OperatingPoint::steady(OMEGA);
+    let e = [EPS * CLEARANCE, 0.0];
+    let elastic = Elastic {
+        compliance: Compliance::Winkler { per_pressure: k },
+        offset: None,
+    };
+    let mut ws = Workspace::with_memory(b.grid().len(), b.memory_with(&elastic));
     let (mut state, mut scratch) = ws.split();
-    let s = b
-        .solve_position(
-            &OperatingPoint::steady(OMEGA),
-            [EPS * CLEARANCE, 0.0],
-            &mut state,
-            &mut scratch,
-        )
-        .expect("steady solve converges");
-    for i in 0..n {
-        let row = &ws.pressure[NZ * i..NZ * (i + 1)];
+    let s = if k == 0.0 {
+        let rigid = b
+            .solve_position(&op, e, &mut state, &mut scratch)
+            .expect("steady solve converges");
+        // A zero Winkler compliance through the elastic path is the rigid solve.
+        let mut ws0 = Workspace::with_memory(b.grid().len(), b.memory_with(&elastic));
+        let (mut state0, mut scratch0) = ws0.split();
+        let zero = b
+            .solve_position_with(&op, e, &elastic, &mut state0, &mut scratch0)
+            .expect("zero-compliance solve converges")
+            .solution;
+        let d = (zero.load[0] - rigid.load[0]).hypot(zero.load[1] - rigid.load[1]);
+        assert!(d <= 1e-9 * rigid.load_magnitude, "k = 0 differs by {d} N");
+        rigid
+    } else {
+        let eq = b
+            .solve_position_with(&op, e, &elastic, &mut state, &mut scratch)
+            .expect("elastic steady solve converges");
+        assert!(eq.balance.elastic_iterations > 0);
+        assert!(eq.balance.elastic_residual <= SolverSettings::<f64>::default().tolerance);
+        eq.solution
+    };
+    for row in ws.pressure.chunks(NZ) {
         assert!(
             row.iter()
                 .all(|v| rel(*v, row[1]) < 1e-9 || (v - row[1]).abs() < 1e-12),
             "sealed edges: the axial rows agree"
         );
     }
+    let winkler = ws
+        .pressure
+        .iter()
+        .zip(&ws.deflection)
+        .map(|(p, d)| (d - k * p * p_ref()).abs() / CLEARANCE)
+        .fold(0.0, f64::max);
     let p = (0..n).map(|i| ws.pressure[NZ * i + 1]).collect();
-    (s, p)
+    (s, p, winkler)
 }
 
 /// Error constants `C` of `error ≤ C Δθ²` (module docs).
@@ -554,6 +610,8 @@ struct Bounds {
     peak: f64,
     /// Largest nodal error over the peak.
     nodal: f64,
+    /// Richardson-extrapolated errors of `W_x`, `W_y`, peak (not per `Δθ²`).
+    richardson: [f64; 3],
 }
 
 /// Compares the kernel on [`GRIDS`] with `reference`, prints the table and
@@ -635,18 +693,20 @@ fn check_convergence(name: &str, reference: &Reference, films: &[Measures], boun
         eprintln!("{name}: {q} observed order {order:.3} over the sequence, per pair {pairs:?}");
         assert!(order >= 1.8, "{name}: {q} observed order {order}");
     }
-    // W_y: Richardson extrapolation of the two finest grids.
-    let (coarse, fine) = (
-        films[films.len() - 2].load[1],
-        films[films.len() - 1].load[1],
-    );
-    let extrapolated = (4.0 * fine - coarse) / 3.0;
-    let e_rich = (extrapolated - w[1]) / w_mag;
-    eprintln!("{name}: W_y Richardson {extrapolated:.6} N, error {e_rich:+.3e}");
-    assert!(
-        e_rich.abs() < 1e-6,
-        "{name}: Richardson W_y error {e_rich:e}"
-    );
+    // Richardson extrapolation of the two finest grids, (4 e₇₂₀ − e₃₆₀)/3.
+    let (coarse, fine) = (errors[errors.len() - 2], errors[errors.len() - 1]);
+    for (q, k) in [("W_x", 0), ("W_y", 1), ("peak", 2)] {
+        let e_rich = (4.0 * fine[k] - coarse[k]) / 3.0;
+        eprintln!(
+            "{name}: {q} Richardson error {e_rich:+.3e} (finest grid {:+.3e})",
+            fine[k]
+        );
+        assert!(
+            e_rich.abs() <= bounds.richardson[k],
+            "{name}: {q} Richardson error {e_rich:e} above {}",
+            bounds.richardson[k]
+        );
+    }
 }
 
 /// Both formulations agree on each grid (same discrete problem).
@@ -659,23 +719,31 @@ fn check_agreement(a: &[Measures], b: &[Measures]) {
 }
 
 /// The rigid bounds: about 1.5 × the largest observed `error/Δθ²`.
-/// Observed maxima over both formulations and the four grids: 0.216
-/// (`W_x`, at 360), 0.078 (`W_y`), 0.171 (peak, at 360), 0.285 (nodal, at 360).
+/// Rigid: observed maxima of `error/Δθ²` over both formulations and the
+/// four grids 0.216 (`W_x`, at 360), 0.078 (`W_y`), 0.171 (peak, at 360),
+/// 0.285 (nodal, at 360); Richardson errors observed 1.5e-5 (`W_x`),
+/// 1.3e-7 (`W_y`, the regular one), 5.4e-6 (peak).
 const RIGID_BOUNDS: Bounds = Bounds {
     load_x: 0.33,
     load_y: 0.12,
     peak: 0.26,
     nodal: 0.43,
+    richardson: [3e-5, 1e-6, 3e-5],
 };
 
-fn rigid_sequence<C: CavitationModel<f64> + Copy>(
+/// The kernel's films on [`GRIDS`] with liner compliance `k` (m/Pa), measured.
+fn sequence<C: CavitationModel<f64> + Copy>(
     model: C,
+    k: f64,
     reference: &Reference,
 ) -> Vec<Measures> {
     GRIDS
         .iter()
         .map(|&n| {
-            let (s, p) = rigid_film(model, n);
+            let (s, p, winkler) = film(model, n, k);
+            eprintln!("{} {n}: largest |δ − k p|/c {winkler:.2e}", C::NAME);
+            // The partitioned iteration stops at max |C f − δ|/c ≤ tolerance.
+            assert!(winkler <= 1e-9, "Winkler law off by {winkler:e} c");
             measure(&s, &p, reference)
         })
         .collect()
@@ -714,8 +782,8 @@ fn rigid_reference_matches_the_closed_form() {
 #[test]
 fn complementarity_and_p_theta_rigid_converge_to_the_reference() {
     let reference = long_bearing(0.0).solve();
-    let a = rigid_sequence(Complementarity::new(), &reference);
-    let b = rigid_sequence(PTheta::default(), &reference);
+    let a = sequence(Complementarity::new(), 0.0, &reference);
+    let b = sequence(PTheta::default(), 0.0, &reference);
     check_convergence("complementarity rigid", &reference, &a, RIGID_BOUNDS);
     check_convergence("p-theta rigid", &reference, &b, RIGID_BOUNDS);
     check_agreement(&a, &b);
@@ -791,4 +859,27 @@ fn winkler_reference_satisfies_the_ode_and_tends_to_the_rigid_one() {
         s3 / s4
     );
     assert!(s4.abs() < 1e-4 * rigid.peak);
+}
+
+/// Winkler: observed maxima of `error/Δθ²` 0.144 (`W_x`, at 360), 0.038
+/// (`W_y`, at 360), 0.049 (peak, at 90), 0.287 (nodal, at 360); Richardson
+/// errors observed 1.9e-6 (`W_x`), 1.9e-6 (`W_y`, small and irregular:
+/// `W_y` nearly cancels between the two sides of θ = 0), 2.4e-7 (peak, the
+/// regular one).
+const WINKLER_BOUNDS: Bounds = Bounds {
+    load_x: 0.22,
+    load_y: 0.06,
+    peak: 0.075,
+    nodal: 0.43,
+    richardson: [3e-5, 3e-5, 1e-6],
+};
+
+#[test]
+fn complementarity_and_p_theta_winkler_converge_to_the_reference() {
+    let reference = long_bearing(LINER).solve();
+    let a = sequence(Complementarity::new(), LINER, &reference);
+    let b = sequence(PTheta::default(), LINER, &reference);
+    check_convergence("complementarity Winkler", &reference, &a, WINKLER_BOUNDS);
+    check_convergence("p-theta Winkler", &reference, &b, WINKLER_BOUNDS);
+    check_agreement(&a, &b);
 }
