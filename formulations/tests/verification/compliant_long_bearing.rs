@@ -136,7 +136,7 @@
 //!   two nodes of a quadratic touchdown is the cruder one);
 //! * the two formulations solve the same discrete problem: their loads
 //!   agree to 1e-8 relative on every grid (as in `agreement`; observed
-//!   ~1e-14).
+//!   1e-15 … 9e-12).
 //!
 //! A 0.05 % change of the reference's eccentricity already fails the first
 //! bound on the coarsest grid.
@@ -578,6 +578,12 @@ fn film<C: CavitationModel<f64>>(
         let eq = b
             .solve_position_with(&op, e, &elastic, &mut state, &mut scratch)
             .expect("elastic steady solve converges");
+        eprintln!(
+            "{} {n}: {} elastic iterations, elastic residual {:.1e}",
+            C::NAME,
+            eq.balance.elastic_iterations,
+            eq.balance.elastic_residual
+        );
         assert!(eq.balance.elastic_iterations > 0);
         assert!(eq.balance.elastic_residual <= SolverSettings::<f64>::default().tolerance);
         eq.solution
@@ -714,6 +720,7 @@ fn check_agreement(a: &[Measures], b: &[Measures]) {
     for (x, y) in a.iter().zip(b) {
         let w = x.load[0].hypot(x.load[1]);
         let d = (x.load[0] - y.load[0]).hypot(x.load[1] - y.load[1]) / w;
+        eprintln!("formulations differ by {d:.2e} in load");
         assert!(d < 1e-8, "formulations differ by {d:e} in load");
     }
 }
