@@ -49,9 +49,8 @@
 //!   Swift–Stieber condition, which is also the JFO rupture condition (at a
 //!   rupture front the flux continuity `H*/2 = H/2 − H³P'/12` with
 //!   `θ_f H = H*` forces `P' = 0`). Two conditions for the two unknowns
-//!   `H*`, `θ_c`: shooting on `H*`, the pressure at the next zero of `P'`
-//!   after the peak decreases with `H*` (`∂P/∂H* = −6 ∫ dθ/H³ < 0` in the
-//!   rigid case), so bisection on its sign finds `H*` (to 1e-15).
+//!   `H*`, `θ_c`: with `H* = H_r(θ_c)` one unknown `θ_c` is left, fixed by
+//!   `P(θ_g) = P_s` (the shooting below).
 //! * **Cavitated zone** `θ_c … θ_r` (round through 360°): `P = 0`,
 //!   `θ_f = H*/H_r`, the Couette flux `U c H*/2` carried back to the groove.
 //! * **Upstream of the groove**: `P(θ_g) = P_s > 0` cannot border a
@@ -71,11 +70,12 @@
 //! **backwards from the rupture**: for a trial `θ_c`, `H* = H_r(θ_c)`,
 //! integrate from `P(θ_c) = 0` back to the groove and bisect on the sign of
 //! `P(θ_g) − P_s` (negative for a rupture just past the minimum gap,
-//! positive just before the maximum gap). Forwards from the groove, the
-//! compliant film amplifies perturbations by ~1e9 on the way to the rupture
-//! (`∂P'/∂P = 6K(3H* − 2H)/H⁴ > 0` on the loaded arc), so a forward shot on
-//! `H*` cannot meet `P(θ_c) = 0` in `f64` (observed: the rupture pressure
-//! jumps by 7e-5 per 1e-13 of `H*`); backwards the same modes decay. The
+//! positive just before the maximum gap), to 4e-15 rad. Forwards from the
+//! groove (shooting on `H*` for `P = P' = 0`), the compliant film amplifies
+//! perturbations on the way to the rupture (`∂P'/∂P = 6K(3H* − 2H)/H⁴ > 0`
+//! on the loaded arc): the pressure at the trial rupture moves by 7e-5 per
+//! 1e-13 of `H*` (observed), so a forward shot cannot meet `P(θ_c) = 0` in
+//! `f64`; backwards the same modes decay. The
 //! reference's own error is below 1e-10 relative (checked by halving the
 //! step, and against the closed form when rigid: 1e-12).
 //!
@@ -273,11 +273,11 @@ impl LongBearing {
     /// far below zero does). With `out`, records `H*`, the rupture, the
     /// samples from the groove to the rupture, the peak and their load.
     ///
-    /// Backwards, because forwards the compliant film amplifies a
-    /// perturbation of the groove data by about 1e9 on its way to the
-    /// rupture (`∂P'/∂P = 6K(3H* − 2H)/H⁴ > 0` over the loaded arc): a
-    /// forward shot on `H*` cannot meet `P(θ_c) = 0` in `f64`, while the
-    /// backward integration damps the same perturbations.
+    /// Backwards, because forwards the compliant film amplifies
+    /// perturbations on its way to the rupture (`∂P'/∂P = 6K(3H* − 2H)/H⁴
+    /// > 0` over the loaded arc; the rupture pressure moves by 7e-5 per
+    /// 1e-13 of `H*`): a forward shot on `H*` cannot meet `P(θ_c) = 0` in
+    /// `f64`, while the backward integration damps the same perturbations.
     fn shoot_back(&self, theta_c: f64, mut out: Option<&mut Reference>) -> f64 {
         let d = 2.0 * PI / self.steps as f64;
         let h_star = 1.0 - self.eps * theta_c.cos();
