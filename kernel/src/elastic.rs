@@ -359,20 +359,29 @@ impl<'m, T: Real> Anderson<'m, T> {
             self.next = (c + 1) % ANDERSON_DEPTH;
             self.used = (self.used + 1).min(ANDERSON_DEPTH);
         }
-        for k in 0..n {
-            self.x_last[k] = x[k];
-            self.r_last[k] = g[k] - x[k];
+        for (((last, r), x), g) in self
+            .x_last
+            .iter_mut()
+            .zip(self.r_last.iter_mut())
+            .zip(x.iter())
+            .zip(g)
+        {
+            *last = *x;
+            *r = *g - *x;
         }
         self.primed = true;
         self.last_norm = norm;
         let gamma = self.coefficients();
         let beta = self.mixing;
-        for k in 0..n {
-            let mut step = beta * self.r_last[k];
-            for (c, g) in gamma.iter().enumerate().take(self.used) {
-                step -= *g * (self.dx[c * n + k] + beta * self.dr[c * n + k]);
+        for ((x, last), r) in x.iter_mut().zip(self.x_last.iter()).zip(self.r_last.iter()) {
+            *x = *last + beta * *r;
+        }
+        for (c, g) in gamma.iter().enumerate().take(self.used) {
+            let dx = &self.dx[c * n..(c + 1) * n];
+            let dr = &self.dr[c * n..(c + 1) * n];
+            for ((x, a), b) in x.iter_mut().zip(dx).zip(dr) {
+                *x -= *g * (*a + beta * *b);
             }
-            x[k] = self.x_last[k] + step;
         }
         Ok(())
     }
@@ -397,6 +406,8 @@ impl<'m, T: Real> Anderson<'m, T> {
         Ok(())
     }
 
+    // Index loops over the small symmetric Gram matrix read as the formulas.
+    #[allow(clippy::needless_range_loop)]
     /// `γ = argmin ‖r − ΔR γ‖` by the normal equations (at most
     /// [`ANDERSON_DEPTH`] unknowns), dropping to fewer columns while the
     /// Gram matrix is numerically singular.
@@ -435,6 +446,8 @@ fn dot<T: Real>(a: &[T], b: &[T]) -> T {
 /// Solves `a x = b` for a symmetric positive definite `m × m` block in
 /// place (`b` becomes `x`); `false` when a pivot is not safely positive
 /// (relative to the diagonal, `10⁻¹²`).
+// Index loops of the textbook factorisation read as its formulas.
+#[allow(clippy::needless_range_loop)]
 fn cholesky_solve<T: Real>(
     a: &mut [[T; ANDERSON_DEPTH]; ANDERSON_DEPTH],
     b: &mut [T; ANDERSON_DEPTH],
@@ -449,7 +462,7 @@ fn cholesky_solve<T: Real>(
         for k in 0..j {
             d -= a[j][k] * a[j][k];
         }
-        if !(d > scale * cst(1e-12)) {
+        if !d.is_finite() || d <= scale * cst(1e-12) {
             return false;
         }
         let d = d.sqrt();
@@ -481,7 +494,7 @@ fn cholesky_solve<T: Real>(
 
 #[cfg(test)]
 mod tests {
-    extern crate std;
+    extern crate alloc;
     use super::*;
     use crate::grid::AxialBoundary;
 
@@ -525,9 +538,10 @@ mod tests {
         let g = Grid::<f64>::new(8, 3, 1.0, AxialBoundary::Ambient).unwrap();
         let n = g.len();
         // Two modes Ψ (N × 2) and values: C = Ψ Λ Ψᵀ built densely.
-        let shapes: std::vec::Vec<f64> = (0..2 * n).map(|i| ((i * 7 % 11) as f64) - 5.0).collect();
+        let shapes: alloc::vec::Vec<f64> =
+            (0..2 * n).map(|i| ((i * 7 % 11) as f64) - 5.0).collect();
         let values = [2e-9, 5e-10];
-        let mut full = std::vec![0.0; n * n];
+        let mut full = alloc::vec![0.0; n * n];
         for i in 0..n {
             for j in 0..n {
                 full[i * n + j] = (0..2)
@@ -535,11 +549,11 @@ mod tests {
                     .sum();
             }
         }
-        let p: std::vec::Vec<f64> = (0..n).map(|k| 1e6 * (1.0 + k as f64)).collect();
+        let p: alloc::vec::Vec<f64> = (0..n).map(|k| 1e6 * (1.0 + k as f64)).collect();
         let radius = 0.02;
         let run = |c: Compliance<'_, f64>| {
             c.validate(n).unwrap();
-            let mut out = std::vec![0.0; n];
+            let mut out = alloc::vec![0.0; n];
             let mut reals = [0.0; 2];
             let (mut i, mut f) = ([0usize; 0], [0u8; 0]);
             c.deflect(

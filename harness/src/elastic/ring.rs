@@ -69,7 +69,7 @@ impl RingEye {
             for trig in [f64::cos, f64::sin] {
                 for i in 0..grid.n_theta() {
                     let v = trig(order as f64 * grid.theta(i));
-                    shapes.extend(std::iter::repeat_n(v, grid.n_z()));
+                    shapes.extend(core::iter::repeat_n(v, grid.n_z()));
                 }
                 values.push(value);
             }
