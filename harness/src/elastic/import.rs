@@ -1,0 +1,691 @@
+//! FE compliance import: a Matrix Market file and a node CSV.
+//!
+//! **Matrix.** An `N × N` compliance `C_fe` (m/N) over FE surface nodes:
+//! entry `C_ij` is the radial displacement of node `i` (positive opens the
+//! gap) under a unit radial force on node `j`. The file is Matrix Market,
+//! `%%MatrixMarket matrix {coordinate|array} {real|integer} {general|symmetric}`;
+//! symmetric files store the lower triangle (`i ≥ j`), array files store
+//! values column by column; entries a coordinate file leaves out are zero,
+//! an entry given twice is an error; `%` lines and blank lines are skipped.
+//! Values are finite (Fortran `1.0D-9` is read as `1.0e-9`). The matrix is
+//! checked symmetric to `|C_ij − C_ji| ≤ SYMMETRY_TOLERANCE · max |C|`
+//! ([`SYMMETRY_TOLERANCE`] = 1e-8) and then symmetrised, `(C + Cᵀ)/2`;
+//! semidefiniteness is checked by the eigendecomposition
+//! ([`super::modal::ModalBasis::new`]).
+//!
+//! The reader is written here rather than taken from `nalgebra-sparse`'s
+//! `io`: that reader panics on a dimension beyond `usize` (`parse().unwrap()`)
+//! and its errors are multi-line and carry no line number for bad entries.
+//!
+//! **Nodes.** A CSV with header `node,theta_deg,z_m` and one line per matrix
+//! row: `node` is the row number as in the Matrix Market file, 1-based
+//! (`1…N`); a file that uses node `0` is read as 0-based (`0…N−1`). Every
+//! row has exactly one node line (checked). Lines starting with `#` are
+//! comments. Line numbers in messages are physical lines, 1-based.
+//!
+//! **On the film grid.** With `I` the interpolation operator of
+//! [`super::mapping`] (film nodes × FE nodes), displacements interpolate,
+//! `δ_film = I δ_fe`, and film nodal forces lump back onto the FE nodes by
+//! the transpose, `f_fe = Iᵀ f_film` (the same virtual work), so
+//!
+//! ```text
+//! C_film = I C_fe Iᵀ,
+//! ```
+//!
+//! symmetric and positive semidefinite whenever `C_fe` is.
+
+use super::mapping::{Interpolation, MapError, SurfacePoint};
+use bigend_kernel::grid::Grid;
+use std::path::Path;
+
+/// Relative symmetry tolerance: `|C_ij − C_ji| ≤ SYMMETRY_TOLERANCE · max |C|`.
+pub const SYMMETRY_TOLERANCE: f64 = 1e-8;
+
+/// What is wrong with an elastic data file; its one-line message names the
+/// file and, where it applies, the 1-based line.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ElasticDataError {
+    /// A problem on one line of a file.
+    #[error("{file} line {line}: {message}")]
+    Line {
+        /// The file as given.
+        file: String,
+        /// 1-based line (the header is line 1).
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A problem with a file as a whole.
+    #[error("{file}: {message}")]
+    File {
+        /// The file as given.
+        file: String,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+impl ElasticDataError {
+    /// A problem on `line` of `file`.
+    pub(crate) fn line(file: &str, line: usize, message: impl Into<String>) -> Self {
+        Self::Line {
+            file: file.to_owned(),
+            line,
+            message: message.into(),
+        }
+    }
+
+    /// A problem with `file` as a whole.
+    pub(crate) fn file(file: &str, message: impl Into<String>) -> Self {
+        Self::File {
+            file: file.to_owned(),
+            message: message.into(),
+        }
+    }
+}
+
+/// A validated FE compliance: the symmetric `N × N` matrix (row-major, m/N)
+/// and its `N` surface nodes in matrix-row order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FeCompliance {
+    matrix_file: String,
+    nodes_file: String,
+    matrix: Vec<f64>,
+    nodes: Vec<SurfacePoint>,
+    node_lines: Vec<usize>,
+}
+
+impl FeCompliance {
+    /// Reads and checks the matrix file `matrix` and the node file `nodes`
+    /// (module docs for the formats).
+    ///
+    /// # Errors
+    /// [`ElasticDataError`] naming the file and line of the first problem.
+    pub fn read(matrix: &Path, nodes: &Path) -> Result<Self, ElasticDataError> {
+        let (matrix_file, nodes_file) = (matrix.display().to_string(), nodes.display().to_string());
+        Self::parse(
+            &read_text(matrix, &matrix_file)?,
+            &matrix_file,
+            &read_text(nodes, &nodes_file)?,
+            &nodes_file,
+        )
+    }
+
+    /// [`FeCompliance::read`] on file contents; `matrix_file` and
+    /// `nodes_file` name the files in messages.
+    ///
+    /// # Errors
+    /// [`ElasticDataError`] naming the file and line of the first problem.
+    pub fn parse(
+        matrix_text: &str,
+        matrix_file: &str,
+        nodes_text: &str,
+        nodes_file: &str,
+    ) -> Result<Self, ElasticDataError> {
+        let records = csv_records(nodes_text, nodes_file, &["node", "theta_deg", "z_m"])?;
+        let file = parse_matrix_market(matrix_text, matrix_file)?;
+        if file.n != records.len() {
+            return Err(ElasticDataError::file(
+                matrix_file,
+                format!(
+                    "{n} × {n} matrix but {nodes_file} has {} nodes",
+                    records.len(),
+                    n = file.n
+                ),
+            ));
+        }
+        let (nodes, node_lines) = order_nodes(&records, nodes_file)?;
+        let matrix = file.into_dense(matrix_file)?;
+        check_symmetric(&matrix, nodes.len(), matrix_file)?;
+        Ok(Self {
+            matrix_file: matrix_file.to_owned(),
+            nodes_file: nodes_file.to_owned(),
+            matrix: symmetrised(&matrix, nodes.len()),
+            nodes,
+            node_lines,
+        })
+    }
+
+    /// Number of FE nodes `N`.
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Whether there are no nodes (never, for a parsed compliance).
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    /// The symmetrised matrix, `N × N` row-major, m/N.
+    pub fn matrix(&self) -> &[f64] {
+        &self.matrix
+    }
+
+    /// The FE surface nodes in matrix-row order.
+    pub fn nodes(&self) -> &[SurfacePoint] {
+        &self.nodes
+    }
+
+    /// The matrix file as given (for messages).
+    pub fn matrix_file(&self) -> &str {
+        &self.matrix_file
+    }
+
+    /// The interpolation operator from the FE nodes to the film grid of a
+    /// bearing of radius `radius_m`.
+    ///
+    /// # Errors
+    /// A film node outside the FE node cover (or a degenerate node set),
+    /// naming the node file.
+    pub fn interpolation(
+        &self,
+        grid: &Grid<f64>,
+        radius_m: f64,
+    ) -> Result<Interpolation, ElasticDataError> {
+        Interpolation::new(&self.nodes, grid, radius_m)
+            .map_err(|e| map_error(e, &self.nodes_file, &self.node_lines, "FE node"))
+    }
+
+    /// The dense film-grid compliance `I C_fe Iᵀ`, `N_film × N_film`
+    /// row-major, m/N.
+    ///
+    /// # Panics
+    /// If `interpolation` was not built from these nodes (`n_points ≠ N`).
+    pub fn film_matrix(&self, interpolation: &Interpolation) -> Vec<f64> {
+        let n = self.len();
+        assert_eq!(interpolation.n_points(), n, "interpolation of other nodes");
+        let n_film = interpolation.n_film();
+        // T = I C (N_film × N), then C_film = T Iᵀ.
+        let mut t = vec![0.0; n_film * n];
+        for (k, t_row) in t.chunks_exact_mut(n).enumerate() {
+            for (c, w) in interpolation.row(k) {
+                let c_row = &self.matrix[c * n..(c + 1) * n];
+                t_row.iter_mut().zip(c_row).for_each(|(a, b)| *a += w * b);
+            }
+        }
+        let mut film = vec![0.0; n_film * n_film];
+        for (t_row, film_row) in t.chunks_exact(n).zip(film.chunks_exact_mut(n_film)) {
+            for (l, value) in film_row.iter_mut().enumerate() {
+                *value = interpolation.row(l).map(|(c, w)| w * t_row[c]).sum();
+            }
+        }
+        film
+    }
+}
+
+/// Reads a whole text file.
+pub(crate) fn read_text(path: &Path, file: &str) -> Result<String, ElasticDataError> {
+    std::fs::read_to_string(path)
+        .map_err(|e| ElasticDataError::file(file, format!("cannot read the file: {e}")))
+}
+
+/// Turns a [`MapError`] of the points of `file` (point `p` on line
+/// `lines[p]`) into a message; `what` names the points ("FE node").
+pub(crate) fn map_error(
+    error: MapError,
+    file: &str,
+    lines: &[usize],
+    what: &str,
+) -> ElasticDataError {
+    let line_of = |p: usize| lines.get(p).copied().unwrap_or(0);
+    match error {
+        MapError::NonFinite { index } => {
+            ElasticDataError::line(file, line_of(index), "coordinate is not finite")
+        }
+        MapError::Duplicate { first, second } => {
+            let (a, b) = (line_of(first), line_of(second));
+            let (a, b) = (a.min(b), a.max(b));
+            ElasticDataError::line(
+                file,
+                b,
+                format!("{what} at the same place as line {a} (θ taken modulo 360°)"),
+            )
+        }
+        MapError::OutsideCover { theta_deg, z_mm } => ElasticDataError::file(
+            file,
+            format!(
+                "film node θ = {theta_deg:.1}°, z = {z_mm:.1} mm lies outside the {what} cover"
+            ),
+        ),
+        other => ElasticDataError::file(file, other.to_string()),
+    }
+}
+
+/// The data records of a CSV `text` with the header `header` (checked,
+/// trimmed, case-insensitive), each with its 1-based line and exactly
+/// `header.len()` fields. `#` lines are comments.
+pub(crate) fn csv_records(
+    text: &str,
+    file: &str,
+    header: &[&str],
+) -> Result<Vec<(usize, csv::StringRecord)>, ElasticDataError> {
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .from_reader(text.as_bytes());
+    let mut records = Vec::new();
+    let mut header_seen = false;
+    for result in reader.records() {
+        let record = result.map_err(|e| csv_error(&e, file))?;
+        let line = record.position().map_or(0, |p| p.line() as usize);
+        if !header_seen {
+            let matches = record.len() == header.len()
+                && record
+                    .iter()
+                    .zip(header)
+                    .all(|(a, b)| a.eq_ignore_ascii_case(b));
+            if !matches {
+                let found: Vec<&str> = record.iter().collect();
+                return Err(ElasticDataError::line(
+                    file,
+                    line,
+                    format!(
+                        "header must be `{}`, found `{}`",
+                        header.join(","),
+                        found.join(",")
+                    ),
+                ));
+            }
+            header_seen = true;
+        } else if record.len() != header.len() {
+            return Err(ElasticDataError::line(
+                file,
+                line,
+                format!(
+                    "{} fields, expected {} ({})",
+                    record.len(),
+                    header.len(),
+                    header.join(",")
+                ),
+            ));
+        } else {
+            records.push((line, record));
+        }
+    }
+    if !header_seen {
+        return Err(ElasticDataError::file(file, "empty file: no header"));
+    }
+    Ok(records)
+}
+
+/// A CSV reader error as one line.
+fn csv_error(error: &csv::Error, file: &str) -> ElasticDataError {
+    let message = match error.kind() {
+        csv::ErrorKind::Utf8 { .. } => "not valid UTF-8".to_owned(),
+        _ => error.to_string(),
+    };
+    match error.position() {
+        Some(p) => ElasticDataError::line(file, p.line() as usize, message),
+        None => ElasticDataError::file(file, message),
+    }
+}
+
+/// Field `index` (named `name`) of a record as a finite number.
+pub(crate) fn finite_field(
+    record: &csv::StringRecord,
+    index: usize,
+    name: &str,
+    file: &str,
+    line: usize,
+) -> Result<f64, ElasticDataError> {
+    let text = record.get(index).unwrap_or("");
+    let value: f64 = text.parse().map_err(|_| {
+        ElasticDataError::line(file, line, format!("{name} `{text}` is not a number"))
+    })?;
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(ElasticDataError::line(
+            file,
+            line,
+            format!("{name} `{text}` is not finite"),
+        ))
+    }
+}
+
+/// The nodes in matrix-row order, with their lines, checking that every row
+/// has exactly one line (`records.len()` equals the matrix size).
+fn order_nodes(
+    records: &[(usize, csv::StringRecord)],
+    file: &str,
+) -> Result<(Vec<SurfacePoint>, Vec<usize>), ElasticDataError> {
+    let n = records.len();
+    let mut numbers = Vec::with_capacity(n);
+    for (line, record) in records {
+        let text = record.get(0).unwrap_or("");
+        let number: usize = text.parse().map_err(|_| {
+            ElasticDataError::line(file, *line, format!("node `{text}` is not a row number"))
+        })?;
+        numbers.push(number);
+    }
+    let base = usize::from(!numbers.contains(&0));
+    let mut slots: Vec<Option<(SurfacePoint, usize)>> = vec![None; n];
+    for ((line, record), number) in records.iter().zip(numbers) {
+        let row = number - base;
+        let point = SurfacePoint {
+            theta_deg: finite_field(record, 1, "theta_deg", file, *line)?,
+            z_m: finite_field(record, 2, "z_m", file, *line)?,
+        };
+        match slots.get_mut(row) {
+            None => {
+                return Err(ElasticDataError::line(
+                    file,
+                    *line,
+                    format!(
+                        "node {number} outside the matrix rows {base}…{}",
+                        n - 1 + base
+                    ),
+                ));
+            }
+            Some(Some((_, first))) => {
+                return Err(ElasticDataError::line(
+                    file,
+                    *line,
+                    format!("node {number} repeats line {first}"),
+                ));
+            }
+            Some(slot) => *slot = Some((point, *line)),
+        }
+    }
+    // n lines, n rows, no row twice: every row is filled.
+    Ok(slots.into_iter().flatten().unzip())
+}
+
+/// Storage of a Matrix Market file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Layout {
+    Coordinate,
+    Array,
+}
+
+/// One stored value: 0-based row and column, and its line.
+#[derive(Debug, Clone, Copy)]
+struct Entry {
+    row: usize,
+    col: usize,
+    value: f64,
+    line: usize,
+}
+
+/// A parsed square Matrix Market file, not yet dense.
+#[derive(Debug)]
+struct MatrixFile {
+    n: usize,
+    symmetric: bool,
+    entries: Vec<Entry>,
+}
+
+/// The data lines of `text` (skipping `%` and blank lines) with their
+/// 1-based line numbers, after the header line.
+fn data_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
+    text.lines()
+        .enumerate()
+        .skip(1)
+        .map(|(i, l)| (i + 1, l.trim()))
+        .filter(|(_, l)| !l.is_empty() && !l.starts_with('%'))
+}
+
+/// Parses a square real Matrix Market file (module docs).
+fn parse_matrix_market(text: &str, file: &str) -> Result<MatrixFile, ElasticDataError> {
+    let (layout, symmetric) = parse_header(text.lines().next().unwrap_or(""), file)?;
+    let mut lines = data_lines(text);
+    let (size_line, size) = lines
+        .next()
+        .ok_or_else(|| ElasticDataError::file(file, "no size line after the header"))?;
+    let tokens: Vec<&str> = size.split_whitespace().collect();
+    let expected_tokens = if layout == Layout::Coordinate { 3 } else { 2 };
+    if tokens.len() != expected_tokens {
+        return Err(ElasticDataError::line(
+            file,
+            size_line,
+            format!("size line must hold {expected_tokens} integers, found `{size}`"),
+        ));
+    }
+    let numbers = tokens
+        .iter()
+        .map(|t| {
+            t.parse::<usize>().map_err(|_| {
+                ElasticDataError::line(file, size_line, format!("size `{t}` is not an integer"))
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let (rows, cols) = (numbers[0], numbers[1]);
+    if rows != cols || rows == 0 {
+        return Err(ElasticDataError::line(
+            file,
+            size_line,
+            format!("{rows} × {cols} matrix: a compliance is square and not empty"),
+        ));
+    }
+    let stored = match layout {
+        Layout::Coordinate => Some(numbers[2]),
+        Layout::Array if symmetric => rows.checked_mul(rows + 1).map(|v| v / 2),
+        Layout::Array => rows.checked_mul(rows),
+    }
+    .ok_or_else(|| {
+        ElasticDataError::line(file, size_line, format!("{rows} × {rows} is too large"))
+    })?;
+    let entries = match layout {
+        Layout::Coordinate => coordinate_entries(lines, rows, file)?,
+        Layout::Array => array_entries(lines, rows, symmetric, file)?,
+    };
+    if entries.len() != stored {
+        return Err(ElasticDataError::line(
+            file,
+            size_line,
+            format!("{stored} entries announced, {} found", entries.len()),
+        ));
+    }
+    if symmetric && let Some(e) = entries.iter().find(|e| e.col > e.row) {
+        return Err(ElasticDataError::line(
+            file,
+            e.line,
+            format!(
+                "entry ({}, {}) above the diagonal in a symmetric file (store the lower triangle)",
+                e.row + 1,
+                e.col + 1
+            ),
+        ));
+    }
+    Ok(MatrixFile {
+        n: rows,
+        symmetric,
+        entries,
+    })
+}
+
+/// The header line: layout and whether the storage is symmetric.
+fn parse_header(header: &str, file: &str) -> Result<(Layout, bool), ElasticDataError> {
+    let lower = header.trim().to_ascii_lowercase();
+    let words: Vec<&str> = lower.split_whitespace().collect();
+    let bad = |what: &str| ElasticDataError::line(file, 1, what.to_owned());
+    if words.len() != 5 || words[0] != "%%matrixmarket" || words[1] != "matrix" {
+        return Err(bad(
+            "header must be `%%MatrixMarket matrix <coordinate|array> real <general|symmetric>`",
+        ));
+    }
+    let layout = match words[2] {
+        "coordinate" => Layout::Coordinate,
+        "array" => Layout::Array,
+        other => {
+            return Err(bad(&format!(
+                "format `{other}`: expected coordinate or array"
+            )));
+        }
+    };
+    if !matches!(words[3], "real" | "integer" | "double") {
+        return Err(bad(&format!("field `{}`: a compliance is real", words[3])));
+    }
+    let symmetric = match words[4] {
+        "general" => false,
+        "symmetric" => true,
+        other => {
+            return Err(bad(&format!(
+                "symmetry `{other}`: expected general or symmetric"
+            )));
+        }
+    };
+    Ok((layout, symmetric))
+}
+
+/// A value token as a finite number (Fortran `D` exponents accepted).
+fn parse_value(token: &str, file: &str, line: usize) -> Result<f64, ElasticDataError> {
+    let value = token
+        .parse::<f64>()
+        .or_else(|_| token.replace(['D', 'd'], "e").parse::<f64>())
+        .map_err(|_| {
+            ElasticDataError::line(file, line, format!("value `{token}` is not a number"))
+        })?;
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(ElasticDataError::line(
+            file,
+            line,
+            format!("value `{token}` is not finite"),
+        ))
+    }
+}
+
+/// The entries of a coordinate file: `row col value` per line, 1-based.
+fn coordinate_entries<'a>(
+    lines: impl Iterator<Item = (usize, &'a str)>,
+    n: usize,
+    file: &str,
+) -> Result<Vec<Entry>, ElasticDataError> {
+    lines
+        .map(|(line, text)| {
+            let tokens: Vec<&str> = text.split_whitespace().collect();
+            let [r, c, v] = tokens[..] else {
+                return Err(ElasticDataError::line(
+                    file,
+                    line,
+                    format!("expected `row column value`, found `{text}`"),
+                ));
+            };
+            let index = |t: &str| {
+                t.parse::<usize>().ok().filter(|&i| i >= 1).ok_or_else(|| {
+                    ElasticDataError::line(
+                        file,
+                        line,
+                        format!("index `{t}` is not a 1-based row number"),
+                    )
+                })
+            };
+            let (row, col) = (index(r)?, index(c)?);
+            if row > n || col > n {
+                return Err(ElasticDataError::line(
+                    file,
+                    line,
+                    format!("entry ({row}, {col}) outside a {n} × {n} matrix"),
+                ));
+            }
+            Ok(Entry {
+                row: row - 1,
+                col: col - 1,
+                value: parse_value(v, file, line)?,
+                line,
+            })
+        })
+        .collect()
+}
+
+/// The entries of an array file: values column by column (the lower
+/// triangle only when symmetric), any number per line.
+fn array_entries<'a>(
+    lines: impl Iterator<Item = (usize, &'a str)>,
+    n: usize,
+    symmetric: bool,
+    file: &str,
+) -> Result<Vec<Entry>, ElasticDataError> {
+    let (mut row, mut col) = (0, 0);
+    let mut entries = Vec::new();
+    for (line, text) in lines {
+        for token in text.split_whitespace() {
+            if col == n {
+                return Err(ElasticDataError::line(
+                    file,
+                    line,
+                    format!("more values than a {n} × {n} matrix stores"),
+                ));
+            }
+            entries.push(Entry {
+                row,
+                col,
+                value: parse_value(token, file, line)?,
+                line,
+            });
+            row += 1;
+            if row == n {
+                col += 1;
+                row = if symmetric { col } else { 0 };
+            }
+        }
+    }
+    Ok(entries)
+}
+
+impl MatrixFile {
+    /// The dense `n × n` row-major matrix (mirrored if stored symmetric).
+    fn into_dense(mut self, file: &str) -> Result<Vec<f64>, ElasticDataError> {
+        let n = self.n;
+        self.entries.sort_by_key(|e| (e.row, e.col, e.line));
+        if let Some(w) = self
+            .entries
+            .windows(2)
+            .find(|w| (w[0].row, w[0].col) == (w[1].row, w[1].col))
+        {
+            return Err(ElasticDataError::line(
+                file,
+                w[1].line,
+                format!(
+                    "entry ({}, {}) repeats line {}",
+                    w[1].row + 1,
+                    w[1].col + 1,
+                    w[0].line
+                ),
+            ));
+        }
+        let mut dense = vec![0.0; n * n];
+        for e in &self.entries {
+            dense[e.row * n + e.col] = e.value;
+            if self.symmetric {
+                dense[e.col * n + e.row] = e.value;
+            }
+        }
+        Ok(dense)
+    }
+}
+
+/// Checks `|C_ij − C_ji| ≤ SYMMETRY_TOLERANCE · max |C|`.
+fn check_symmetric(matrix: &[f64], n: usize, file: &str) -> Result<(), ElasticDataError> {
+    let scale = matrix.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let tolerance = SYMMETRY_TOLERANCE * scale;
+    for i in 0..n {
+        for j in i + 1..n {
+            let (a, b) = (matrix[i * n + j], matrix[j * n + i]);
+            if (a - b).abs() > tolerance {
+                return Err(ElasticDataError::file(
+                    file,
+                    format!(
+                        "matrix is not symmetric: C({}, {}) = {a:e} vs C({}, {}) = {b:e} (tolerance {SYMMETRY_TOLERANCE:e} of max |C| = {scale:e})",
+                        i + 1,
+                        j + 1,
+                        j + 1,
+                        i + 1
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `(C + Cᵀ)/2`.
+fn symmetrised(matrix: &[f64], n: usize) -> Vec<f64> {
+    (0..n * n)
+        .map(|k| 0.5 * (matrix[k] + matrix[(k % n) * n + k / n]))
+        .collect()
+}
