@@ -187,7 +187,7 @@ impl FeCompliance {
     }
 
     /// The dense film-grid compliance `I C_fe Iᵀ`, `N_film × N_film`
-    /// row-major, m/N.
+    /// row-major, m/N, exactly symmetric.
     ///
     /// # Panics
     /// If `interpolation` was not built from these nodes (`n_points ≠ N`).
@@ -203,10 +203,13 @@ impl FeCompliance {
                 t_row.iter_mut().zip(c_row).for_each(|(a, b)| *a += w * b);
             }
         }
+        // The lower triangle, mirrored: exactly symmetric.
         let mut film = vec![0.0; n_film * n_film];
-        for (t_row, film_row) in t.chunks_exact(n).zip(film.chunks_exact_mut(n_film)) {
-            for (l, value) in film_row.iter_mut().enumerate() {
-                *value = interpolation.row(l).map(|(c, w)| w * t_row[c]).sum();
+        for (k, t_row) in t.chunks_exact(n).enumerate() {
+            for l in 0..=k {
+                let value = interpolation.row(l).map(|(c, w)| w * t_row[c]).sum();
+                film[k * n_film + l] = value;
+                film[l * n_film + k] = value;
             }
         }
         film
@@ -688,4 +691,238 @@ fn symmetrised(matrix: &[f64], n: usize) -> Vec<f64> {
     (0..n * n)
         .map(|k| 0.5 * (matrix[k] + matrix[(k % n) * n + k / n]))
         .collect()
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use bigend_kernel::grid::AxialBoundary;
+
+    const R: f64 = 0.025;
+
+    /// The synthetic 13 × 5-node compliance of `tests/data/elastic/`.
+    pub(crate) fn synthetic() -> FeCompliance {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/elastic");
+        FeCompliance::read(
+            &dir.join("synthetic_c.mtx"),
+            &dir.join("synthetic_nodes.csv"),
+        )
+        .unwrap()
+    }
+
+    /// The 24 × 5 film grid of the synthetic bearing (L = 20 mm, R = 25 mm).
+    pub(crate) fn film_grid() -> Grid<f64> {
+        Grid::new(24, 5, 0.02 / R, AxialBoundary::Ambient).unwrap()
+    }
+
+    const NODES: &str = "node,theta_deg,z_m\n1,0,0\n2,120,0\n3,240,0\n";
+
+    fn message(matrix: &str, nodes: &str) -> String {
+        FeCompliance::parse(matrix, "c.mtx", nodes, "nodes.csv")
+            .unwrap_err()
+            .to_string()
+    }
+
+    #[test]
+    fn synthetic_files_are_read() {
+        let c = synthetic();
+        assert_eq!(c.len(), 65);
+        assert_eq!(
+            c.nodes()[6],
+            SurfacePoint {
+                theta_deg: 360.0 / 13.0,
+                z_m: -0.005
+            }
+        );
+        assert!((c.matrix()[0] - 2.1e-9).abs() < 1e-24);
+        assert_eq!(c.matrix()[64 * 65 + 3], c.matrix()[3 * 65 + 64]);
+    }
+
+    #[test]
+    fn formats_agree() {
+        let symmetric = "%%MatrixMarket matrix coordinate real symmetric\n% c\n3 3 5\n1 1 4\n2 1 1\n2 2 5\n3 2 2\n3 3 6\n";
+        let general = "%%MatrixMarket matrix coordinate real general\n3 3 7\n1 1 4\n1 2 1\n2 1 1\n2 2 5\n2 3 2\n3 2 2\n3 3 6\n";
+        let array = "%%MatrixMarket matrix array real general\n3 3\n4\n1\n0\n1\n5\n2\n0\n2\n6\n";
+        let array_symmetric =
+            "%%MATRIXMARKET matrix array real symmetric\n\n3 3\n4 1 0\n5 2\n6.0D0\n";
+        let nodes = "node,theta_deg,z_m\n2,120,0\n0,0,0\n1,240,0\n";
+        let read = |m: &str| FeCompliance::parse(m, "c.mtx", nodes, "nodes.csv").unwrap();
+        let reference = read(symmetric);
+        assert_eq!(
+            reference.matrix(),
+            &[4.0, 1.0, 0.0, 1.0, 5.0, 2.0, 0.0, 2.0, 6.0]
+        );
+        for other in [general, array, array_symmetric] {
+            assert_eq!(read(other).matrix(), reference.matrix());
+        }
+        // 0-based nodes, in file order 2, 0, 1.
+        assert_eq!(reference.nodes()[1].theta_deg, 240.0);
+        assert_eq!(reference.nodes()[2].theta_deg, 120.0);
+    }
+
+    #[test]
+    fn matrix_errors_name_the_line() {
+        let header = "%%MatrixMarket matrix coordinate real general\n";
+        let cases = [
+            (
+                "3 3 1\n3 9 1e-9\n",
+                "c.mtx line 3: entry (3, 9) outside a 3 × 3 matrix",
+            ),
+            (
+                "3 3 1\n0 1 1e-9\n",
+                "c.mtx line 3: index `0` is not a 1-based row number",
+            ),
+            (
+                "3 3 1\n99999999999999999999999 1 1\n",
+                "c.mtx line 3: index `99999999999999999999999` is not a 1-based row number",
+            ),
+            (
+                "3 3 1\n1 1 NaN\n",
+                "c.mtx line 3: value `NaN` is not finite",
+            ),
+            ("3 3 1\n1 1 x\n", "c.mtx line 3: value `x` is not a number"),
+            (
+                "3 3 1\n1 1\n",
+                "c.mtx line 3: expected `row column value`, found `1 1`",
+            ),
+            (
+                "3 3 2\n1 1 1\n",
+                "c.mtx line 2: 2 entries announced, 1 found",
+            ),
+            (
+                "3 3 2\n1 1 1\n%\n1 1 2\n",
+                "c.mtx line 5: entry (1, 1) repeats line 3",
+            ),
+            (
+                "3 4 0\n",
+                "c.mtx line 2: 3 × 4 matrix: a compliance is square and not empty",
+            ),
+            (
+                "3 3\n",
+                "c.mtx line 2: size line must hold 3 integers, found `3 3`",
+            ),
+            (
+                "99999999999999999999999 3 0\n",
+                "c.mtx line 2: size `99999999999999999999999` is not an integer",
+            ),
+            (
+                "1000000000 1000000000 0\n",
+                "c.mtx: 1000000000 × 1000000000 matrix but nodes.csv has 3 nodes",
+            ),
+            ("", "c.mtx: no size line after the header"),
+            (
+                "3 3 2\n1 2 1e-9\n2 1 2e-9\n",
+                "c.mtx: matrix is not symmetric: C(1, 2) = 1e-9 vs C(2, 1) = 2e-9 (tolerance 1e-8 of max |C| = 2e-9)",
+            ),
+        ];
+        for (body, expected) in cases {
+            assert_eq!(message(&format!("{header}{body}"), NODES), expected);
+        }
+        assert_eq!(
+            message(
+                "%%MatrixMarket matrix coordinate real symmetric\n3 3 1\n1 2 1\n",
+                NODES
+            ),
+            "c.mtx line 3: entry (1, 2) above the diagonal in a symmetric file (store the lower triangle)"
+        );
+        assert_eq!(
+            message(
+                "%%MatrixMarket matrix array real general\n3 3\n1 2 3 4 5 6 7 8 9\n10\n",
+                NODES
+            ),
+            "c.mtx line 4: more values than a 3 × 3 matrix stores"
+        );
+        assert_eq!(
+            message(
+                "%%MatrixMarket matrix array real general\n18446744073709551615 18446744073709551615\n",
+                NODES
+            ),
+            "c.mtx line 2: 18446744073709551615 × 18446744073709551615 is too large"
+        );
+        assert_eq!(
+            message("%%MatrixMarket matrix coordinate complex general\n", NODES),
+            "c.mtx line 1: field `complex`: a compliance is real"
+        );
+        assert_eq!(
+            message("%%MatrixMarket matrix coordinate real hermitian\n", NODES),
+            "c.mtx line 1: symmetry `hermitian`: expected general or symmetric"
+        );
+        assert_eq!(
+            message("3 3 0\n", NODES),
+            "c.mtx line 1: header must be `%%MatrixMarket matrix <coordinate|array> real <general|symmetric>`"
+        );
+    }
+
+    #[test]
+    fn node_errors_name_the_line() {
+        let matrix = "%%MatrixMarket matrix coordinate real general\n3 3 0\n";
+        let cases = [
+            (
+                "node,theta,z_m\n",
+                "nodes.csv line 1: header must be `node,theta_deg,z_m`, found `node,theta,z_m`",
+            ),
+            (
+                "node,theta_deg,z_m\n1,0,0\n2,120,0\n4,240,0\n",
+                "nodes.csv line 4: node 4 outside the matrix rows 1…3",
+            ),
+            (
+                "node,theta_deg,z_m\n1,0,0\n2,120,0\n2,240,0\n",
+                "nodes.csv line 4: node 2 repeats line 3",
+            ),
+            (
+                "node,theta_deg,z_m\n1,0,0\n-2,120,0\n3,240,0\n",
+                "nodes.csv line 3: node `-2` is not a row number",
+            ),
+            (
+                "node,theta_deg,z_m\n1,0,0\n2,inf,0\n3,240,0\n",
+                "nodes.csv line 3: theta_deg `inf` is not finite",
+            ),
+            (
+                "# FE export\nnode,theta_deg,z_m\n1,0,0\n2,120\n3,240,0\n",
+                "nodes.csv line 4: 2 fields, expected 3 (node,theta_deg,z_m)",
+            ),
+            (
+                "node,theta_deg,z_m\n1,0,0\n2,120,0\n",
+                "c.mtx: 3 × 3 matrix but nodes.csv has 2 nodes",
+            ),
+        ];
+        for (nodes, expected) in cases {
+            assert_eq!(message(matrix, nodes), expected);
+        }
+    }
+
+    #[test]
+    fn film_node_outside_the_fe_cover_is_named() {
+        let c = synthetic();
+        // A 30 mm wide film on nodes spanning 20 mm.
+        let wide = Grid::new(24, 5, 0.03 / R, AxialBoundary::Ambient).unwrap();
+        assert_eq!(
+            c.interpolation(&wide, R).unwrap_err().to_string(),
+            format!(
+                "{}/tests/data/elastic/synthetic_nodes.csv: film node θ = 0.0°, z = -15.0 mm lies outside the FE node cover",
+                env!("CARGO_MANIFEST_DIR")
+            )
+        );
+    }
+
+    #[test]
+    fn film_matrix_is_symmetric_and_matches_at_coinciding_nodes() {
+        let c = synthetic();
+        let grid = film_grid();
+        let map = c.interpolation(&grid, R).unwrap();
+        let film = c.film_matrix(&map);
+        let n = map.n_film();
+        for k in 0..n {
+            for l in 0..k {
+                assert_eq!(film[k * n + l], film[l * n + k]);
+            }
+        }
+        // Film node (0, j) coincides with FE node j (θ = 0, same z).
+        for j in 0..5 {
+            for jj in 0..5 {
+                let expected = c.matrix()[j * 65 + jj];
+                assert!((film[j * n + jj] - expected).abs() < 1e-12 * expected);
+            }
+        }
+    }
 }

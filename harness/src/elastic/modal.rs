@@ -92,7 +92,9 @@ impl ModalBasis {
             return Err(ElasticDataError::file(
                 file,
                 format!(
-                    "not positive semidefinite: eigenvalue {smallest:e} m/N (largest {largest:e})"
+                    "not positive semidefinite: eigenvalue {} m/N (largest {})",
+                    short(smallest),
+                    short(largest)
                 ),
             ));
         }
@@ -163,6 +165,21 @@ impl ModalBasis {
     }
 }
 
+/// `x` in scientific notation with at most four significant digits
+/// (`-3.1e-12`, `4.2e-9`).
+fn short(x: f64) -> String {
+    let text = format!("{x:.3e}");
+    match text.split_once('e') {
+        Some((mantissa, exponent)) if mantissa.contains('.') => {
+            format!(
+                "{}e{exponent}",
+                mantissa.trim_end_matches('0').trim_end_matches('.')
+            )
+        }
+        _ => text,
+    }
+}
+
 /// The film-grid compliance of `compliance` (decomposed as `basis`) on the
 /// film grid of `interpolation`, kept as `reduction` asks.
 ///
@@ -217,4 +234,133 @@ pub fn truncation_errors(
             (m, if full > 0.0 { error / full } else { 0.0 })
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::elastic::import::tests::{film_grid, synthetic};
+
+    const R: f64 = 0.025;
+
+    fn frobenius(a: &[f64]) -> f64 {
+        a.iter().map(|v| v * v).sum::<f64>().sqrt()
+    }
+
+    /// `Ψ Λ Ψᵀ` dense, row-major.
+    fn assemble(shapes: &[f64], values: &[f64], n_film: usize) -> Vec<f64> {
+        let mut c = vec![0.0; n_film * n_film];
+        for (m, lambda) in values.iter().enumerate() {
+            let psi = &shapes[m * n_film..(m + 1) * n_film];
+            for k in 0..n_film {
+                for l in 0..n_film {
+                    c[k * n_film + l] += lambda * psi[k] * psi[l];
+                }
+            }
+        }
+        c
+    }
+
+    fn parts() -> (FeCompliance, ModalBasis, Interpolation) {
+        let c = synthetic();
+        let basis = ModalBasis::new(&c).unwrap();
+        let map = c.interpolation(&film_grid(), R).unwrap();
+        (c, basis, map)
+    }
+
+    #[test]
+    fn all_modes_reproduce_full() {
+        let (c, basis, map) = parts();
+        let FilmCompliance::Full(full) =
+            film_compliance(&c, &basis, &map, Reduction::Full).unwrap()
+        else {
+            panic!("full")
+        };
+        let FilmCompliance::Modal { shapes, values } =
+            film_compliance(&c, &basis, &map, Reduction::Modes(65)).unwrap()
+        else {
+            panic!("modal")
+        };
+        assert!(values.windows(2).all(|w| w[0] >= w[1]));
+        let modal = assemble(&shapes, &values, map.n_film());
+        let diff: Vec<f64> = modal.iter().zip(&full).map(|(a, b)| a - b).collect();
+        assert!(frobenius(&diff) < 1e-12 * frobenius(&full));
+    }
+
+    #[test]
+    fn truncation_error_decreases_and_matches_the_dense_difference() {
+        let (c, basis, map) = parts();
+        let counts = [1, 2, 4, 8, 16, 32, 65];
+        let table = truncation_errors(&basis, &map, &counts);
+        println!("m    ‖C_m − C_full‖_F / ‖C_full‖_F");
+        for (m, e) in &table {
+            println!("{m:<4} {e:.3e}");
+        }
+        assert!(table.windows(2).all(|w| w[1].1 < w[0].1));
+        assert!(table[6].1 < 1e-7);
+        let full = c.film_matrix(&map);
+        let FilmCompliance::Modal { shapes, values } =
+            film_compliance(&c, &basis, &map, Reduction::Modes(4)).unwrap()
+        else {
+            panic!("modal")
+        };
+        let diff: Vec<f64> = assemble(&shapes, &values, map.n_film())
+            .iter()
+            .zip(&full)
+            .map(|(a, b)| a - b)
+            .collect();
+        let direct = frobenius(&diff) / frobenius(&full);
+        assert!(
+            (direct - table[2].1).abs() < 1e-9 * direct,
+            "{direct} vs {}",
+            table[2].1
+        );
+    }
+
+    #[test]
+    fn energy_fraction_keeps_the_fewest_modes() {
+        let (_, basis, _) = parts();
+        let m = basis.mode_count(Reduction::Energy(0.99)).unwrap();
+        let total: f64 = basis.values().iter().sum();
+        let kept = |m: usize| basis.values()[..m].iter().sum::<f64>();
+        assert!(kept(m) >= 0.99 * total && kept(m - 1) < 0.99 * total);
+        let all = basis.mode_count(Reduction::Energy(1.0)).unwrap();
+        assert!(all > m && all <= 65);
+        assert_eq!(
+            basis
+                .mode_count(Reduction::Energy(0.0))
+                .unwrap_err()
+                .to_string(),
+            format!(
+                "{}: energy fraction 0 outside (0, 1]",
+                synthetic().matrix_file()
+            )
+        );
+        assert!(basis.mode_count(Reduction::Modes(66)).is_err());
+        assert!(basis.mode_count(Reduction::Modes(0)).is_err());
+    }
+
+    #[test]
+    fn indefinite_and_non_symmetric_matrices_are_rejected() {
+        let nodes = "node,theta_deg,z_m\n1,0,0\n2,180,0\n";
+        let indefinite = "%%MatrixMarket matrix coordinate real symmetric\n2 2 3\n1 1 1e-9\n2 1 2e-9\n2 2 1e-9\n";
+        let c = FeCompliance::parse(indefinite, "c.mtx", nodes, "nodes.csv").unwrap();
+        let message = ModalBasis::new(&c).unwrap_err().to_string();
+        assert_eq!(
+            message,
+            "c.mtx: not positive semidefinite: eigenvalue -1e-9 m/N (largest 3e-9)"
+        );
+        let non_symmetric =
+            "%%MatrixMarket matrix array real general\n2 2\n1e-9\n2e-9\n2.1e-9\n1e-9\n";
+        assert_eq!(
+            FeCompliance::parse(non_symmetric, "c.mtx", nodes, "nodes.csv")
+                .unwrap_err()
+                .to_string(),
+            "c.mtx: matrix is not symmetric: C(1, 2) = 2.1e-9 vs C(2, 1) = 2e-9 (tolerance 1e-8 of max |C| = 2.1e-9)"
+        );
+        // Semidefinite within the tolerance passes: rank one.
+        let rank_one = "%%MatrixMarket matrix coordinate real symmetric\n2 2 3\n1 1 1e-9\n2 1 1e-9\n2 2 1e-9\n";
+        let c = FeCompliance::parse(rank_one, "c.mtx", nodes, "nodes.csv").unwrap();
+        assert_eq!(ModalBasis::new(&c).unwrap().values()[1], 0.0);
+    }
 }
