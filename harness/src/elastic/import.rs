@@ -33,6 +33,14 @@
 //! ```
 //!
 //! symmetric and positive semidefinite whenever `C_fe` is.
+//!
+//! **Inertia loads.** A CSV with header `crank_deg,node,force_n` gives, per
+//! crank angle, radial nodal forces on the FE nodes (N, the sense of the
+//! film forces: positive pushes the bore surface outwards; nodes numbered
+//! as in the node file; nodes a crank angle leaves out carry no load), as
+//! seed 000 adds the rod's distributed inertia. Each set gives the film
+//! displacement `δ_inertia(φ_s) = I C_fe f(φ_s)`; in between, `δ_inertia` is
+//! linear in φ, periodic over 720° ([`InertiaDisplacements::at_into`]).
 
 use super::mapping::{Interpolation, MapError, SurfacePoint};
 use bigend_kernel::grid::Grid;
@@ -93,6 +101,7 @@ pub struct FeCompliance {
     matrix: Vec<f64>,
     nodes: Vec<SurfacePoint>,
     node_lines: Vec<usize>,
+    node_base: usize,
 }
 
 impl FeCompliance {
@@ -134,7 +143,7 @@ impl FeCompliance {
                 ),
             ));
         }
-        let (nodes, node_lines) = order_nodes(&records, nodes_file)?;
+        let (nodes, node_lines, node_base) = order_nodes(&records, nodes_file)?;
         let matrix = file.into_dense(matrix_file)?;
         check_symmetric(&matrix, nodes.len(), matrix_file)?;
         Ok(Self {
@@ -143,6 +152,7 @@ impl FeCompliance {
             matrix: symmetrised(&matrix, nodes.len()),
             nodes,
             node_lines,
+            node_base,
         })
     }
 
@@ -213,6 +223,141 @@ impl FeCompliance {
             }
         }
         film
+    }
+}
+
+impl FeCompliance {
+    /// Reads distributed inertia loads on the FE nodes (module docs) and
+    /// turns them into film-grid displacements with `interpolation`.
+    ///
+    /// # Errors
+    /// [`ElasticDataError`] naming the file and line of the first problem.
+    ///
+    /// # Panics
+    /// If `interpolation` was not built from these nodes.
+    pub fn read_inertia_loads(
+        &self,
+        path: &Path,
+        interpolation: &Interpolation,
+    ) -> Result<InertiaDisplacements, ElasticDataError> {
+        let file = path.display().to_string();
+        self.parse_inertia_loads(&read_text(path, &file)?, &file, interpolation)
+    }
+
+    /// [`FeCompliance::read_inertia_loads`] on the file's contents; `file`
+    /// names it in messages.
+    ///
+    /// # Errors
+    /// [`ElasticDataError`] naming the file and line of the first problem.
+    ///
+    /// # Panics
+    /// If `interpolation` was not built from these nodes.
+    pub fn parse_inertia_loads(
+        &self,
+        text: &str,
+        file: &str,
+        interpolation: &Interpolation,
+    ) -> Result<InertiaDisplacements, ElasticDataError> {
+        let n = self.len();
+        let records = csv_records(text, file, &["crank_deg", "node", "force_n"])?;
+        let mut loads = Vec::with_capacity(records.len());
+        for (line, record) in &records {
+            let crank = finite_field(record, 0, "crank_deg", file, *line)?.rem_euclid(720.0);
+            let text = record.get(1).unwrap_or("");
+            let row = text
+                .parse::<usize>()
+                .ok()
+                .and_then(|number| number.checked_sub(self.node_base))
+                .filter(|&row| row < n)
+                .ok_or_else(|| {
+                    ElasticDataError::line(
+                        file,
+                        *line,
+                        format!(
+                            "node `{text}` is not one of the matrix rows {}…{}",
+                            self.node_base,
+                            n - 1 + self.node_base
+                        ),
+                    )
+                })?;
+            let force = finite_field(record, 2, "force_n", file, *line)?;
+            loads.push((crank, row, force, *line));
+        }
+        if loads.is_empty() {
+            return Err(ElasticDataError::file(file, "no load lines"));
+        }
+        loads.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.3.cmp(&b.3)));
+        if let Some(w) = loads
+            .windows(2)
+            .find(|w| (w[0].0, w[0].1) == (w[1].0, w[1].1))
+        {
+            return Err(ElasticDataError::line(
+                file,
+                w[1].3,
+                format!(
+                    "node {} at crank angle {}° repeats line {} (angles modulo 720°)",
+                    w[1].1 + self.node_base,
+                    w[1].0,
+                    w[0].3
+                ),
+            ));
+        }
+        let mut angles_deg = Vec::new();
+        let mut fields = Vec::new();
+        for group in loads.chunk_by(|a, b| a.0 == b.0) {
+            let mut force = vec![0.0; n];
+            group.iter().for_each(|&(_, row, f, _)| force[row] = f);
+            angles_deg.push(group[0].0);
+            fields.push(interpolation.apply(&self.times(&force)));
+        }
+        Ok(InertiaDisplacements { angles_deg, fields })
+    }
+
+    /// The FE displacements `C f` of the nodal forces `f`.
+    fn times(&self, force: &[f64]) -> Vec<f64> {
+        self.matrix
+            .chunks_exact(self.len())
+            .map(|row| row.iter().zip(force).map(|(c, f)| c * f).sum())
+            .collect()
+    }
+}
+
+/// Film-grid displacements of distributed inertia loads, `I C_fe f(φ)` (m,
+/// film node order), at the crank angles of the load file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InertiaDisplacements {
+    angles_deg: Vec<f64>,
+    fields: Vec<Vec<f64>>,
+}
+
+impl InertiaDisplacements {
+    /// The crank angles of the load sets (deg, in `[0, 720)`, increasing).
+    pub fn angles_deg(&self) -> &[f64] {
+        &self.angles_deg
+    }
+
+    /// Writes `δ_inertia(φ)` at crank angle `crank_deg` (any real, periodic
+    /// over 720°) into `out`: linear in φ between the neighbouring load sets,
+    /// across 720° ≡ 0° too; constant for a single set.
+    ///
+    /// # Panics
+    /// If `out` is not one value per film node.
+    pub fn at_into(&self, crank_deg: f64, out: &mut [f64]) {
+        let angles = &self.angles_deg;
+        let phi = crank_deg.rem_euclid(720.0);
+        let hi = angles.partition_point(|&a| a <= phi);
+        let lo = if hi == 0 { angles.len() - 1 } else { hi - 1 };
+        let hi = hi % angles.len();
+        let span = (angles[hi] - angles[lo]).rem_euclid(720.0);
+        let t = if span > 0.0 {
+            (phi - angles[lo]).rem_euclid(720.0) / span
+        } else {
+            0.0
+        };
+        assert_eq!(out.len(), self.fields[lo].len(), "one value per film node");
+        for ((o, a), b) in out.iter_mut().zip(&self.fields[lo]).zip(&self.fields[hi]) {
+            *o = (1.0 - t) * a + t * b;
+        }
     }
 }
 
@@ -348,12 +493,13 @@ pub(crate) fn finite_field(
     }
 }
 
-/// The nodes in matrix-row order, with their lines, checking that every row
-/// has exactly one line (`records.len()` equals the matrix size).
+/// The nodes in matrix-row order, with their lines and the numbering base
+/// (0 or 1), checking that every row has exactly one line (`records.len()`
+/// equals the matrix size).
 fn order_nodes(
     records: &[(usize, csv::StringRecord)],
     file: &str,
-) -> Result<(Vec<SurfacePoint>, Vec<usize>), ElasticDataError> {
+) -> Result<(Vec<SurfacePoint>, Vec<usize>, usize), ElasticDataError> {
     let n = records.len();
     let mut numbers = Vec::with_capacity(n);
     for (line, record) in records {
@@ -393,7 +539,8 @@ fn order_nodes(
         }
     }
     // n lines, n rows, no row twice: every row is filled.
-    Ok(slots.into_iter().flatten().unzip())
+    let (nodes, lines) = slots.into_iter().flatten().unzip();
+    Ok((nodes, lines, base))
 }
 
 /// Storage of a Matrix Market file.
@@ -924,5 +1071,58 @@ pub(crate) mod tests {
                 assert!((film[j * n + jj] - expected).abs() < 1e-12 * expected);
             }
         }
+    }
+
+    #[test]
+    fn inertia_loads_interpolate_periodically_in_crank_angle() {
+        let c = synthetic();
+        let map = c.interpolation(&film_grid(), R).unwrap();
+        let text = "crank_deg,node,force_n\n0,33,100\n360,33,200\n360,1,-50\n-20,33,-10\n";
+        let loads = c.parse_inertia_loads(text, "inertia.csv", &map).unwrap();
+        assert_eq!(loads.angles_deg(), &[0.0, 360.0, 700.0]);
+        let delta = |phi: f64| {
+            let mut out = vec![0.0; map.n_film()];
+            loads.at_into(phi, &mut out);
+            out
+        };
+        let field = |f33: f64, f1: f64| {
+            let mut f = vec![0.0; 65];
+            (f[32], f[0]) = (f33, f1);
+            map.apply(&c.times(&f))
+        };
+        let close = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-15);
+        assert!(close(&delta(0.0), &field(100.0, 0.0)));
+        assert!(close(&delta(180.0), &field(150.0, -25.0)));
+        assert!(close(&delta(1430.0), &field(45.0, 0.0)));
+        assert!(delta(180.0).iter().any(|&d| d > 1e-8));
+    }
+
+    #[test]
+    fn inertia_load_errors_name_the_line() {
+        let c = synthetic();
+        let map = c.interpolation(&film_grid(), R).unwrap();
+        let message = |text: &str| {
+            c.parse_inertia_loads(text, "inertia.csv", &map)
+                .unwrap_err()
+                .to_string()
+        };
+        let h = "crank_deg,node,force_n\n";
+        assert_eq!(
+            message(&format!("{h}0,66,1\n")),
+            "inertia.csv line 2: node `66` is not one of the matrix rows 1…65"
+        );
+        assert_eq!(
+            message(&format!("{h}0,0,1\n")),
+            "inertia.csv line 2: node `0` is not one of the matrix rows 1…65"
+        );
+        assert_eq!(
+            message(&format!("{h}0,3,1\n720,3,2\n")),
+            "inertia.csv line 3: node 3 at crank angle 0° repeats line 2 (angles modulo 720°)"
+        );
+        assert_eq!(
+            message(&format!("{h}0,3,NaN\n")),
+            "inertia.csv line 2: force_n `NaN` is not finite"
+        );
+        assert_eq!(message(h), "inertia.csv: no load lines");
     }
 }

@@ -83,8 +83,9 @@ pub enum MapError {
         /// Points needed (2 at one axial position, 3 otherwise).
         needed: usize,
     },
-    /// The points span no triangle, or the triangulation failed.
-    #[error("the points span no triangle to interpolate on")]
+    /// The points cannot be triangulated (they span no triangle, or a
+    /// coordinate is beyond the range the triangulation accepts, ~1e60).
+    #[error("the points cannot be triangulated (no triangle, or a coordinate beyond ~1e60)")]
     Degenerate,
     /// A film node lies outside the points' cover.
     #[error("film node θ = {theta_deg:.1}°, z = {z_mm:.1} mm lies outside the cover of the points")]
@@ -223,7 +224,18 @@ fn to_plane(points: &[SurfacePoint], radius_m: f64) -> Result<Vec<Plane>, MapErr
                 return Err(MapError::NonFinite { index });
             }
             let theta = p.theta_deg.rem_euclid(360.0).to_radians();
-            Ok([if theta < TAU { theta } else { 0.0 }, p.z_m / radius_m])
+            // The triangulation rejects nonzero magnitudes below ~1.8e-43: flush them.
+            let flush = |v: f64| {
+                if v.abs() < spade::MIN_ALLOWED_VALUE {
+                    0.0
+                } else {
+                    v
+                }
+            };
+            Ok([
+                flush(if theta < TAU { theta } else { 0.0 }),
+                flush(p.z_m / radius_m),
+            ])
         })
         .collect()
 }
@@ -411,8 +423,8 @@ mod tests {
         points
     }
 
-    /// A field linear in z and in cos/sin-free θ within one period is
-    /// reproduced where it is linear: here a field linear in z only.
+    /// Linear interpolation reproduces a field linear in z exactly; every
+    /// row sums to one and has at most three nonzeros.
     #[test]
     fn reproduces_fields_linear_in_z_and_constants() {
         let points = scattered();
@@ -542,5 +554,18 @@ mod tests {
             Interpolation::new(&[p(0.0, 0.0), p(1.0, 0.0)], &g, -1.0),
             Err(MapError::Radius(-1.0))
         );
+        assert_eq!(
+            Interpolation::new(&[p(0.0, -L), p(120.0, L), p(240.0, 1e70)], &g, R),
+            Err(MapError::Degenerate)
+        );
+        // Magnitudes below the triangulation's range are flushed to zero.
+        let tiny = [
+            p(1e-60, -L),
+            p(120.0, L),
+            p(240.0, -L),
+            p(240.0, 1e-300),
+            p(0.0, L),
+        ];
+        assert!(Interpolation::new(&tiny, &g, R).is_ok());
     }
 }

@@ -21,11 +21,12 @@
 //! truncation error on the film grid is
 //!
 //! ```text
-//! e_m = ‖C_m − C_N‖_F / ‖C_N‖_F,   ‖Σ_{k,l∈S} ...‖_F² = Σ_{k,l∈S} λ_k λ_l G_kl²,   G = Ψ_Nᵀ Ψ_N,
+//! e_m = ‖C_m − C_N‖_F / ‖C_N‖_F,
+//! ‖Σ_{k∈S} λ_k ψ_k ψ_kᵀ‖_F² = Σ_{k,l∈S} λ_k λ_l G_kl²,   G = Ψ_Nᵀ Ψ_N,
 //! ```
 //!
-//! (the tail `S = {m+1 … N}` for the numerator, all modes for the
-//! denominator), so one Gram matrix gives the whole table.
+//! with `S = {m+1 … N}` for the numerator and all modes for the
+//! denominator, so one Gram matrix gives the whole table.
 
 use super::import::{ElasticDataError, FeCompliance};
 use super::mapping::Interpolation;
