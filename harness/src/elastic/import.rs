@@ -611,7 +611,10 @@ fn parse_matrix_market(text: &str, file: &str) -> Result<MatrixFile, ElasticData
     }
     let stored = match layout {
         Layout::Coordinate => Some(numbers[2]),
-        Layout::Array if symmetric => rows.checked_mul(rows + 1).map(|v| v / 2),
+        Layout::Array if symmetric => rows
+            .checked_add(1)
+            .and_then(|r| r.checked_mul(rows))
+            .map(|v| v / 2),
         Layout::Array => rows.checked_mul(rows),
     }
     .ok_or_else(|| {
@@ -982,6 +985,13 @@ pub(crate) mod tests {
         assert_eq!(
             message(
                 "%%MatrixMarket matrix array real general\n18446744073709551615 18446744073709551615\n",
+                NODES
+            ),
+            "c.mtx line 2: 18446744073709551615 × 18446744073709551615 is too large"
+        );
+        assert_eq!(
+            message(
+                "%%MatrixMarket matrix array real symmetric\n18446744073709551615 18446744073709551615\n",
                 NODES
             ),
             "c.mtx line 2: 18446744073709551615 × 18446744073709551615 is too large"

@@ -37,7 +37,8 @@
 //! **One dimension.** When all points share one axial position (within the
 //! tolerance) the data are taken as uniform in `z`, e.g. a measured
 //! circumferential profile: linear interpolation in `θ` only, periodic over
-//! 360°, between the two neighbouring points in angle (two nonzeros).
+//! 360°, between the two neighbouring points in angle (two nonzeros); two
+//! points at one angle are then duplicates.
 
 use bigend_kernel::grid::Grid;
 use core::f64::consts::{PI, TAU};
@@ -275,6 +276,14 @@ fn rows_along_theta(plane: &[Plane], nodes: &[Plane]) -> Result<Vec<Row>, MapErr
     let mut order: Vec<usize> = (0..plane.len()).collect();
     order.sort_by(|&a, &b| plane[a][0].total_cmp(&plane[b][0]));
     let angles: Vec<f64> = order.iter().map(|&p| plane[p][0]).collect();
+    // Uniform in z: two points at one angle are at the same place.
+    if let Some(k) = angles.windows(2).position(|w| w[0] == w[1]) {
+        let (a, b) = (order[k], order[k + 1]);
+        return Err(MapError::Duplicate {
+            first: a.min(b),
+            second: a.max(b),
+        });
+    }
     Ok(nodes
         .iter()
         .map(|node| {
@@ -531,6 +540,13 @@ mod tests {
         );
         assert_eq!(
             Interpolation::new(&[p(0.0, 0.0), p(10.0, 0.0), p(360.0, 0.0)], &g, R),
+            Err(MapError::Duplicate {
+                first: 0,
+                second: 2
+            })
+        );
+        assert_eq!(
+            Interpolation::new(&[p(0.0, 0.0), p(90.0, 0.0), p(0.0, 1e-15)], &g, R),
             Err(MapError::Duplicate {
                 first: 0,
                 second: 2
