@@ -3,7 +3,8 @@
 //! **Matrix.** An `N × N` compliance `C_fe` (m/N) over FE surface nodes:
 //! entry `C_ij` is the radial displacement of node `i` (positive opens the
 //! gap) under a unit radial force on node `j`. The file is Matrix Market,
-//! `%%MatrixMarket matrix {coordinate|array} {real|integer} {general|symmetric}`;
+//! `%%MatrixMarket matrix {coordinate|array} {real|integer} {general|symmetric}`
+//! (keywords in any case; a UTF-8 byte-order mark is skipped in all files);
 //! symmetric files store the lower triangle (`i ≥ j`), array files store
 //! values column by column; entries a coordinate file leaves out are zero,
 //! an entry given twice is an error; `%` lines and blank lines are skipped.
@@ -412,7 +413,7 @@ pub(crate) fn csv_records(
         .flexible(true)
         .trim(csv::Trim::All)
         .comment(Some(b'#'))
-        .from_reader(text.as_bytes());
+        .from_reader(without_bom(text).as_bytes());
     let mut records = Vec::new();
     let mut header_seen = false;
     for result in reader.records() {
@@ -456,6 +457,11 @@ pub(crate) fn csv_records(
         return Err(ElasticDataError::file(file, "empty file: no header"));
     }
     Ok(records)
+}
+
+/// `text` without a leading UTF-8 byte-order mark.
+fn without_bom(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
 }
 
 /// A CSV reader error as one line.
@@ -579,6 +585,7 @@ fn data_lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
 
 /// Parses a square real Matrix Market file (module docs).
 fn parse_matrix_market(text: &str, file: &str) -> Result<MatrixFile, ElasticDataError> {
+    let text = without_bom(text);
     let (layout, symmetric) = parse_header(text.lines().next().unwrap_or(""), file)?;
     let mut lines = data_lines(text);
     let (size_line, size) = lines
@@ -668,7 +675,7 @@ fn parse_header(header: &str, file: &str) -> Result<(Layout, bool), ElasticDataE
             )));
         }
     };
-    if !matches!(words[3], "real" | "integer" | "double") {
+    if !matches!(words[3], "real" | "integer") {
         return Err(bad(&format!("field `{}`: a compliance is real", words[3])));
     }
     let symmetric = match words[4] {
@@ -894,8 +901,8 @@ pub(crate) mod tests {
         let general = "%%MatrixMarket matrix coordinate real general\n3 3 7\n1 1 4\n1 2 1\n2 1 1\n2 2 5\n2 3 2\n3 2 2\n3 3 6\n";
         let array = "%%MatrixMarket matrix array real general\n3 3\n4\n1\n0\n1\n5\n2\n0\n2\n6\n";
         let array_symmetric =
-            "%%MATRIXMARKET matrix array real symmetric\n\n3 3\n4 1 0\n5 2\n6.0D0\n";
-        let nodes = "node,theta_deg,z_m\n2,120,0\n0,0,0\n1,240,0\n";
+            "\u{feff}%%MATRIXMARKET matrix array real symmetric\n\n3 3\n4 1 0\n5 2\n6.0D0\n";
+        let nodes = "\u{feff}node,theta_deg,z_m\n2,120,0\n0,0,0\n1,240,0\n";
         let read = |m: &str| FeCompliance::parse(m, "c.mtx", nodes, "nodes.csv").unwrap();
         let reference = read(symmetric);
         assert_eq!(
