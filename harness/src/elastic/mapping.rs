@@ -508,6 +508,28 @@ mod tests {
     }
 
     #[test]
+    fn nodes_within_the_tolerance_of_the_cover_are_projected() {
+        // Points end 1e-11 m inside the edges (tolerance: 1e-9 · 2π R ≈ 1.6e-10 m).
+        let inset = 1e-11;
+        let points: Vec<SurfacePoint> = (0..8)
+            .flat_map(|i| {
+                [-L / 2.0 + inset, L / 2.0 - inset].map(|z| SurfacePoint {
+                    theta_deg: 45.0 * i as f64,
+                    z_m: z,
+                })
+            })
+            .collect();
+        let map = Interpolation::new(&points, &grid(), R).unwrap();
+        let field: Vec<f64> = points.iter().map(|p| f64::from(p.z_m > 0.0)).collect();
+        let film = map.apply(&field);
+        let g = grid();
+        for i in 0..g.n_theta() {
+            assert_eq!(film[g.index(i, 0)], 0.0);
+            assert_eq!(film[g.index(i, g.n_z() - 1)], 1.0);
+        }
+    }
+
+    #[test]
     fn one_axial_position_means_uniform_in_z() {
         let points: Vec<SurfacePoint> = (0..6)
             .map(|i| SurfacePoint {

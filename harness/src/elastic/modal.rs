@@ -285,7 +285,9 @@ mod tests {
         assert!(values.windows(2).all(|w| w[0] >= w[1]));
         let modal = assemble(&shapes, &values, map.n_film());
         let diff: Vec<f64> = modal.iter().zip(&full).map(|(a, b)| a - b).collect();
-        assert!(frobenius(&diff) < 1e-12 * frobenius(&full));
+        let relative = frobenius(&diff) / frobenius(&full);
+        println!("all 65 modes vs I C Iᵀ: {relative:.1e}");
+        assert!(relative < 1e-12);
     }
 
     #[test]
