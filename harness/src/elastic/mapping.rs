@@ -30,19 +30,28 @@
 //! of the points is the convex hull of the points and their copies. A film
 //! node outside it by more than [`COVER_TOLERANCE`] times the bearing size
 //! `max(2π R, L)` is an error; one within the tolerance takes the weights of
-//! its projection onto the nearest hull edge. The hull is convex: a node set
-//! with a hole or a circumferential gap is interpolated linearly across it.
-//! A node set all at one angle is, through its periodic copies, uniform in `θ`.
+//! its projection onto the nearest hull edge. Points that leave a
+//! circumferential gap (an FE model of one shell only) are caught by the
+//! angular extent of the triangles: a film node in a triangle (or on an
+//! edge) spanning [`MAX_GAP_DEG`] = 180° or more in θ lies outside the cover.
+//! Smaller holes are interpolated linearly across. A node set all at one
+//! angle is, through its periodic copies, uniform in `θ`.
 //!
 //! **One dimension.** When all points share one axial position (within the
 //! tolerance) the data are taken as uniform in `z`, e.g. a measured
 //! circumferential profile: linear interpolation in `θ` only, periodic over
 //! 360°, between the two neighbouring points in angle (two nonzeros); two
-//! points at one angle are then duplicates.
+//! points at one angle are then duplicates, and neighbours 180° or more
+//! apart leave a gap (outside the cover) between them.
 
 use bigend_kernel::grid::Grid;
-use core::f64::consts::{PI, TAU};
+use core::f64::consts::TAU;
 use spade::{DelaunayTriangulation, HasPosition, Point2, PositionInTriangulation, Triangulation};
+
+/// Angular extent (deg) of a triangle (or, at one z, an interval between
+/// neighbouring points) from which the data count as leaving a circumferential
+/// gap: a film node inside it lies outside the cover.
+pub const MAX_GAP_DEG: f64 = 180.0;
 
 /// Relative distance (to the bearing size `max(2π R, L)`) by which a film
 /// node may lie outside the points' cover and still be interpolated.
@@ -153,7 +162,7 @@ impl Interpolation {
                 (lo.min(p[1]), hi.max(p[1]))
             });
         let rows = if z_max - z_min <= tolerance {
-            rows_along_theta(&plane, &nodes)?
+            rows_along_theta(&plane, &nodes, radius_m)?
         } else {
             rows_on_triangulation(&plane, &nodes, tolerance, radius_m)?
         };
@@ -266,7 +275,7 @@ fn film_nodes(grid: &Grid<f64>) -> Vec<Plane> {
 }
 
 /// Rows of periodic linear interpolation in θ (all points at one z).
-fn rows_along_theta(plane: &[Plane], nodes: &[Plane]) -> Result<Vec<Row>, MapError> {
+fn rows_along_theta(plane: &[Plane], nodes: &[Plane], radius_m: f64) -> Result<Vec<Row>, MapError> {
     if plane.len() < 2 {
         return Err(MapError::TooFewPoints {
             count: plane.len(),
@@ -284,7 +293,7 @@ fn rows_along_theta(plane: &[Plane], nodes: &[Plane]) -> Result<Vec<Row>, MapErr
             second: a.max(b),
         });
     }
-    Ok(nodes
+    nodes
         .iter()
         .map(|node| {
             // First point at or after the node's angle (periodically).
@@ -293,9 +302,13 @@ fn rows_along_theta(plane: &[Plane], nodes: &[Plane]) -> Result<Vec<Row>, MapErr
             let hi = hi % angles.len();
             let span = (angles[hi] - angles[lo]).rem_euclid(TAU);
             let t = (node[0] - angles[lo]).rem_euclid(TAU) / span;
-            ([order[lo], order[hi], 0], [1.0 - t, t, 0.0])
+            if span < MAX_GAP_DEG.to_radians() || t == 0.0 {
+                Ok(([order[lo], order[hi], 0], [1.0 - t, t, 0.0]))
+            } else {
+                Err(outside(*node, radius_m))
+            }
         })
-        .collect())
+        .collect()
 }
 
 /// Rows of barycentric interpolation on the Delaunay triangulation of the
@@ -336,39 +349,59 @@ fn locate(
     tolerance: f64,
     radius_m: f64,
 ) -> Result<Row, MapError> {
-    match triangulation.locate(Point2::new(node[0], node[1])) {
-        PositionInTriangulation::OnVertex(v) => Ok((
-            [triangulation.vertex(v).data().point, 0, 0],
-            [1.0, 0.0, 0.0],
-        )),
+    let (row, extent) = match triangulation.locate(Point2::new(node[0], node[1])) {
+        PositionInTriangulation::OnVertex(v) => {
+            let point = triangulation.vertex(v).data().point;
+            (([point, 0, 0], [1.0, 0.0, 0.0]), 0.0)
+        }
         PositionInTriangulation::OnEdge(e) => {
             let [a, b] = triangulation.directed_edge(e).vertices().map(|v| *v.data());
-            Ok(edge_row(a, b, node).0)
+            (edge_row(a, b, node).0, theta_extent(&[a, b]))
         }
         PositionInTriangulation::OnFace(f) => {
             let [a, b, c] = triangulation.face(f).vertices().map(|v| *v.data());
-            Ok(barycentric_row(a, b, c, node))
+            (barycentric_row(a, b, c, node), theta_extent(&[a, b, c]))
         }
         PositionInTriangulation::OutsideOfConvexHull(_) => {
-            let (row, distance) = triangulation
+            let (row, distance, extent) = triangulation
                 .convex_hull()
                 .map(|e| {
                     let [a, b] = e.vertices().map(|v| *v.data());
-                    edge_row(a, b, node)
+                    let (row, distance) = edge_row(a, b, node);
+                    (row, distance, theta_extent(&[a, b]))
                 })
                 .min_by(|x, y| x.1.total_cmp(&y.1))
                 .ok_or(MapError::Degenerate)?;
-            if distance <= tolerance {
-                Ok(row)
-            } else {
-                Err(MapError::OutsideCover {
-                    theta_deg: node[0] * 180.0 / PI,
-                    z_mm: node[1] * radius_m * 1e3,
-                })
+            if distance > tolerance {
+                return Err(outside(node, radius_m));
             }
+            (row, extent)
         }
-        PositionInTriangulation::NoTriangulation => Err(MapError::Degenerate),
+        PositionInTriangulation::NoTriangulation => return Err(MapError::Degenerate),
+    };
+    if extent < MAX_GAP_DEG.to_radians() {
+        Ok(row)
+    } else {
+        Err(outside(node, radius_m))
     }
+}
+
+/// The error of the film node `node` outside the cover.
+fn outside(node: Plane, radius_m: f64) -> MapError {
+    MapError::OutsideCover {
+        theta_deg: node[0].to_degrees(),
+        z_mm: node[1] * radius_m * 1e3,
+    }
+}
+
+/// The angular extent (rad) of a triangle or an edge in the unrolled plane.
+fn theta_extent(vertices: &[Vertex]) -> f64 {
+    let (lo, hi) = vertices
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v.at[0]), hi.max(v.at[0]))
+        });
+    hi - lo
 }
 
 /// Barycentric weights of `p` in triangle `(a, b, c)`.
@@ -530,6 +563,37 @@ mod tests {
     }
 
     #[test]
+    fn a_circumferential_gap_is_outside_the_cover() {
+        // The rod shell only (−90°…90°), on the two edges.
+        let shell: Vec<SurfacePoint> = (0..5)
+            .flat_map(|i| {
+                [-L / 2.0, L / 2.0].map(|z| SurfacePoint {
+                    theta_deg: -90.0 + 45.0 * i as f64,
+                    z_m: z,
+                })
+            })
+            .collect();
+        assert_eq!(
+            Interpolation::new(&shell, &grid(), R)
+                .unwrap_err()
+                .to_string(),
+            "film node θ = 105.0°, z = -10.0 mm lies outside the cover of the points"
+        );
+        let ring: Vec<SurfacePoint> = [0.0, 90.0, 270.0]
+            .map(|t| SurfacePoint {
+                theta_deg: t,
+                z_m: 0.0,
+            })
+            .to_vec();
+        assert_eq!(
+            Interpolation::new(&ring, &grid(), R)
+                .unwrap_err()
+                .to_string(),
+            "film node θ = 105.0°, z = -10.0 mm lies outside the cover of the points"
+        );
+    }
+
+    #[test]
     fn one_axial_position_means_uniform_in_z() {
         let points: Vec<SurfacePoint> = (0..6)
             .map(|i| SurfacePoint {
@@ -599,10 +663,12 @@ mod tests {
         // Magnitudes below the triangulation's range are flushed to zero.
         let tiny = [
             p(1e-60, -L),
-            p(120.0, L),
+            p(120.0, -L),
             p(240.0, -L),
-            p(240.0, 1e-300),
             p(0.0, L),
+            p(120.0, L),
+            p(240.0, L),
+            p(60.0, 1e-300),
         ];
         assert!(Interpolation::new(&tiny, &g, R).is_ok());
     }
