@@ -100,6 +100,31 @@ mod tests {
     }
 
     #[test]
+    fn lemon_profile_file_is_read() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/elastic");
+        let dh = read_bore_shape(&dir.join("bore_profile.csv"), &grid(), R).unwrap();
+        let g = grid();
+        // Film nodes every 10° coincide with profile points (every 5°).
+        for i in 0..g.n_theta() {
+            let theta = (10 * i) as f64;
+            let psi = (theta - 90.0).abs().min((theta - 270.0).abs()).to_radians();
+            let expected = 5e-6 * (1.0 - psi.sin()) / 0.5;
+            for j in 0..g.n_z() {
+                assert!((dh[g.index(i, j)] - expected).abs() < 1e-18);
+            }
+        }
+        assert_eq!(
+            read_bore_shape(&dir.join("missing.csv"), &g, R)
+                .unwrap_err()
+                .to_string(),
+            format!(
+                "{}: cannot read the file: No such file or directory (os error 2)",
+                dir.join("missing.csv").display()
+            )
+        );
+    }
+
+    #[test]
     fn circumferential_profile_is_uniform_in_z() {
         let text =
             "# measured at mid-width\ntheta_deg,z_m,dh_m\n0,0,0\n90,0,2e-6\n180,0,0\n270,0,2e-6\n";

@@ -1115,6 +1115,28 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn inertia_load_file_is_read() {
+        let c = synthetic();
+        let map = c.interpolation(&film_grid(), R).unwrap();
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/elastic");
+        let loads = c
+            .read_inertia_loads(&dir.join("inertia_loads.csv"), &map)
+            .unwrap();
+        assert_eq!(loads.angles_deg().len(), 8);
+        let mut at_0 = vec![0.0; map.n_film()];
+        let mut at_45 = vec![0.0; map.n_film()];
+        loads.at_into(0.0, &mut at_0);
+        loads.at_into(45.0, &mut at_45);
+        // Linear between 40 N at 0° and 40 cos 90° ≈ 0 N at 90°.
+        for (a, b) in at_0.iter().zip(&at_45) {
+            assert!((b - 0.5 * a).abs() < 1e-12 * a.abs().max(1e-9));
+        }
+        // The loaded nodes (θ = 0) open the gap most.
+        let max = at_0.iter().cloned().fold(f64::MIN, f64::max);
+        assert_eq!(max, at_0[2]);
+    }
+
+    #[test]
     fn inertia_load_errors_name_the_line() {
         let c = synthetic();
         let map = c.interpolation(&film_grid(), R).unwrap();
