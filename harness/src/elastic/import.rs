@@ -225,9 +225,7 @@ impl FeCompliance {
         }
         film
     }
-}
 
-impl FeCompliance {
     /// Reads distributed inertia loads on the FE nodes (module docs) and
     /// turns them into film-grid displacements with `interpolation`.
     ///
@@ -259,59 +257,78 @@ impl FeCompliance {
         file: &str,
         interpolation: &Interpolation,
     ) -> Result<InertiaDisplacements, ElasticDataError> {
-        let n = self.len();
         let records = csv_records(text, file, &["crank_deg", "node", "force_n"])?;
-        let mut loads = Vec::with_capacity(records.len());
-        for (line, record) in &records {
-            let crank = finite_field(record, 0, "crank_deg", file, *line)?.rem_euclid(720.0);
-            let text = record.get(1).unwrap_or("");
-            let row = text
-                .parse::<usize>()
-                .ok()
-                .and_then(|number| number.checked_sub(self.node_base))
-                .filter(|&row| row < n)
-                .ok_or_else(|| {
-                    ElasticDataError::line(
-                        file,
-                        *line,
-                        format!(
-                            "node `{text}` is not one of the matrix rows {}…{}",
-                            self.node_base,
-                            n - 1 + self.node_base
-                        ),
-                    )
-                })?;
-            let force = finite_field(record, 2, "force_n", file, *line)?;
-            loads.push((crank, row, force, *line));
-        }
+        let mut loads = records
+            .iter()
+            .map(|(line, record)| self.load_record(record, file, *line))
+            .collect::<Result<Vec<_>, _>>()?;
         if loads.is_empty() {
             return Err(ElasticDataError::file(file, "no load lines"));
         }
-        loads.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.3.cmp(&b.3)));
+        loads.sort_by(|a, b| {
+            a.crank_deg
+                .total_cmp(&b.crank_deg)
+                .then(a.row.cmp(&b.row))
+                .then(a.line.cmp(&b.line))
+        });
         if let Some(w) = loads
             .windows(2)
-            .find(|w| (w[0].0, w[0].1) == (w[1].0, w[1].1))
+            .find(|w| (w[0].crank_deg, w[0].row) == (w[1].crank_deg, w[1].row))
         {
             return Err(ElasticDataError::line(
                 file,
-                w[1].3,
+                w[1].line,
                 format!(
                     "node {} at crank angle {}° repeats line {} (angles modulo 720°)",
-                    w[1].1 + self.node_base,
-                    w[1].0,
-                    w[0].3
+                    w[1].row + self.node_base,
+                    w[1].crank_deg,
+                    w[0].line
                 ),
             ));
         }
-        let mut angles_deg = Vec::new();
-        let mut fields = Vec::new();
-        for group in loads.chunk_by(|a, b| a.0 == b.0) {
-            let mut force = vec![0.0; n];
-            group.iter().for_each(|&(_, row, f, _)| force[row] = f);
-            angles_deg.push(group[0].0);
-            fields.push(interpolation.apply(&self.times(&force)));
-        }
+        let (angles_deg, fields) = loads
+            .chunk_by(|a, b| a.crank_deg == b.crank_deg)
+            .map(|set| {
+                let mut force = vec![0.0; self.len()];
+                set.iter().for_each(|load| force[load.row] = load.force_n);
+                (set[0].crank_deg, interpolation.apply(&self.times(&force)))
+            })
+            .unzip();
         Ok(InertiaDisplacements { angles_deg, fields })
+    }
+
+    /// One line of an inertia load file.
+    fn load_record(
+        &self,
+        record: &csv::StringRecord,
+        file: &str,
+        line: usize,
+    ) -> Result<NodalLoad, ElasticDataError> {
+        let n = self.len();
+        let crank_deg = finite_field(record, 0, "crank_deg", file, line)?.rem_euclid(720.0);
+        let text = record.get(1).unwrap_or("");
+        let row = text
+            .parse::<usize>()
+            .ok()
+            .and_then(|number| number.checked_sub(self.node_base))
+            .filter(|&row| row < n)
+            .ok_or_else(|| {
+                ElasticDataError::line(
+                    file,
+                    line,
+                    format!(
+                        "node `{text}` is not one of the matrix rows {}…{}",
+                        self.node_base,
+                        n - 1 + self.node_base
+                    ),
+                )
+            })?;
+        Ok(NodalLoad {
+            crank_deg,
+            row,
+            force_n: finite_field(record, 2, "force_n", file, line)?,
+            line,
+        })
     }
 
     /// The FE displacements `C f` of the nodal forces `f`.
@@ -321,6 +338,19 @@ impl FeCompliance {
             .map(|row| row.iter().zip(force).map(|(c, f)| c * f).sum())
             .collect()
     }
+}
+
+/// One nodal load of an inertia load file.
+#[derive(Debug, Clone, Copy)]
+struct NodalLoad {
+    /// Crank angle, in `[0, 720)` deg.
+    crank_deg: f64,
+    /// Matrix row (0-based).
+    row: usize,
+    /// Radial force (N).
+    force_n: f64,
+    /// Line in the file.
+    line: usize,
 }
 
 /// Film-grid displacements of distributed inertia loads, `I C_fe f(φ)` (m,

@@ -87,7 +87,6 @@ impl ModalBasis {
         })?;
         let (s, u) = (evd.S().column_vector(), evd.U());
         // faer sorts increasing: reverse.
-        let order: Vec<usize> = (0..n).rev().collect();
         let (largest, smallest) = (s[n - 1], s[0]);
         if smallest < -INDEFINITE_TOLERANCE * largest.max(0.0) {
             return Err(ElasticDataError::file(
@@ -99,10 +98,10 @@ impl ModalBasis {
                 ),
             ));
         }
-        let values = order.iter().map(|&k| s[k].max(0.0)).collect();
-        let vectors = order
-            .iter()
-            .flat_map(|&k| (0..n).map(move |i| u[(i, k)]))
+        let values = (0..n).rev().map(|k| s[k].max(0.0)).collect();
+        let vectors = (0..n)
+            .rev()
+            .flat_map(|k| (0..n).map(move |i| u[(i, k)]))
             .collect();
         Ok(Self {
             file: file.to_owned(),
