@@ -323,6 +323,7 @@ mod tests {
     fn energy_fraction_keeps_the_fewest_modes() {
         let (_, basis, _) = parts();
         let m = basis.mode_count(Reduction::Energy(0.99)).unwrap();
+        println!("energy 0.99 keeps {m} of 65 modes");
         let total: f64 = basis.values().iter().sum();
         let kept = |m: usize| basis.values()[..m].iter().sum::<f64>();
         assert!(kept(m) >= 0.99 * total && kept(m - 1) < 0.99 * total);
