@@ -20,11 +20,9 @@ use std::io::IsTerminal as _;
 use std::path::Path;
 use std::time::Instant;
 
+use crate::elastic::{self, ElasticData};
 use bigend_kernel::KernelError;
 use bigend_kernel::bearing::{Bearing, SupplySpec};
-use bigend_kernel::elastic::Elastic;
-
-use crate::elastic;
 use bigend_kernel::models::{AsperityModel, CavitationModel};
 use bigend_kernel::stepper::{StepInputs, StepReport, StepState, StepTarget, Stepper};
 use bigend_kernel::workspace::Workspace;
@@ -248,7 +246,9 @@ fn base_supplies(case: &Case) -> Vec<(SupplySpec<f64>, Option<f64>)> {
 /// reusable buffer of this step's supplies.
 struct Drive<'a, C, A> {
     bearing: &'a Bearing<f64, C, A>,
-    elastic: Elastic<'a, f64>,
+    elastic: &'a ElasticData,
+    /// The gap offset of the step being solved (bore shape, inertia deformation).
+    offset: Vec<f64>,
     cycle: &'a CycleInput,
     base: Vec<(SupplySpec<f64>, Option<f64>)>,
     supplies: Vec<SupplySpec<f64>>,
@@ -310,14 +310,16 @@ impl<C: CavitationModel<f64>, A: AsperityModel<f64>> Drive<'_, C, A> {
     ) -> Result<StepReport<f64>, KernelError> {
         let (load, omega_rel) = self.cycle.load_at(to);
         self.place_supplies(to);
+        let offset = self.elastic.offset_at(to, &mut self.offset);
         let inputs = StepInputs {
             target: StepTarget::Load(load),
             journal_speed: omega_rel,
             dt: (to - from).to_radians() / self.cycle.omega(),
             supplies: &self.supplies,
-            elastic: self.elastic,
+            elastic: self.elastic.elastic(offset),
         };
-        match stepper.step(self.bearing, &inputs, state) {
+        let result = stepper.step(self.bearing, &inputs, state);
+        match result {
             Ok(report) => {
                 stepper.commit(self.bearing, state);
                 counts.iterations += u64::from(report.balance.film_iterations);
@@ -379,7 +381,9 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     let bearing = setup::build_bearing(case, grid, cavitation, asperity).map_err(|e| (None, e))?;
     let n = bearing.grid().len();
     let data = elastic::build(case, bearing.grid(), bearing.radius()).map_err(|e| (None, e))?;
-    let need = Stepper::memory_with(&bearing, &data.elastic());
+    let mut offset = vec![0.0; n];
+    let start_offset = data.offset_at(0.0, &mut offset).map(<[f64]>::to_vec);
+    let need = Stepper::memory_with(&bearing, &data.elastic(start_offset.as_deref()));
     check_memory(grid, n, need).map_err(|e| (None, e))?;
     let mut ws = Workspace::with_memory(n, need);
     let (film, memory) = ws.split();
@@ -392,7 +396,8 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     };
     let mut drive = Drive {
         bearing: &bearing,
-        elastic: data.elastic(),
+        elastic: &data,
+        offset,
         cycle,
         base: base_supplies(case),
         supplies: Vec::new(),
@@ -401,7 +406,12 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     };
     drive.place_supplies(0.0);
     stepper
-        .start(&bearing, &drive.supplies, &drive.elastic, &mut state)
+        .start(
+            &bearing,
+            &drive.supplies,
+            &data.elastic(start_offset.as_deref()),
+            &mut state,
+        )
         .map_err(kernel)?;
     let steps = cycle.steps_per_cycle;
     let c = bearing.clearance();

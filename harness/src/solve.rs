@@ -139,7 +139,7 @@ impl Deformation {
         deflection: &[f64],
         report: &bigend_kernel::coupled::CoupledReport<f64>,
     ) -> Option<Self> {
-        if data.elastic().compliance.is_rigid() {
+        if data.elastic(None).compliance.is_rigid() {
             return None;
         }
         Some(Self {
@@ -247,7 +247,8 @@ pub fn solve_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     let steady = case.steady.ok_or(SolveError::NotSteady(case.kind))?;
     let bearing = setup::build_bearing(case, grid, cavitation, asperity)?;
     let data = elastic::build(case, bearing.grid(), bearing.radius())?;
-    let elastic = data.elastic();
+    // A steady case has no crank angle: its offset is the bore shape alone.
+    let elastic = data.elastic(data.bore_shape.as_deref());
     let need = bearing.memory_with(&elastic);
     check_memory(grid, bearing.grid().len(), need)?;
     let mut ws = Workspace::with_memory(bearing.grid().len(), need);

@@ -8,23 +8,13 @@ use std::path::{Path, PathBuf};
 use super::checks::{count, in_range, poisson, positive, required};
 use super::issue::CaseIssue;
 use super::raw::RawElastic;
+pub use crate::elastic::modal::Reduction;
 
 /// Names of `elastic.model`.
 pub const ELASTIC_MODELS: &str = "rigid, winkler, ring, import";
 
 /// Highest Fourier order a ring model may keep.
 pub const MAX_RING_ORDER: usize = 64;
-
-/// How an imported compliance is reduced.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Reduction {
-    /// The `modes` largest modes.
-    Modes(usize),
-    /// The fewest modes holding `energy` of the trace.
-    Energy(f64),
-    /// The full matrix on the film grid (small grids).
-    Full,
-}
 
 /// The validated `[elastic]` table.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -62,6 +52,9 @@ pub enum ElasticInput {
         nodes: PathBuf,
         /// Modal reduction.
         reduction: Reduction,
+        /// CSV `crank_deg,node,force_n` of the rod's distributed inertia
+        /// loads on the FE nodes (cycle cases), if any.
+        inertia_loads: Option<PathBuf>,
     },
 }
 
@@ -82,7 +75,14 @@ fn keys_of(model: &str) -> &'static [&'static str] {
     match model {
         "winkler" => &["liner_thickness", "liner_modulus", "liner_poisson"],
         "ring" => &["modulus", "ring_thickness", "ring_width", "ring_orders"],
-        "import" => &["matrix", "nodes", "modes", "energy", "full"],
+        "import" => &[
+            "matrix",
+            "nodes",
+            "modes",
+            "energy",
+            "full",
+            "inertia_loads",
+        ],
         _ => &[],
     }
 }
@@ -165,6 +165,7 @@ pub(super) fn validate_elastic(
                 matrix: file("elastic.matrix", raw.matrix)?,
                 nodes: file("elastic.nodes", raw.nodes)?,
                 reduction,
+                inertia_loads: raw.inertia_loads.map(|f| dir.join(f)),
             }
         }
         other => {

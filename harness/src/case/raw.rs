@@ -37,11 +37,12 @@ pub(super) struct RawElastic {
     pub(super) modes: Option<i64>,
     pub(super) energy: Option<f64>,
     pub(super) full: Option<bool>,
+    pub(super) inertia_loads: Option<String>,
 }
 
 impl RawElastic {
     /// Every key but `model`, with whether it is given.
-    pub(super) fn given(&self) -> [(&'static str, bool); 12] {
+    pub(super) fn given(&self) -> [(&'static str, bool); 13] {
         [
             ("liner_thickness", self.liner_thickness.is_some()),
             ("liner_modulus", self.liner_modulus.is_some()),
@@ -55,6 +56,7 @@ impl RawElastic {
             ("modes", self.modes.is_some()),
             ("energy", self.energy.is_some()),
             ("full", self.full.is_some()),
+            ("inertia_loads", self.inertia_loads.is_some()),
         ]
     }
 }

@@ -11,7 +11,7 @@ use bigend_kernel::supply::MAX_SUPPLIES;
 use super::Case;
 use super::checks::{count, finite, in_range, non_negative, positive, required};
 use super::cycle::validate_cycle;
-use super::elastic::validate_elastic;
+use super::elastic::{ElasticInput, validate_elastic};
 use super::input::{
     BearingInput, CaseKind, GridSize, MAX_AXIAL, MAX_CIRCUMFERENTIAL, Profile, SolverInput,
     SteadyInput, SteadyTarget, SupplyInput, SupplyKind, Thermal,
@@ -200,6 +200,17 @@ pub(super) fn validate(raw: RawCase, also: &[Plugin], dir: &Path) -> Result<Case
     }
 
     let elastic = validate_elastic(raw.elastic, bearing.length, dir)?;
+    if let ElasticInput::Import {
+        inertia_loads: Some(_),
+        ..
+    } = elastic
+        && kind == CaseKind::Steady
+    {
+        return Err(CaseIssue::new(
+            "elastic.inertia_loads",
+            "only applies to case.kind = \"cycle\" (the loads are given per crank angle)",
+        ));
+    }
     Ok(Case {
         name,
         kind,
