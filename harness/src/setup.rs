@@ -301,6 +301,11 @@ pub fn kernel_key(err: &KernelError, case: &Case) -> String {
             solver: Solver::LoadBalance,
             ..
         } => load.into(),
+        // Too stiff a film against too soft a structure.
+        KernelError::NotConverged {
+            solver: Solver::Elastic,
+            ..
+        } => "elastic".into(),
         KernelError::NotConverged { .. } => "solver.max_iterations".into(),
         KernelError::FilmCollapse { .. } => target.into(),
         KernelError::CapacityExceeded { .. } => "supply".into(),
@@ -367,6 +372,14 @@ mod tests {
                 residual: 1.0
             }),
             "steady.load_n"
+        );
+        assert_eq!(
+            key(KernelError::NotConverged {
+                solver: Solver::Elastic,
+                iterations: 1,
+                residual: 1.0
+            }),
+            "elastic"
         );
     }
 

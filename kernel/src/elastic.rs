@@ -147,6 +147,41 @@ impl<T: Real> Compliance<'_, T> {
         }
     }
 
+    /// Modal amplitudes `Λ Ψᵀ f` of the nodal pressures `pressure` (Pa)
+    /// into `out` (one per mode); nothing for other compliances.
+    pub fn modal_image(&self, grid: &Grid<T>, radius: T, pressure: &[T], out: &mut [T]) {
+        let Self::Modal { shapes, values } = *self else {
+            return;
+        };
+        let n = grid.len();
+        let r2 = radius * radius;
+        for ((a, shape), value) in out.iter_mut().zip(shapes.chunks_exact(n)).zip(values) {
+            let projection = shape.iter().enumerate().fold(T::zero(), |s, (k, v)| {
+                s + *v * pressure[k] * grid.area(k % grid.n_z()) * r2
+            });
+            *a = *value * projection;
+        }
+    }
+
+    /// `out = Ψ a`: the deflection of modal amplitudes `a` (m); nothing for
+    /// other compliances.
+    pub fn modal_field(&self, amplitudes: &[T], out: &mut [T]) {
+        let Self::Modal { shapes, values } = *self else {
+            return;
+        };
+        let n = out.len();
+        out.fill(T::zero());
+        for (a, shape) in amplitudes
+            .iter()
+            .zip(shapes.chunks_exact(n))
+            .take(values.len())
+        {
+            for (o, v) in out.iter_mut().zip(shape) {
+                *o += *a * *v;
+            }
+        }
+    }
+
     /// Scratch of [`Compliance::deflect`]: the modal amplitudes.
     pub fn memory(&self) -> MemReq {
         MemReq::reals(self.modes())
@@ -187,25 +222,10 @@ impl<T: Real> Compliance<'_, T> {
                         .fold(T::zero(), |s, (k, c)| s + *c * force(k));
                 }
             }
-            Self::Modal { shapes, values } => {
+            Self::Modal { values, .. } => {
                 let amplitudes = memory.take_reals(values.len())?;
-                for ((a, shape), value) in amplitudes
-                    .iter_mut()
-                    .zip(shapes.chunks_exact(n))
-                    .zip(values)
-                {
-                    let projection = shape
-                        .iter()
-                        .enumerate()
-                        .fold(T::zero(), |s, (k, v)| s + *v * force(k));
-                    *a = *value * projection;
-                }
-                out.fill(T::zero());
-                for (a, shape) in amplitudes.iter().zip(shapes.chunks_exact(n)) {
-                    for (o, v) in out.iter_mut().zip(shape) {
-                        *o += *a * *v;
-                    }
-                }
+                self.modal_image(grid, radius, pressure, amplitudes);
+                self.modal_field(amplitudes, out);
             }
         }
         Ok(())
@@ -266,10 +286,107 @@ impl<'a, T: Real> Elastic<'a, T> {
         if self.compliance.is_rigid() {
             return offset;
         }
+        let iteration = match self.compliance.modes() {
+            0 => Anderson::<T>::memory(n),
+            m => ModalNewton::<T>::memory(m).and(ModalState::<T>::memory(m)),
+        };
         offset
             .and(MemReq::reals(4 * n))
-            .and(Anderson::<T>::memory(n))
+            .and(iteration)
             .and(self.compliance.memory())
+    }
+}
+
+/// What a modal compliance's Newton iteration keeps from one solve to the
+/// next (a stepper's steps): the modal amplitudes `a` (`δ = Ψ a`) of the
+/// last commit and of the last solve, and the Jacobian `∂r/∂a` of the
+/// residual `r(a) = Λ Ψᵀ f(Ψ a) − a`, reused (with Broyden updates) while
+/// it still gives descent.
+#[derive(Debug)]
+pub struct ModalState<'m, T> {
+    pub(crate) amplitudes: &'m mut [T],
+    pub(crate) committed: &'m mut [T],
+    /// `m × m`, row-major.
+    pub(crate) jacobian: &'m mut [T],
+    pub(crate) jacobian_valid: bool,
+}
+
+impl<'m, T: Real> ModalState<'m, T> {
+    /// Memory of `m` modes: `m² + 2 m`.
+    pub const fn memory(m: usize) -> MemReq {
+        MemReq::reals(m * m + 2 * m)
+    }
+
+    /// Zero amplitudes and no Jacobian, for `m` modes on `memory`.
+    ///
+    /// # Errors
+    /// [`KernelError::BufferTooSmall`] when `memory` is short of [`ModalState::memory`].
+    pub fn new(m: usize, memory: &mut Memory<'m, T>) -> Result<Self, KernelError> {
+        let amplitudes = memory.take_reals(m)?;
+        let committed = memory.take_reals(m)?;
+        amplitudes.fill(T::zero());
+        committed.fill(T::zero());
+        Ok(Self {
+            amplitudes,
+            committed,
+            jacobian: memory.take_reals(m * m)?,
+            jacobian_valid: false,
+        })
+    }
+
+    /// Zero amplitudes and no Jacobian (a new start).
+    pub fn reset(&mut self) {
+        self.amplitudes.fill(T::zero());
+        self.committed.fill(T::zero());
+        self.jacobian_valid = false;
+    }
+
+    /// The amplitudes of the last solve.
+    pub fn amplitudes(&self) -> &[T] {
+        self.amplitudes
+    }
+
+    /// Accepts the last solve's amplitudes as the start of the next.
+    pub fn commit(&mut self) {
+        self.committed.copy_from_slice(self.amplitudes);
+    }
+
+    /// Back to the committed amplitudes (after a failed solve), and a fresh
+    /// Jacobian at the next solve.
+    pub fn restore(&mut self) {
+        self.amplitudes.copy_from_slice(self.committed);
+        self.jacobian_valid = false;
+    }
+}
+
+/// Scratch of one modal Newton solve on `m` modes.
+#[derive(Debug)]
+pub(crate) struct ModalNewton<'m, T> {
+    pub(crate) residual: &'m mut [T],
+    pub(crate) trial_residual: &'m mut [T],
+    pub(crate) step: &'m mut [T],
+    pub(crate) trial: &'m mut [T],
+    pub(crate) weights: &'m mut [T],
+    pub(crate) factors: &'m mut [T],
+    pub(crate) pivots: &'m mut [usize],
+}
+
+impl<'m, T: Real> ModalNewton<'m, T> {
+    /// Memory on `m` modes: `m² + 5 m` scalars, `m` indices.
+    pub(crate) const fn memory(m: usize) -> MemReq {
+        MemReq::reals(m * m + 5 * m).and(MemReq::indices(m))
+    }
+
+    pub(crate) fn new(m: usize, memory: &mut Memory<'m, T>) -> Result<Self, KernelError> {
+        Ok(Self {
+            residual: memory.take_reals(m)?,
+            trial_residual: memory.take_reals(m)?,
+            step: memory.take_reals(m)?,
+            trial: memory.take_reals(m)?,
+            weights: memory.take_reals(m)?,
+            factors: memory.take_reals(m * m)?,
+            pivots: memory.take_indices(m)?,
+        })
     }
 }
 

@@ -50,7 +50,7 @@ use crate::bearing::{
     Bearing, Equilibrium, FilmRequest, FilmState, OperatingPoint, SteadySolution, SupplySpec,
 };
 use crate::coupled::{CoupledReport, norm2};
-use crate::elastic::Elastic;
+use crate::elastic::{Elastic, ModalState};
 use crate::error::{InputField, KernelError};
 use crate::film::{TimeTerm, liquid_content};
 use crate::memory::{MemReq, Memory};
@@ -138,6 +138,8 @@ pub struct Stepper<'m, T> {
     /// History levels available: 0 before `start`, then 1, then 2.
     levels: u8,
     pending: Option<Pending<T>>,
+    /// Amplitudes and Jacobian of a modal compliance, kept across steps.
+    modal: Option<ModalState<'m, T>>,
     memory: Memory<'m, T>,
 }
 
@@ -159,7 +161,15 @@ impl<'m, T: Real> Stepper<'m, T> {
         bearing: &Bearing<T, C, A, D>,
         elastic: &Elastic<'_, T>,
     ) -> MemReq {
-        MemReq::reals(PER_NODE * bearing.grid().len()).and(bearing.memory_with(elastic))
+        let m = elastic.compliance.modes();
+        let modal = if m > 0 {
+            ModalState::<T>::memory(m)
+        } else {
+            MemReq::default()
+        };
+        MemReq::reals(PER_NODE * bearing.grid().len())
+            .and(modal)
+            .and(bearing.memory_with(elastic))
     }
 
     /// A stepper for `bearing` with reference speed `reference_speed`
@@ -196,6 +206,7 @@ impl<'m, T: Real> Stepper<'m, T> {
             dt_prev: T::zero(),
             levels: 0,
             pending: None,
+            modal: None,
             memory,
         })
     }
@@ -225,6 +236,17 @@ impl<'m, T: Real> Stepper<'m, T> {
     ) -> Result<(), KernelError> {
         bearing.check_state(&state.film)?;
         elastic.validate(bearing.grid().len())?;
+        let m = elastic.compliance.modes();
+        match &mut self.modal {
+            Some(modal) if modal.amplitudes().len() == m => modal.reset(),
+            Some(_) => {
+                return Err(KernelError::InvalidInput {
+                    field: InputField::Compliance,
+                });
+            }
+            None if m > 0 => self.modal = Some(ModalState::new(m, &mut self.memory)?),
+            None => {}
+        }
         let op = self.operating_point(T::zero());
         let regions = bearing.supplies_of(&op, supplies)?;
         let x = bearing.border_of(state.displacement);
@@ -288,8 +310,20 @@ impl<'m, T: Real> Stepper<'m, T> {
             // From the second step on the fields are the last converged step's.
             warm: self.levels >= 2,
         };
-        let result =
-            bearing.solve_film(&request, &inputs.elastic, &mut state.film, &mut self.memory);
+        if inputs.elastic.compliance.modes()
+            != self.modal.as_ref().map_or(0, |m| m.amplitudes().len())
+        {
+            return Err(KernelError::InvalidInput {
+                field: InputField::Compliance,
+            });
+        }
+        let result = bearing.solve_film(
+            &request,
+            &inputs.elastic,
+            self.modal.as_mut(),
+            &mut state.film,
+            &mut self.memory,
+        );
         match result {
             Ok(Equilibrium { solution, balance }) => {
                 state.displacement = solution.displacement;
@@ -318,6 +352,9 @@ impl<'m, T: Real> Stepper<'m, T> {
         };
         core::mem::swap(&mut self.content, &mut self.content_prev);
         self.save(bearing, state);
+        if let Some(modal) = &mut self.modal {
+            modal.commit();
+        }
         self.x_prev = self.x_now;
         self.x_now = done.x;
         self.dt_prev = done.dt;
@@ -391,7 +428,7 @@ impl<'m, T: Real> Stepper<'m, T> {
 
     /// Puts the committed film and position back into `state`.
     fn restore<C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>>(
-        &self,
+        &mut self,
         bearing: &Bearing<T, C, A, D>,
         state: &mut StepState<'_, T>,
     ) {
@@ -399,6 +436,9 @@ impl<'m, T: Real> Stepper<'m, T> {
         state.film.pressure[..n].copy_from_slice(self.saved_pressure);
         state.film.void_fraction[..n].copy_from_slice(self.saved_void);
         state.film.deflection[..n].copy_from_slice(self.saved_deflection);
+        if let Some(modal) = &mut self.modal {
+            modal.restore();
+        }
         state.displacement = bearing.displacement_of(self.x_now);
     }
 }

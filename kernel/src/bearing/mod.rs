@@ -18,7 +18,7 @@ pub mod solution;
 pub use solution::{CAVITATED_THRESHOLD, SteadySolution};
 
 use crate::coupled::{BorderedFilm, CoupledReport};
-use crate::elastic::Elastic;
+use crate::elastic::{Elastic, ModalState};
 use crate::error::{InputField, KernelError, check_len};
 use crate::film::{
     AverageFlow, FACE_CACHE_PER_NODE, FilmFields, SolverSettings, TimeTerm, fill_conditions,
@@ -475,16 +475,18 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
             load,
             warm: false,
         };
-        self.solve_film(&request, elastic, state, memory)
+        self.solve_film(&request, elastic, None, state, memory)
     }
 
     /// One film solve (steady or one transient step) of `request` with
     /// elastic inputs `elastic`: one frozen-gap solve for a rigid bore,
-    /// the partitioned iteration of [`crate::elastic`] for a compliance.
+    /// the iteration of [`crate::elastic`] for a compliance (a modal one
+    /// starting from and updating `modal`, a fresh one when `None`).
     pub(crate) fn solve_film(
         &self,
         request: &FilmRequest<'_, T>,
         elastic: &Elastic<'_, T>,
+        modal: Option<&mut ModalState<'_, T>>,
         state: &mut FilmState<'_, T>,
         memory: &mut Memory<'_, T>,
     ) -> Result<Equilibrium<T>, KernelError> {
@@ -497,7 +499,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
             let field = elastic_field(elastic, state.deflection, &mut mem)?;
             return self.solve_frozen(request, field.as_deref(), state, mem);
         }
-        self.solve_partitioned(request, elastic, state, memory.reborrow())
+        self.solve_partitioned(request, elastic, modal, state, memory.reborrow())
     }
 
     /// One film solve of `request` at the frozen elastic field `field` (m
