@@ -121,6 +121,7 @@ pub fn solver_settings(case: &Case) -> SolverSettings<f64> {
         tolerance: case.solver.tolerance,
         max_iterations: case.solver.max_iterations,
         load_tolerance: case.solver.load_tolerance,
+        elastic_tolerance: case.solver.elastic_tolerance,
         couette: case.solver.couette,
         load_balance: LoadBalance::default(),
     }

@@ -270,7 +270,17 @@ pub fn solve_outer<T: Real, C: CavitationModel<T>, B: BorderedFilm<T>>(
             iterations,
             residual: to_f64(norm2(f) / scale),
         };
-        let step = solve2(jac, [-f[0], -f[1]]).ok_or(not_converged(iteration, f))?;
+        let Some(step) = solve2(jac, [-f[0], -f[1]]) else {
+            // A film already converged within the tightened tolerance
+            // does not move for the smallest step: difference wider.
+            restore(saved, fields);
+            border.set_border(x)?;
+            if widening + 1 < OUTER_SECANT_STEPS.len() {
+                widening += 1;
+                continue;
+            }
+            return Err(not_converged(iteration, f));
+        };
         let mut lambda = wall_cap(x, step, border.room());
         let mut accepted = false;
         for _ in 0..30 {

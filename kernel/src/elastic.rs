@@ -37,17 +37,28 @@
 //!
 //! a secant (multisecant Broyden) method on `δ` that needs nothing from the
 //! cavitation model but its solves, so both formulations use it unchanged.
+//! It is preconditioned by the local stiffness of film against structure:
+//! a film pressure falls with the gap about as `p ∝ h^−α` (α ≈ 3 in the
+//! Poiseuille-dominated loaded zone), so a node of local compliance `k`
+//! (m/Pa) feeds back `k ∂p/∂h ≈ −α k p/h` on itself, and the plain step is
+//! scaled per node by `M = 1/(1 + α k p/h)` ([`LOCAL_STIFFNESS_EXPONENT`]):
+//! the Newton step of the diagonal of that estimate.
 //! The mixing `β` starts at 1 and halves (history cleared) whenever the
-//! residual grows. The iteration stops when
+//! residual grows. A modal compliance is solved by Newton's method on its
+//! `m` amplitudes instead (`crate::bearing`'s partitioned module): the fixed
+//! point of a stiff film against a soft ring is out of Anderson's reach.
+//! The iteration stops when
 //!
 //! ```text
-//! max_k |G(δ)_k − δ_k| / c ≤ tolerance          (the film's own tolerance)
+//! max_k |G(δ)_k − δ_k| / c ≤ elastic_tolerance     (SolverSettings, 1e-8)
 //! ```
 //!
 //! and the solution is the film at the last `δ`: every film, contact and
 //! load-balance residual holds to its tolerance there, and the deflection
-//! is consistent with the pressures to the same tolerance in the gap
-//! (`CoupledReport::elastic_residual`).
+//! is consistent with the pressures to `elastic_tolerance` in the gap
+//! (`CoupledReport::elastic_residual`). It cannot be the film tolerance:
+//! the pressures of a film solved to a mass residual `tol` are only known
+//! to about `κ tol` (`κ` the condition of the discrete Reynolds operator).
 
 use crate::error::{InputField, KernelError, Solver, check_len};
 use crate::grid::Grid;
@@ -57,8 +68,18 @@ use crate::scalar::{Real, cst, to_f64};
 /// Depth (number of kept differences) of the Anderson acceleration.
 pub const ANDERSON_DEPTH: usize = 16;
 
-/// Iteration limit of the partitioned elastic iteration.
+/// The exponent `α` of the local film stiffness `∂p/∂h ≈ −α p/h` in the
+/// preconditioner of the Anderson iteration (module docs).
+pub const LOCAL_STIFFNESS_EXPONENT: f64 = 3.0;
+
+/// Iteration limit of the modal Newton iteration (passes: frozen-gap
+/// solves, the Jacobian's included).
 pub const MAX_ELASTIC_ITERATIONS: u32 = 80;
+
+/// Iteration limit of the Anderson iteration (passes). Its convergence is
+/// linear, and slow where the cavitation boundary moves with the deflection
+/// (11–40 passes per step of a load cycle on a soft liner, 80 at worst seen).
+pub const MAX_ANDERSON_ITERATIONS: u32 = 200;
 
 /// Halvings of an elastic step whose film solve failed, before giving up.
 pub const MAX_RETREATS: u32 = 8;
@@ -144,6 +165,20 @@ impl<T: Real> Compliance<'_, T> {
                 }
                 Ok(())
             }
+        }
+    }
+
+    /// The local part of the compliance at node `k` of `grid` (a bore of
+    /// `radius`, m), as a pressure compliance (m/Pa): `t/E_eff` of a
+    /// Winkler liner, `C_kk A_k` of a matrix (its diagonal), `0` otherwise.
+    pub fn local(&self, grid: &Grid<T>, radius: T, k: usize) -> T {
+        let n = grid.len();
+        match *self {
+            Self::Winkler { per_pressure } => per_pressure,
+            Self::Full { matrix } => {
+                matrix[k * n + k] * grid.area(k % grid.n_z()) * radius * radius
+            }
+            Self::Rigid | Self::Modal { .. } => T::zero(),
         }
     }
 
@@ -287,7 +322,7 @@ impl<'a, T: Real> Elastic<'a, T> {
             return offset;
         }
         let iteration = match self.compliance.modes() {
-            0 => Anderson::<T>::memory(n),
+            0 => Anderson::<T>::memory(n).and(MemReq::reals(n)),
             m => ModalNewton::<T>::memory(m).and(ModalState::<T>::memory(m)),
         };
         offset
@@ -439,15 +474,23 @@ impl<'m, T: Real> Anderson<'m, T> {
     }
 
     /// Given the iterate `x` and its image `g = G(x)`, overwrites `x` with
-    /// the next iterate. `norm` is the size of the residual `g − x` the
-    /// caller measures. When it grew by more than [`GROWTH_LIMIT`] over the
-    /// last accepted iterate's, the history is cleared, `β` halves, and the
-    /// next iterate is a damped step from the last accepted one instead.
+    /// the next iterate, preconditioned by the diagonal `weights` (`M`, one
+    /// per unknown: `x + β M r − (ΔX + β M ΔR) γ`; ones for none). `norm`
+    /// is the size of the residual `g − x` the caller measures. When it grew
+    /// by more than [`GROWTH_LIMIT`] over the last accepted iterate's, the
+    /// history is cleared, `β` halves, and the next iterate is a damped step
+    /// from the last accepted one instead.
     ///
     /// # Errors
     /// [`KernelError::NotConverged`] (`Solver::Elastic`) when the mixing
     /// would fall below its floor (the residual keeps growing).
-    pub fn update(&mut self, x: &mut [T], g: &[T], norm: T) -> Result<(), KernelError> {
+    pub fn update(
+        &mut self,
+        x: &mut [T],
+        g: &[T],
+        norm: T,
+        weights: &[T],
+    ) -> Result<(), KernelError> {
         let n = self.x_last.len();
         if self.primed && norm > self.last_norm * cst(GROWTH_LIMIT) {
             self.mixing *= cst(0.5);
@@ -460,8 +503,13 @@ impl<'m, T: Real> Anderson<'m, T> {
                     residual: to_f64(norm),
                 });
             }
-            for ((x, last), r) in x.iter_mut().zip(self.x_last.iter()).zip(self.r_last.iter()) {
-                *x = *last + self.mixing * *r;
+            for (((x, last), r), m) in x
+                .iter_mut()
+                .zip(self.x_last.iter())
+                .zip(self.r_last.iter())
+                .zip(weights)
+            {
+                *x = *last + self.mixing * *m * *r;
             }
             return Ok(());
         }
@@ -490,14 +538,20 @@ impl<'m, T: Real> Anderson<'m, T> {
         self.last_norm = norm;
         let gamma = self.coefficients();
         let beta = self.mixing;
-        for ((x, last), r) in x.iter_mut().zip(self.x_last.iter()).zip(self.r_last.iter()) {
-            *x = *last + beta * *r;
+        for (((x, last), r), m) in x
+            .iter_mut()
+            .zip(self.x_last.iter())
+            .zip(self.r_last.iter())
+            .zip(weights)
+        {
+            *x = *last + beta * *m * *r;
         }
-        for (c, g) in gamma.iter().enumerate().take(self.used) {
+        for (i, g) in gamma.iter().enumerate().take(self.used) {
+            let c = self.slot(i);
             let dx = &self.dx[c * n..(c + 1) * n];
             let dr = &self.dr[c * n..(c + 1) * n];
-            for ((x, a), b) in x.iter_mut().zip(dx).zip(dr) {
-                *x -= *g * (*a + beta * *b);
+            for (((x, a), b), m) in x.iter_mut().zip(dx).zip(dr).zip(weights) {
+                *x -= *g * (*a + beta * *m * *b);
             }
         }
         Ok(())
@@ -523,11 +577,18 @@ impl<'m, T: Real> Anderson<'m, T> {
         Ok(())
     }
 
+    /// The storage slot of the `i`-th newest difference.
+    fn slot(&self, i: usize) -> usize {
+        (self.next + ANDERSON_DEPTH - 1 - i) % ANDERSON_DEPTH
+    }
+
     // Index loops over the small symmetric Gram matrix read as the formulas.
     #[allow(clippy::needless_range_loop)]
     /// `γ = argmin ‖r − ΔR γ‖` by the normal equations (at most
-    /// [`ANDERSON_DEPTH`] unknowns), dropping to fewer columns while the
-    /// Gram matrix is numerically singular.
+    /// [`ANDERSON_DEPTH`] unknowns, `γ_i` for the `i`-th newest
+    /// difference), dropping the oldest differences while the Gram matrix
+    /// is numerically singular (near convergence the differences become
+    /// dependent).
     fn coefficients(&mut self) -> [T; ANDERSON_DEPTH] {
         let n = self.x_last.len();
         let mut gamma = [T::zero(); ANDERSON_DEPTH];
@@ -536,10 +597,12 @@ impl<'m, T: Real> Anderson<'m, T> {
             let mut gram = [[T::zero(); ANDERSON_DEPTH]; ANDERSON_DEPTH];
             let mut rhs = [T::zero(); ANDERSON_DEPTH];
             for a in 0..m {
-                let da = &self.dr[a * n..(a + 1) * n];
+                let sa = self.slot(a);
+                let da = &self.dr[sa * n..(sa + 1) * n];
                 rhs[a] = dot(da, self.r_last);
                 for b in 0..=a {
-                    let v = dot(da, &self.dr[b * n..(b + 1) * n]);
+                    let sb = self.slot(b);
+                    let v = dot(da, &self.dr[sb * n..(sb + 1) * n]);
                     gram[a][b] = v;
                     gram[b][a] = v;
                 }
@@ -548,9 +611,7 @@ impl<'m, T: Real> Anderson<'m, T> {
                 gamma[..m].copy_from_slice(&rhs[..m]);
                 return gamma;
             }
-            // Keep the newest columns only: restart the history.
-            self.used = 0;
-            self.next = 0;
+            self.used -= 1;
         }
         gamma
     }
@@ -636,7 +697,7 @@ mod tests {
             if norm < 1e-12 {
                 break;
             }
-            mixer.update(&mut x, &g, norm).unwrap();
+            mixer.update(&mut x, &g, norm, &[1.0; N]).unwrap();
             iterations += 1;
             assert!(iterations < 40, "not converged: {x:?}");
         }

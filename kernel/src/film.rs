@@ -123,6 +123,13 @@ pub struct SolverSettings<T> {
     pub couette: CouetteScheme,
     /// How a prescribed load is balanced ([`crate::coupled`]).
     pub load_balance: LoadBalance,
+    /// Tolerance of the elastic iteration ([`crate::elastic`]) on
+    /// `max |C f − δ| / c`, the gap the deflection is still off by. Not the
+    /// film tolerance: a film solved to a mass residual `tol` knows its
+    /// pressures only to about `κ tol` (κ the condition of the discrete
+    /// Reynolds operator, 10³–10⁵ on working grids), and the deflection
+    /// inherits that floor (seen at 1–2e-10 of c for a film at 1e-10).
+    pub elastic_tolerance: T,
 }
 
 /// How the journal position is found for a prescribed load.
@@ -148,6 +155,9 @@ impl<T: Real> Default for SolverSettings<T> {
             load_tolerance: cst(1e-9),
             couette: CouetteScheme::Centred,
             load_balance: LoadBalance::Monolithic,
+            // A 1e-8 c gap error moves the film pressure by ~1e-8
+            // relative: far below the discretisation error, above the floor.
+            elastic_tolerance: cst(1e-8),
         }
     }
 }
@@ -159,7 +169,11 @@ impl<T: Real> SolverSettings<T> {
     /// [`InputField::SolverSettings`].
     pub fn validate(&self) -> Result<(), KernelError> {
         let positive = |t: T| t > T::zero() && t.is_finite();
-        if positive(self.tolerance) && positive(self.load_tolerance) && self.max_iterations > 0 {
+        if positive(self.tolerance)
+            && positive(self.load_tolerance)
+            && positive(self.elastic_tolerance)
+            && self.max_iterations > 0
+        {
             Ok(())
         } else {
             Err(KernelError::InvalidInput {

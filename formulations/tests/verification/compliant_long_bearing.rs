@@ -585,7 +585,7 @@ fn film<C: CavitationModel<f64>>(
             eq.balance.elastic_residual
         );
         assert!(eq.balance.elastic_iterations > 0);
-        assert!(eq.balance.elastic_residual <= SolverSettings::<f64>::default().tolerance);
+        assert!(eq.balance.elastic_residual <= SolverSettings::<f64>::default().elastic_tolerance);
         eq.solution
     };
     for row in ws.pressure.chunks(NZ) {
@@ -749,8 +749,9 @@ fn sequence<C: CavitationModel<f64> + Copy>(
         .map(|&n| {
             let (s, p, winkler) = film(model, n, k);
             eprintln!("{} {n}: largest |δ − k p|/c {winkler:.2e}", C::NAME);
-            // The partitioned iteration stops at max |C f − δ|/c ≤ tolerance.
-            assert!(winkler <= 1e-9, "Winkler law off by {winkler:e} c");
+            // The elastic iteration stops at max |C f − δ|/c ≤ elastic_tolerance.
+            let tolerance = bigend_kernel::film::SolverSettings::<f64>::default().elastic_tolerance;
+            assert!(winkler <= tolerance, "Winkler law off by {winkler:e} c");
             measure(&s, &p, reference)
         })
         .collect()

@@ -7,8 +7,9 @@
 //!   peak pressure within 1e-6 relative: the deflection is ~1e-9 c, so the
 //!   only difference left is the film tolerance 1e-10).
 //! * A modal compliance with every mode equals the full matrix it was built
-//!   from (to 1e-9 relative: both converge the same fixed point to the
-//!   film tolerance, 1e-10 of the gap).
+//!   from (to 1e-6 relative: the two converge the same fixed point by
+//!   different iterations, modal Newton and Anderson, each to the elastic
+//!   tolerance 1e-8 of the gap, which moves the pressure by about as much).
 //! * A soft liner (Winkler) and a soft ring-like modal compliance converge
 //!   with the load balance and the elastic residual within their
 //!   tolerances, and lower the peak pressure.
@@ -52,7 +53,7 @@ fn solve<C: CavitationModel<f64>>(
 /// Circumferential ring-like modes `cos nθ`, `sin nθ` (n = 0, 2, 3, 4),
 /// uniform along z, with values falling as `(n² − 1)⁻²`: a stand-in for a
 /// thin-ring compliance with `scale` m/N in its `n = 0` mode.
-fn ring_modes(nt: usize, nz: usize, scale: f64) -> (Vec<f64>, Vec<f64>) {
+pub fn ring_modes(nt: usize, nz: usize, scale: f64) -> (Vec<f64>, Vec<f64>) {
     let n = nt * nz;
     let mut shapes = Vec::new();
     let mut values = Vec::new();
@@ -153,7 +154,8 @@ fn soft_converges_and_lowers_the_peak<C: CavitationModel<f64> + Copy>(model: C) 
             bal.film_iterations,
             bal.elastic_residual,
         );
-        assert!(bal.elastic_residual <= 1e-10, "{}", bal.elastic_residual);
+        // The default elastic tolerance, 1e-8 of the clearance.
+        assert!(bal.elastic_residual <= 1e-8, "{}", bal.elastic_residual);
         assert!(bal.load_residual <= 1e-9, "{}", bal.load_residual);
         if let Compliance::Winkler { .. } = compliance {
             // A local liner spreads the load: lower peak, larger eccentricity.
@@ -201,7 +203,7 @@ fn modal_equals_full<C: CavitationModel<f64> + Copy>(model: C) {
         "{}: modal vs full: |Δe|/|e| = {de:.1e}, Δp_max = {dp:.1e}",
         C::NAME
     );
-    assert!(de <= 1e-9 && dp <= 1e-9, "{de:e} {dp:e}");
+    assert!(de <= 1e-6 && dp <= 1e-6, "{de:e} {dp:e}");
 }
 
 #[test]

@@ -7,7 +7,7 @@
 
 use bigend_formulations::{Complementarity, PTheta};
 use bigend_kernel::bearing::{Bearing, OperatingPoint, SupplySpec};
-use bigend_kernel::elastic::Elastic;
+use bigend_kernel::elastic::{Compliance, Elastic};
 use bigend_kernel::grid::AxialBoundary;
 use bigend_kernel::models::CavitationModel;
 use bigend_kernel::stepper::{Integrator, StepInputs, StepState, StepTarget, Stepper};
@@ -52,7 +52,7 @@ fn whirl(t: f64) -> [f64; 2] {
 /// (prescribed positions), for either integrator.
 pub fn conserves_mass<C: CavitationModel<f64>>(b: &Bearing<f64, C>, integrator: Integrator) {
     let target = |t: f64| StepTarget::Displacement(whirl(t));
-    conserves_mass_along(b, integrator, &target, 1e-9);
+    conserves_mass_along(b, integrator, &target, &Elastic::RIGID, 1e-9);
 }
 
 /// An engine-like load cycle (two journal revolutions, the "720°"): a load
@@ -70,8 +70,44 @@ fn load_cycle(t: f64) -> StepTarget<f64> {
 fn conserves_mass_over_a_load_cycle<C: CavitationModel<f64>>(model: C) {
     let b = whirling_bearing(model);
     for integrator in [Integrator::BackwardEuler, Integrator::Bdf2] {
-        conserves_mass_along(&b, integrator, &load_cycle, 1e-8);
+        conserves_mass_along(&b, integrator, &load_cycle, &Elastic::RIGID, 1e-8);
     }
+}
+
+/// Issue 9 item: the same load cycle on a deforming bore (a Winkler liner
+/// giving way by about 0.1 c at 3 MPa, and ring-like modes), with the same
+/// tolerance as rigid: the storage term sees the deformed gap, so the
+/// squeeze of the deforming bore is in the balance; the load balance holds
+/// at every step (the step converges only when it does).
+fn conserves_mass_with_elasticity<C: CavitationModel<f64>>(model: C) {
+    let b = whirling_bearing(model);
+    let (shapes, values) = crate::elastic::ring_modes(48, 9, 5e-9);
+    let compliances = [
+        Compliance::Winkler {
+            per_pressure: 0.1 * CLEARANCE / 3e6,
+        },
+        Compliance::Modal {
+            shapes: &shapes,
+            values: &values,
+        },
+    ];
+    for compliance in compliances {
+        let elastic = Elastic {
+            compliance,
+            offset: None,
+        };
+        conserves_mass_along(&b, Integrator::Bdf2, &load_cycle, &elastic, 1e-8);
+    }
+}
+
+#[test]
+fn complementarity_conserves_mass_with_elasticity() {
+    conserves_mass_with_elasticity(Complementarity::new());
+}
+
+#[test]
+fn p_theta_conserves_mass_with_elasticity() {
+    conserves_mass_with_elasticity(PTheta::default());
 }
 
 #[test]
@@ -98,10 +134,11 @@ fn conserves_mass_along<C: CavitationModel<f64>>(
     b: &Bearing<f64, C>,
     integrator: Integrator,
     target: &dyn Fn(f64) -> StepTarget<f64>,
+    elastic: &Elastic<'_, f64>,
     tolerance: f64,
 ) {
     let n = b.grid().len();
-    let mut ws = Workspace::with_memory(n, Stepper::memory(b));
+    let mut ws = Workspace::with_memory(n, Stepper::memory_with(b, elastic));
     let steps = 200;
     let period = 2.0 * core::f64::consts::PI / OMEGA;
     let dt = 2.0 * period / steps as f64;
@@ -114,8 +151,9 @@ fn conserves_mass_along<C: CavitationModel<f64>>(
     let v0 = {
         let (mut film, mut memory) = ws.split();
         let op = OperatingPoint::steady(OMEGA);
-        b.solve_position(&op, position(0.0), &mut film, &mut memory)
+        b.solve_position_with(&op, position(0.0), elastic, &mut film, &mut memory)
             .expect("initial steady film")
+            .solution
             .liquid_volume
     };
     let (film, memory) = ws.split();
@@ -125,12 +163,13 @@ fn conserves_mass_along<C: CavitationModel<f64>>(
         displacement: position(0.0),
     };
     stepper
-        .start(b, &supplies, &Elastic::RIGID, &mut state)
+        .start(b, &supplies, elastic, &mut state)
         .expect("start");
     let mut was_cavitated = vec![false; n];
     let mut volumes = vec![v0];
     let mut inflow = 0.0;
     let mut reformations = 0;
+    let mut elastic_passes = 0;
     for step in 1..=steps {
         for (w, r) in was_cavitated
             .iter_mut()
@@ -143,12 +182,13 @@ fn conserves_mass_along<C: CavitationModel<f64>>(
             journal_speed: OMEGA,
             dt,
             supplies: &supplies,
-            elastic: Elastic::RIGID,
+            elastic: *elastic,
         };
-        let sol = stepper
+        let report = stepper
             .step(b, &inputs, &mut state)
-            .expect("transient step")
-            .solution;
+            .unwrap_or_else(|e| panic!("step {step} ({}): {e:?}", compliance_name(elastic)));
+        let sol = report.solution;
+        elastic_passes += report.balance.elastic_iterations;
         stepper.commit(b, &state);
         inflow += dt * (sol.supply_flow - sol.side_flow);
         volumes.push(sol.liquid_volume);
@@ -167,11 +207,25 @@ fn conserves_mass_along<C: CavitationModel<f64>>(
     };
     let err = (change - inflow).abs() / v0;
     eprintln!(
-        "{} {integrator:?}: volume change {change:.6e} m³, net inflow {inflow:.6e} m³, error {err:.2e} of the film volume, {reformations} node reformations",
-        C::NAME
+        "{} {integrator:?}: volume change {change:.6e} m³, net inflow {inflow:.6e} m³, error {err:.2e} of the film volume, {reformations} node reformations, {elastic_passes} elastic passes, max deflection {:.3e} m",
+        C::NAME,
+        state
+            .film
+            .deflection
+            .iter()
+            .fold(0.0f64, |m, d| m.max(d.abs()))
     );
     assert!(reformations > 0, "the run must reform cavitated film");
     assert!(err <= tolerance, "mass balance error {err}");
+}
+
+fn compliance_name(elastic: &Elastic<'_, f64>) -> &'static str {
+    match elastic.compliance {
+        Compliance::Rigid => "rigid",
+        Compliance::Winkler { .. } => "Winkler",
+        Compliance::Full { .. } => "full",
+        Compliance::Modal { .. } => "modal",
+    }
 }
 
 #[test]

@@ -121,6 +121,8 @@ pub struct SolverInput {
     pub max_iterations: u32,
     /// Relative tolerance of the load balance (prescribed-load cases).
     pub load_tolerance: f64,
+    /// Tolerance of the elastic iteration on the gap, over the clearance.
+    pub elastic_tolerance: f64,
     /// Discretisation of the Couette flux (`solver.couette`).
     pub couette: CouetteScheme,
     /// Linear solver of the complementarity Newton (`solver.linear`).
@@ -134,6 +136,7 @@ impl Default for SolverInput {
             tolerance: k.tolerance,
             max_iterations: k.max_iterations,
             load_tolerance: k.load_tolerance,
+            elastic_tolerance: k.elastic_tolerance,
             couette: k.couette,
             linear: Linear::default(),
         }

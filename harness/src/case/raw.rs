@@ -169,6 +169,7 @@ pub(super) struct RawSolver {
     pub(super) tolerance: Option<f64>,
     pub(super) max_iterations: Option<i64>,
     pub(super) load_tolerance: Option<f64>,
+    pub(super) elastic_tolerance: Option<f64>,
     pub(super) couette: Option<String>,
     pub(super) linear: Option<String>,
 }

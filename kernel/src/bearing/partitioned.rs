@@ -21,7 +21,8 @@
 use super::{Bearing, Equilibrium, FilmRequest, FilmState};
 use crate::coupled::CoupledReport;
 use crate::elastic::{
-    Anderson, Compliance, Elastic, MAX_ELASTIC_ITERATIONS, MAX_RETREATS, ModalNewton, ModalState,
+    Anderson, Compliance, Elastic, LOCAL_STIFFNESS_EXPONENT, MAX_ANDERSON_ITERATIONS,
+    MAX_ELASTIC_ITERATIONS, MAX_RETREATS, ModalNewton, ModalState,
 };
 use crate::error::{KernelError, Solver};
 use crate::linalg::{lu_factor_in_place, lu_solve_in_place};
@@ -135,14 +136,16 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
     ) -> Result<Equilibrium<T>, KernelError> {
         let n = self.grid.len();
         let image = mem.take_reals(n)?;
+        let weights = mem.take_reals(n)?;
         let mut mixer = Anderson::new(n, &mut mem)?;
+        let alpha: T = cst(LOCAL_STIFFNESS_EXPONENT);
         let mut request = *request;
         let inv_c = T::one() / self.clearance;
         let mut totals: Option<CoupledReport<T>> = None;
         let mut residual = T::zero();
         let mut retreats = 0;
         let mut iteration = 0;
-        while iteration < MAX_ELASTIC_ITERATIONS {
+        while iteration < MAX_ANDERSON_ITERATIONS {
             scratch.save(state);
             let pass = match self.pass(&request, elastic, scratch, state, mem.reborrow()) {
                 Ok(pass) => pass,
@@ -169,17 +172,24 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
                 .fold(T::zero(), |m, (g, d)| m.max((*g - *d).abs()))
                 * inv_c;
             let report = totals.map_or(pass.balance, |t| t.then(pass.balance));
-            if residual <= self.settings.tolerance {
+            if residual <= self.settings.elastic_tolerance {
                 return Ok(converged(pass, report, iteration, residual));
             }
             totals = Some(report);
+            // M = 1/(1 + α k p/h), on the film's gap h = H c.
+            for (k, m) in weights.iter_mut().enumerate() {
+                let local = elastic.compliance.local(&self.grid, self.radius, k);
+                let h = state.gap[k] * self.clearance;
+                let stiffness = alpha * local * scratch.pressure[k].max(T::zero()) / h;
+                *m = T::one() / (T::one() + stiffness.max(T::zero()));
+            }
             mixer
-                .update(&mut state.deflection[..n], image, residual)
+                .update(&mut state.deflection[..n], image, residual, weights)
                 .map_err(|_| not_converged(iteration, residual))?;
             request.x = self.border_of(pass.solution.displacement);
             request.warm = true;
         }
-        Err(not_converged(MAX_ELASTIC_ITERATIONS, residual))
+        Err(not_converged(MAX_ANDERSON_ITERATIONS, residual))
     }
 
     /// One pass at amplitudes `amplitudes`: the deflection `Ψ a` into the
@@ -255,7 +265,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
                 .iter()
                 .fold(T::zero(), |s, v| s.max(v.abs()))
                 * inv_c;
-            if residual <= self.settings.tolerance {
+            if residual <= self.settings.elastic_tolerance {
                 return Ok(converged(pass, report, passes, residual));
             }
             if passes >= MAX_ELASTIC_ITERATIONS {
