@@ -8,6 +8,8 @@ mod compare;
 mod contact;
 #[path = "cli/cycle_input.rs"]
 mod cycle_input;
+#[path = "cli/elastic.rs"]
+mod elastic;
 #[path = "cli/reformation.rs"]
 mod reformation;
 #[path = "cli/runs.rs"]
