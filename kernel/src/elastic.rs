@@ -72,14 +72,12 @@ pub const ANDERSON_DEPTH: usize = 16;
 /// preconditioner of the Anderson iteration (module docs).
 pub const LOCAL_STIFFNESS_EXPONENT: f64 = 3.0;
 
-/// Iteration limit of the modal Newton iteration (passes: frozen-gap
-/// solves, the Jacobian's included).
-pub const MAX_ELASTIC_ITERATIONS: u32 = 80;
-
-/// Iteration limit of the Anderson iteration (passes). Its convergence is
-/// linear, and slow where the cavitation boundary moves with the deflection
-/// (11–40 passes per step of a load cycle on a soft liner, 80 at worst seen).
-pub const MAX_ANDERSON_ITERATIONS: u32 = 200;
+/// Iteration limit of the elastic iteration, in passes (frozen-gap solves,
+/// a modal Jacobian's included). Anderson's convergence is linear, and slow
+/// where the cavitation boundary moves with the deflection (11–40 passes per
+/// step of a load cycle on a soft liner, 80 at worst seen); a modal Newton
+/// step costs one pass and a fresh Jacobian `m`.
+pub const MAX_ELASTIC_ITERATIONS: u32 = 200;
 
 /// Halvings of an elastic step whose film solve failed, before giving up.
 pub const MAX_RETREATS: u32 = 8;

@@ -183,3 +183,107 @@ pub fn build(case: &Case, grid: &Grid<f64>, radius: f64) -> Result<ElasticData, 
         inertia,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use bigend_formulations::Complementarity;
+    use bigend_kernel::models::NoContact;
+    use bigend_kernel::workspace::Workspace;
+
+    use super::*;
+    use crate::case::SteadyTarget;
+    use crate::setup;
+
+    /// The big end of the `hp-*-12500` fixtures (pin Ø34 mm, width 15 mm,
+    /// 20 µm cold, lemon shells with crush relief, 120 K, 96 × 24) as a
+    /// steady point: 12500 rpm, a 10 kN load on the cap (θ = 180°, as the
+    /// inertia load near gas-exchange TDC), a 5 bar groove at the split,
+    /// smooth surfaces; `alpha_rod` and `[elastic]` as given.
+    fn big_end(alpha_rod: f64, elastic: &str) -> Case {
+        let text = format!(
+            "[case]\nname = \"big-end\"\nkind = \"steady\"\n\
+             [bearing]\ndiameter = 0.034\nlength = 0.015\nradial_clearance = 20e-6\n\
+             [bearing.thermal]\ntemperature_rise = 120.0\nalpha_rod = {alpha_rod}\nalpha_pin = 11.5e-6\n\
+             [bearing.profile]\nlemon_depth = 6e-6\nlemon_angle_deg = 25.0\ncrush_depth = 8e-6\ncrush_width = 0.004\n\
+             [lubricant]\nviscosity = 0.0055\n\
+             [grid]\ncircumferential = 96\naxial = 24\n\
+             [model]\ncavitation = \"complementarity\"\n\
+             [steady]\nspeed_rpm = 12500.0\nload_n = [-10000.0, 0.0]\n\
+             [[supply]]\nkind = \"axial-groove\"\nangle_deg = 90.0\npressure = 5.0e5\n\
+             {elastic}"
+        );
+        Case::from_toml(&text).expect("valid case")
+    }
+
+    /// Peak film pressure (Pa) and the arc (deg) over which the mid-plane
+    /// pressure exceeds half of it.
+    fn peak_and_width(case: &Case) -> (f64, f64) {
+        let bearing =
+            setup::build_bearing(case, case.grid, Complementarity::new(), NoContact).unwrap();
+        let data = build(case, bearing.grid(), bearing.radius()).unwrap();
+        let elastic = data.elastic(None);
+        let mut ws = Workspace::with_memory(bearing.grid().len(), bearing.memory_with(&elastic));
+        let (mut state, mut memory) = ws.split();
+        let steady = case.steady.unwrap();
+        let SteadyTarget::Load { load_n } = steady.target else {
+            panic!("a load case");
+        };
+        let op = setup::operating_point(&steady);
+        let start = setup::load_start(load_n, bearing.clearance(), op.journal_speed);
+        let eq = bearing
+            .solve_load_with(&op, load_n, start, &elastic, &mut state, &mut memory)
+            .unwrap();
+        let g = bearing.grid();
+        let mid = g.n_z() / 2;
+        let p_max = eq.solution.max_pressure;
+        let p_ref = bearing.pressure_scale(&op);
+        let above = (0..g.n_theta())
+            .filter(|&i| ws.pressure[g.index(i, mid)] * p_ref >= 0.5 * p_max)
+            .count();
+        (p_max, above as f64 * g.d_theta().to_degrees())
+    }
+
+    /// Seed 000's trends (Figs. 5, 6): a more compliant eye lowers the peak
+    /// film pressure and widens the high-pressure zone at the crown; the
+    /// titanium rod's hot clearance is smaller than its cold one (PHYSICS.md
+    /// §1: 20 µm + 120 K × (8.6 − 11.5)e-6/K × 17 mm = 14.084 µm) and the
+    /// steel rod's is the cold one. The same clearance for all three
+    /// bearings isolates the compliance.
+    #[test]
+    fn a_softer_eye_lowers_the_peak_and_widens_the_loaded_zone() {
+        let ring = |modulus: f64| {
+            format!(
+                "[elastic]\nmodel = \"ring\"\nmodulus = {modulus}\nring_thickness = 0.012\nring_orders = 8\n"
+            )
+        };
+        let steel = 11.5e-6;
+        let rigid = peak_and_width(&big_end(steel, ""));
+        let stiff = peak_and_width(&big_end(steel, &ring(210e9)));
+        let soft = peak_and_width(&big_end(steel, &ring(114e9)));
+        eprintln!(
+            "peak film pressure and the arc above half of it: rigid {:.2} MPa over {:.1}°, steel eye {:.2} MPa over {:.1}°, titanium eye {:.2} MPa over {:.1}°",
+            rigid.0 * 1e-6,
+            rigid.1,
+            stiff.0 * 1e-6,
+            stiff.1,
+            soft.0 * 1e-6,
+            soft.1
+        );
+        assert!(
+            rigid.0 > stiff.0 && stiff.0 > soft.0,
+            "peaks {rigid:?} {stiff:?} {soft:?}"
+        );
+        assert!(
+            rigid.1 < stiff.1 && stiff.1 <= soft.1,
+            "widths {rigid:?} {stiff:?} {soft:?}"
+        );
+        let titanium = big_end(8.6e-6, "").bearing;
+        let steel = big_end(steel, "").bearing;
+        let (hot, cold) = (titanium.operating_clearance(), titanium.radial_clearance);
+        assert!(
+            (hot - 14.084e-6).abs() < 1e-12 && hot < cold,
+            "{hot} {cold}"
+        );
+        assert_eq!(steel.operating_clearance(), steel.radial_clearance);
+    }
+}

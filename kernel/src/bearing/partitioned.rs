@@ -21,8 +21,8 @@
 use super::{Bearing, Equilibrium, FilmRequest, FilmState};
 use crate::coupled::CoupledReport;
 use crate::elastic::{
-    Anderson, Compliance, Elastic, LOCAL_STIFFNESS_EXPONENT, MAX_ANDERSON_ITERATIONS,
-    MAX_ELASTIC_ITERATIONS, MAX_RETREATS, ModalNewton, ModalState,
+    Anderson, Compliance, Elastic, LOCAL_STIFFNESS_EXPONENT, MAX_ELASTIC_ITERATIONS, MAX_RETREATS,
+    ModalNewton, ModalState,
 };
 use crate::error::{KernelError, Solver};
 use crate::linalg::{lu_factor_in_place, lu_solve_in_place};
@@ -33,6 +33,10 @@ use crate::scalar::{Real, cst, to_f64};
 /// Forward-difference step of the modal Jacobian: the gap change of the
 /// perturbed mode, over the clearance.
 pub const MODAL_FD_GAP: f64 = 1e-6;
+
+/// Damping of an accepted step below which a kept (Broyden-updated)
+/// Jacobian is rebuilt before the next step.
+const STALE_STEP: f64 = 0.25;
 
 /// Film buffers of an elastic solve.
 struct Scratch<'m, T> {
@@ -145,7 +149,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
         let mut residual = T::zero();
         let mut retreats = 0;
         let mut iteration = 0;
-        while iteration < MAX_ANDERSON_ITERATIONS {
+        while iteration < MAX_ELASTIC_ITERATIONS {
             scratch.save(state);
             let pass = match self.pass(&request, elastic, scratch, state, mem.reborrow()) {
                 Ok(pass) => pass,
@@ -189,7 +193,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
             request.x = self.border_of(pass.solution.displacement);
             request.warm = true;
         }
-        Err(not_converged(MAX_ANDERSON_ITERATIONS, residual))
+        Err(not_converged(MAX_ELASTIC_ITERATIONS, residual))
     }
 
     /// One pass at amplitudes `amplitudes`: the deflection `Ψ a` into the
@@ -373,6 +377,10 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
             modal.amplitudes.copy_from_slice(w.trial);
             w.residual.copy_from_slice(w.trial_residual);
             pass = p;
+            // A kept Jacobian that needed heavy damping is out of date.
+            if !fresh && lambda < cst(STALE_STEP) {
+                modal.jacobian_valid = false;
+            }
             fresh = false;
         }
     }

@@ -98,6 +98,7 @@ angle_deg = 270
             tolerance: 1e-9,
             max_iterations: 50,
             load_tolerance: 1e-8,
+            elastic_tolerance: 1e-8,
             couette: CouetteScheme::Upwind,
             linear: Linear::Multigrid,
         }
