@@ -339,15 +339,17 @@ impl<'a, T: Real> Elastic<'a, T> {
 pub struct ModalState<'m, T> {
     pub(crate) amplitudes: &'m mut [T],
     pub(crate) committed: &'m mut [T],
+    /// The commit before the last one.
+    pub(crate) previous: &'m mut [T],
     /// `m × m`, row-major.
     pub(crate) jacobian: &'m mut [T],
     pub(crate) jacobian_valid: bool,
 }
 
 impl<'m, T: Real> ModalState<'m, T> {
-    /// Memory of `m` modes: `m² + 2 m`.
+    /// Memory of `m` modes: `m² + 3 m`.
     pub const fn memory(m: usize) -> MemReq {
-        MemReq::reals(m * m + 2 * m)
+        MemReq::reals(m * m + 3 * m)
     }
 
     /// Zero amplitudes and no Jacobian, for `m` modes on `memory`.
@@ -357,11 +359,14 @@ impl<'m, T: Real> ModalState<'m, T> {
     pub fn new(m: usize, memory: &mut Memory<'m, T>) -> Result<Self, KernelError> {
         let amplitudes = memory.take_reals(m)?;
         let committed = memory.take_reals(m)?;
+        let previous = memory.take_reals(m)?;
         amplitudes.fill(T::zero());
         committed.fill(T::zero());
+        previous.fill(T::zero());
         Ok(Self {
             amplitudes,
             committed,
+            previous,
             jacobian: memory.take_reals(m * m)?,
             jacobian_valid: false,
         })
@@ -371,7 +376,22 @@ impl<'m, T: Real> ModalState<'m, T> {
     pub fn reset(&mut self) {
         self.amplitudes.fill(T::zero());
         self.committed.fill(T::zero());
+        self.previous.fill(T::zero());
         self.jacobian_valid = false;
+    }
+
+    /// The start of the next solve: the linear extrapolation
+    /// `a_n + w (a_n − a_{n−1})` of the last two commits (`w` the ratio of
+    /// the new step to the last; 0 for the last commit alone).
+    pub fn predict(&mut self, w: T) {
+        for ((a, now), before) in self
+            .amplitudes
+            .iter_mut()
+            .zip(self.committed.iter())
+            .zip(self.previous.iter())
+        {
+            *a = *now + w * (*now - *before);
+        }
     }
 
     /// The amplitudes of the last solve.
@@ -381,6 +401,7 @@ impl<'m, T: Real> ModalState<'m, T> {
 
     /// Accepts the last solve's amplitudes as the start of the next.
     pub fn commit(&mut self) {
+        self.previous.copy_from_slice(self.committed);
         self.committed.copy_from_slice(self.amplitudes);
     }
 

@@ -317,6 +317,14 @@ impl<'m, T: Real> Stepper<'m, T> {
                 field: InputField::Compliance,
             });
         }
+        if let Some(modal) = &mut self.modal {
+            let w = if self.levels >= 2 {
+                dt / self.dt_prev
+            } else {
+                T::zero()
+            };
+            modal.predict(w);
+        }
         let result = bearing.solve_film(
             &request,
             &inputs.elastic,
