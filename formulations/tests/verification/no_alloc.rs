@@ -19,7 +19,7 @@
 use bigend_formulations::multigrid::Multigrid;
 use bigend_formulations::{Complementarity, PTheta};
 use bigend_kernel::bearing::SupplySpec;
-use bigend_kernel::elastic::Elastic;
+use bigend_kernel::elastic::{Compliance, Elastic};
 use bigend_kernel::models::CavitationModel;
 use bigend_kernel::stepper::{Integrator, StepInputs, StepState, StepTarget, Stepper};
 use bigend_kernel::workspace::Workspace;
@@ -28,19 +28,59 @@ use crate::common::{CLEARANCE, OMEGA};
 use crate::mass_balance::whirling_bearing;
 
 fn steps_allocate_nothing<C: CavitationModel<f64>>(model: C, setup_steps: usize) {
-    assert_eq!(step_allocations(model, setup_steps), 0, "a step allocated");
+    assert_eq!(
+        step_allocations(model, setup_steps, &Elastic::RIGID),
+        0,
+        "a step allocated"
+    );
+}
+
+/// With a compliance (issue 9): the modal Newton and the Anderson iteration
+/// run on the stepper's memory too, with a Winkler liner and ring-like
+/// modes, under both formulations.
+fn elastic_steps_allocate_nothing<C: CavitationModel<f64> + Copy>(model: C) {
+    let (shapes, values) = crate::elastic::ring_modes(48, 9, 5e-9);
+    for compliance in [
+        Compliance::Winkler {
+            per_pressure: 0.1 * CLEARANCE / 3e6,
+        },
+        Compliance::Modal {
+            shapes: &shapes,
+            values: &values,
+        },
+    ] {
+        let elastic = Elastic {
+            compliance,
+            offset: None,
+        };
+        assert_eq!(step_allocations(model, 0, &elastic), 0, "a step allocated");
+    }
+}
+
+#[test]
+fn complementarity_elastic_steps_allocate_nothing() {
+    elastic_steps_allocate_nothing(Complementarity::new());
+}
+
+#[test]
+fn p_theta_elastic_steps_allocate_nothing() {
+    elastic_steps_allocate_nothing(PTheta::default());
 }
 
 /// Allocations in 40 steps of the stepper after setup and `setup_steps`
-/// unmeasured steps (module docs).
-fn step_allocations<C: CavitationModel<f64>>(model: C, setup_steps: usize) -> u64 {
+/// unmeasured steps (module docs), with elastic inputs `elastic`.
+fn step_allocations<C: CavitationModel<f64>>(
+    model: C,
+    setup_steps: usize,
+    elastic: &Elastic<'_, f64>,
+) -> u64 {
     // The counter sees allocations (else the check below could not fail).
     let probe = allocation_counter::measure(|| {
         core::hint::black_box(vec![0u8; 16]);
     });
     assert!(probe.count_total >= 1, "the counting allocator is in place");
     let b = whirling_bearing(model);
-    let mut ws = Workspace::with_memory(b.grid().len(), Stepper::memory(&b));
+    let mut ws = Workspace::with_memory(b.grid().len(), Stepper::memory_with(&b, elastic));
     let (film, memory) = ws.split();
     let mut stepper = Stepper::new(&b, Integrator::Bdf2, OMEGA, memory).expect("stepper");
     let mut state = StepState {
@@ -56,7 +96,7 @@ fn step_allocations<C: CavitationModel<f64>>(model: C, setup_steps: usize) -> u6
         }]
     };
     stepper
-        .start(&b, &hole(0.0), &Elastic::RIGID, &mut state)
+        .start(&b, &hole(0.0), elastic, &mut state)
         .expect("start");
     let dt = 2.0 * core::f64::consts::PI / OMEGA / 72.0;
     let mut step_at = |step: usize| {
@@ -73,7 +113,7 @@ fn step_allocations<C: CavitationModel<f64>>(model: C, setup_steps: usize) -> u6
             journal_speed: OMEGA,
             dt,
             supplies: &supplies,
-            elastic: Elastic::RIGID,
+            elastic: *elastic,
         };
         stepper.step(&b, &inputs, &mut state).expect("step");
         stepper.commit(&b, &state);
@@ -127,6 +167,7 @@ fn sparse_supernodal_step_allocations_are_bounded() {
     let count = step_allocations(
         Complementarity::with_linear(SparseLu::with_method(Method::Supernodal)),
         1,
+        &Elastic::RIGID,
     );
     // The update matrices of the supernodes and gemm's packing buffers, at
     // every factorisation (module docs).
