@@ -1,7 +1,10 @@
 //! One full engine cycle of `fixtures/hp-steel-12500.toml` (seed 000's steel
 //! rod at 12500 rpm: 96 × 24 nodes, 1° steps, BDF2, linear complementarity
 //! contact, crankpin hole moved every step, monolithic load balance where
-//! the formulation has a Jacobian) under each cavitation formulation.
+//! the formulation has a Jacobian) under each cavitation formulation, on a
+//! rigid bore; and one of `hp-titanium-12500` (complementarity) rigid, with
+//! its fixture's ring compliance (11 modes) and with 31 ring modes
+//! (issue 9: elastic against rigid).
 //!
 //! Each measured iteration is one `bigend_harness::cycle::run_cycle` of the
 //! case with `cycle.max_cycles = 1`: setup, the journal at the bore centre
@@ -22,24 +25,107 @@ use std::path::Path;
 use std::time::Instant;
 
 use bigend_harness::Case;
-use bigend_harness::case::Cavitation;
+use bigend_harness::case::{Cavitation, ElasticInput};
 use bigend_harness::cycle::{CycleOutcome, run_cycle};
 use criterion::{Criterion, SamplingMode, criterion_group, criterion_main};
 
-/// The benched case file.
-const CASE_FILE: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../fixtures/hp-steel-12500.toml"
-);
+/// A fixture file of this workspace.
+fn fixture(name: &str) -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../fixtures")
+        .join(format!("{name}.toml"))
+}
 
-/// Expected length of one cycle per formulation, s (sets the measurement time).
-const CYCLE_SECONDS: [(Cavitation, u64); 2] =
-    [(Cavitation::Complementarity, 16), (Cavitation::PTheta, 26)];
+/// One benched cycle: its name, fixture, formulation, compliance, and the
+/// expected length of one cycle, s (sets the measurement time).
+struct Entry {
+    group: &'static str,
+    name: &'static str,
+    fixture: &'static str,
+    cavitation: Cavitation,
+    elastic: fn(&ElasticInput) -> ElasticInput,
+    seconds: u64,
+}
 
-/// The case with formulation `cavitation`, stopped after one cycle.
-fn one_cycle_case(file: &Path, cavitation: Cavitation) -> Case {
-    let mut case = Case::load(file).expect("fixture loads");
-    case.cavitation = cavitation;
+/// The fixture's compliance as it is.
+fn as_given(e: &ElasticInput) -> ElasticInput {
+    e.clone()
+}
+
+/// A rigid bore.
+fn rigid(_: &ElasticInput) -> ElasticInput {
+    ElasticInput::Rigid
+}
+
+/// The fixture's ring with orders up to 16: 31 modes (the issue's "32").
+fn ring_31_modes(e: &ElasticInput) -> ElasticInput {
+    match e.clone() {
+        ElasticInput::Ring {
+            modulus,
+            thickness,
+            width,
+            ..
+        } => ElasticInput::Ring {
+            modulus,
+            thickness,
+            width,
+            orders: 16,
+        },
+        other => other,
+    }
+}
+
+/// The benched cycles: the formulations on the rigid steel rod (comparable
+/// with the rigid numbers before issue 9), and the titanium rod rigid, with
+/// its fixture ring (11 modes) and with 31 ring modes.
+const ENTRIES: [Entry; 5] = [
+    Entry {
+        group: "cycle/hp-steel-12500/96x24",
+        name: "complementarity",
+        fixture: "hp-steel-12500",
+        cavitation: Cavitation::Complementarity,
+        elastic: rigid,
+        seconds: 16,
+    },
+    Entry {
+        group: "cycle/hp-steel-12500/96x24",
+        name: "p-theta",
+        fixture: "hp-steel-12500",
+        cavitation: Cavitation::PTheta,
+        elastic: rigid,
+        seconds: 26,
+    },
+    Entry {
+        group: "cycle/hp-titanium-12500/96x24",
+        name: "rigid",
+        fixture: "hp-titanium-12500",
+        cavitation: Cavitation::Complementarity,
+        elastic: rigid,
+        seconds: 10,
+    },
+    Entry {
+        group: "cycle/hp-titanium-12500/96x24",
+        name: "ring-11-modes",
+        fixture: "hp-titanium-12500",
+        cavitation: Cavitation::Complementarity,
+        elastic: as_given,
+        seconds: 60,
+    },
+    Entry {
+        group: "cycle/hp-titanium-12500/96x24",
+        name: "ring-31-modes",
+        fixture: "hp-titanium-12500",
+        cavitation: Cavitation::Complementarity,
+        elastic: ring_31_modes,
+        seconds: 120,
+    },
+];
+
+/// The case of `entry`, stopped after one cycle.
+fn one_cycle_case(entry: &Entry) -> Case {
+    let mut case = Case::load(&fixture(entry.fixture)).expect("fixture loads");
+    case.cavitation = entry.cavitation;
+    case.elastic = (entry.elastic)(&case.elastic);
     case.cycle.as_mut().expect("a cycle case").max_cycles = 1;
     case
 }
@@ -50,31 +136,32 @@ fn run(case: &Case, file: &Path) -> CycleOutcome {
 }
 
 fn benches(c: &mut Criterion) {
-    let file = Path::new(CASE_FILE);
     let quick = std::env::var_os("BIGEND_BENCH_QUICK").is_some();
-    let mut group = c.benchmark_group("cycle/hp-steel-12500/96x24");
-    group.sample_size(10).sampling_mode(SamplingMode::Flat);
-    for (cavitation, seconds) in CYCLE_SECONDS {
-        let case = one_cycle_case(file, cavitation);
+    for entry in &ENTRIES {
+        let case = one_cycle_case(entry);
+        let file = fixture(entry.fixture);
+        let label = format!("{}/{}", entry.group, entry.name);
         if quick {
             let start = Instant::now();
-            let outcome = run(&case, file);
+            let outcome = run(&case, &file);
             println!(
-                "cycle/hp-steel-12500/96x24/{}: one cycle in {:.2} s (BIGEND_BENCH_QUICK: one run, not sampled; {} film iterations)",
-                cavitation.name(),
+                "{label}: one cycle in {:.2} s (BIGEND_BENCH_QUICK: one run, not sampled; {} film iterations, {} elastic passes)",
                 start.elapsed().as_secs_f64(),
-                outcome.total_newton_iterations
+                outcome.total_newton_iterations,
+                outcome.total_elastic_iterations
             );
             continue;
         }
+        let mut group = c.benchmark_group(entry.group);
+        group.sample_size(10).sampling_mode(SamplingMode::Flat);
         group
             .warm_up_time(Duration::from_secs(1))
-            .measurement_time(Duration::from_secs(10 * seconds));
-        group.bench_function(cavitation.name(), |bench| {
-            bench.iter(|| black_box(run(&case, file)))
+            .measurement_time(Duration::from_secs(10 * entry.seconds));
+        group.bench_function(entry.name, |bench| {
+            bench.iter(|| black_box(run(&case, &file)))
         });
+        group.finish();
     }
-    group.finish();
 }
 
 criterion_group!(cycle, benches);

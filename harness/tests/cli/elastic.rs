@@ -231,3 +231,30 @@ fn bad_elastic_keys_name_the_key() {
         "cycle",
     );
 }
+
+/// Modal truncation of the imported compliance against its full matrix on
+/// the film grid: the peak pressure and the load of the steady point (a
+/// prescribed position) per kept mode count (printed: the table of the note); all 12
+/// modes equal the full matrix to the elastic tolerance's effect (1e-6).
+#[test]
+fn modal_truncation_converges_to_the_full_matrix() {
+    let mm = matrix_market();
+    let files = [("c.mtx", mm.as_str()), ("nodes.csv", NODES)];
+    let run = |label: &str, reduction: &str| {
+        let s = summary(label, &case(&format!("{IMPORT}{reduction}\n")), &files);
+        (
+            s["max_pressure_pa"].as_f64().unwrap(),
+            s["load_n"].as_f64().unwrap(),
+        )
+    };
+    let full = run("trunc-full", "full = true");
+    let mut errors = Vec::new();
+    for m in [1, 2, 4, 8, 12] {
+        let (p, e) = run(&format!("trunc-{m}"), &format!("modes = {m}"));
+        let (dp, de) = ((p - full.0).abs() / full.0, (e - full.1).abs() / full.1);
+        eprintln!("modes {m:>2}: |Δp_max|/p_max {dp:.2e}, |ΔW|/W {de:.2e}");
+        errors.push(dp.max(de));
+    }
+    assert!(errors[4] <= 1e-6, "all modes vs full: {}", errors[4]);
+    assert!(errors[0] > 10.0 * errors[4]);
+}
