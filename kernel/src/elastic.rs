@@ -380,6 +380,47 @@ impl<'m, T: Real> ModalState<'m, T> {
         self.jacobian_valid = false;
     }
 
+    /// Takes the amplitudes that best fit `deflection` (m per node) with the
+    /// modes of `compliance`, `a = (ΨᵀΨ)⁻¹ Ψᵀ δ`, as the committed ones (a
+    /// state that starts from a deflected film, e.g. a steady solution);
+    /// zero amplitudes for zero deflection, or when `ΨᵀΨ` is singular.
+    ///
+    /// # Errors
+    /// [`KernelError::BufferTooSmall`] when `memory` lacks `m` indices.
+    pub fn fit(
+        &mut self,
+        compliance: &Compliance<'_, T>,
+        deflection: &[T],
+        mut memory: Memory<'_, T>,
+    ) -> Result<(), KernelError> {
+        self.reset();
+        let Compliance::Modal { shapes, .. } = *compliance else {
+            return Ok(());
+        };
+        let m = self.amplitudes.len();
+        let n = deflection.len();
+        if deflection.iter().all(|d| *d == T::zero()) {
+            return Ok(());
+        }
+        let pivots = memory.take_indices(m)?;
+        let modes: &[T] = &shapes[..m * n];
+        for (a, shape_a) in modes.chunks_exact(n).enumerate() {
+            self.amplitudes[a] = dot(shape_a, deflection);
+            for (b, shape_b) in modes.chunks_exact(n).enumerate() {
+                self.jacobian[a * m + b] = dot(shape_a, shape_b);
+            }
+        }
+        if crate::linalg::lu_factor_in_place(self.jacobian, m, pivots).is_err() {
+            self.reset();
+            return Ok(());
+        }
+        crate::linalg::lu_solve_in_place(self.jacobian, m, pivots, self.amplitudes);
+        self.committed.copy_from_slice(self.amplitudes);
+        self.previous.copy_from_slice(self.amplitudes);
+        self.jacobian_valid = false;
+        Ok(())
+    }
+
     /// The start of the next solve: the linear extrapolation
     /// `a_n + w (a_n − a_{n−1})` of the last two commits (`w` the ratio of
     /// the new step to the last; 0 for the last commit alone).

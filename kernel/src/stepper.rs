@@ -237,15 +237,23 @@ impl<'m, T: Real> Stepper<'m, T> {
         bearing.check_state(&state.film)?;
         elastic.validate(bearing.grid().len())?;
         let m = elastic.compliance.modes();
-        match &mut self.modal {
-            Some(modal) if modal.amplitudes().len() == m => modal.reset(),
-            Some(_) => {
+        match &self.modal {
+            Some(modal) if modal.amplitudes().len() != m => {
                 return Err(KernelError::InvalidInput {
                     field: InputField::Compliance,
                 });
             }
             None if m > 0 => self.modal = Some(ModalState::new(m, &mut self.memory)?),
-            None => {}
+            _ => {}
+        }
+        if let Some(modal) = &mut self.modal {
+            // The amplitudes of the state's deflection start the history.
+            let n = bearing.grid().len();
+            modal.fit(
+                &elastic.compliance,
+                &state.film.deflection[..n],
+                self.memory.reborrow(),
+            )?;
         }
         let op = self.operating_point(T::zero());
         let regions = bearing.supplies_of(&op, supplies)?;

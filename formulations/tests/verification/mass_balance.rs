@@ -81,7 +81,7 @@ fn conserves_mass_over_a_load_cycle<C: CavitationModel<f64>>(model: C) {
 /// at every step (the step converges only when it does).
 fn conserves_mass_with_elasticity<C: CavitationModel<f64>>(model: C) {
     let b = whirling_bearing(model);
-    let (shapes, values) = crate::elastic::ring_modes(48, 9, 5e-9);
+    let (shapes, values) = crate::elastic::ring_modes(48, 9, 1e-8);
     let compliances = [
         Compliance::Winkler {
             per_pressure: 0.1 * CLEARANCE / 3e6,

@@ -249,7 +249,8 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
         };
         let mut request = *request;
         let mut passes = 0u32;
-        let mut pass = self.modal_pass(
+        scratch.save(state);
+        let first = self.modal_pass(
             &request,
             elastic,
             modal.amplitudes,
@@ -257,7 +258,27 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
             scratch,
             state,
             mem.reborrow(),
-        )?;
+        );
+        let mut pass = match first {
+            Ok(pass) => pass,
+            // An extrapolated start the film cannot carry: from the last
+            // commit instead.
+            Err(_) if modal.amplitudes != modal.committed => {
+                scratch.restore(state);
+                modal.amplitudes.copy_from_slice(modal.committed);
+                passes += 1;
+                self.modal_pass(
+                    &request,
+                    elastic,
+                    modal.amplitudes,
+                    w.residual,
+                    scratch,
+                    state,
+                    mem.reborrow(),
+                )?
+            }
+            Err(e) => return Err(e),
+        };
         passes += 1;
         let mut report = pass.balance;
         let mut fresh = false;
