@@ -79,6 +79,10 @@ pub enum Command {
         /// the case's solver.linear].
         #[arg(long, value_name = "NAMES", group = "axes")]
         linear: Option<String>,
+        /// Compliances to compare, comma-separated (known: rigid, case: the
+        /// case's own [elastic]) [default: the case's].
+        #[arg(long, value_name = "NAMES", group = "axes")]
+        elastic: Option<String>,
         /// Output folder [default: out/NAME/compare, NAME = case.name of the case file].
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
@@ -96,6 +100,7 @@ impl Command {
                 asperity,
                 flow_factors,
                 linear,
+                elastic,
                 ..
             } => [
                 (Axis::Cavitation, cavitation),
@@ -103,6 +108,7 @@ impl Command {
                 (Axis::Asperity, asperity),
                 (Axis::FlowFactors, flow_factors),
                 (Axis::Linear, linear),
+                (Axis::Elastic, elastic),
             ]
             .into_iter()
             .filter_map(|(axis, list)| list.as_deref().map(|l| (axis, l)))

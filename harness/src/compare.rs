@@ -39,8 +39,8 @@ use serde::de::{DeserializeSeed, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::ser::{SerializeMap, Serializer};
 
 use crate::case::{
-    Asperity, COUETTE_SCHEMES, Case, CaseKind, Cavitation, FlowFactorModel, Linear, Plugin,
-    couette_name, parse_couette, two_digit_exponent,
+    Asperity, COUETTE_SCHEMES, Case, CaseKind, Cavitation, ElasticInput, FlowFactorModel, Linear,
+    Plugin, couette_name, parse_couette, two_digit_exponent,
 };
 use crate::cycle::run_cycle;
 use crate::cycle_report::{CycleSummary, write_pressure_maps, write_timeseries};
@@ -61,16 +61,51 @@ pub enum Axis {
     FlowFactors,
     /// The linear solver of the complementarity Newton (`solver.linear`).
     Linear,
+    /// The compliance (`[elastic]`): rigid, or the case's own.
+    Elastic,
+}
+
+/// A value of the elastic axis: a rigid bore, or the case's own compliance
+/// (a compliance needs its parameters, so only the case can give one).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ElasticChoice {
+    /// `elastic.model = "rigid"` (the imported bore shape stays: it is geometry).
+    Rigid,
+    /// The case's `[elastic]` table as it is.
+    Case,
+}
+
+impl ElasticChoice {
+    /// The names, as `--elastic` takes them.
+    pub const NAMES: [&'static str; 2] = ["rigid", "case"];
+
+    fn name(self) -> &'static str {
+        match self {
+            Self::Rigid => "rigid",
+            Self::Case => "case",
+        }
+    }
+
+    fn parse(name: &str) -> Result<Self, String> {
+        match name {
+            "rigid" => Ok(Self::Rigid),
+            "case" => Ok(Self::Case),
+            other => Err(format!(
+                "unknown elastic choice {other:?} (known: rigid, case: the case's own [elastic])"
+            )),
+        }
+    }
 }
 
 impl Axis {
     /// Every axis, in the order of the options and of the run labels.
-    pub const ALL: [Self; 5] = [
+    pub const ALL: [Self; 6] = [
         Self::Cavitation,
         Self::Couette,
         Self::Asperity,
         Self::FlowFactors,
         Self::Linear,
+        Self::Elastic,
     ];
 
     /// The axis name: the option is `--<name>`, the key in `comparison.json`
@@ -82,6 +117,7 @@ impl Axis {
             Self::Asperity => "asperity",
             Self::FlowFactors => "flow-factors",
             Self::Linear => "linear",
+            Self::Elastic => "elastic",
         }
     }
 
@@ -93,6 +129,7 @@ impl Axis {
             Self::Asperity => "model.asperity",
             Self::FlowFactors => "model.flow_factors",
             Self::Linear => "solver.linear",
+            Self::Elastic => "elastic.model",
         }
     }
 
@@ -107,6 +144,7 @@ impl Axis {
             Self::Asperity => Asperity::parse(name).map(AxisValue::Asperity),
             Self::FlowFactors => FlowFactorModel::parse(name).map(AxisValue::FlowFactors),
             Self::Linear => Linear::parse(name).map(AxisValue::Linear),
+            Self::Elastic => ElasticChoice::parse(name).map(AxisValue::Elastic),
         }
     }
 
@@ -118,6 +156,7 @@ impl Axis {
             Self::Asperity => Asperity::ALL.map(Asperity::name).to_vec(),
             Self::FlowFactors => FlowFactorModel::ALL.map(FlowFactorModel::name).to_vec(),
             Self::Linear => Linear::ALL.map(Linear::name).to_vec(),
+            Self::Elastic => ElasticChoice::NAMES.to_vec(),
         }
     }
 
@@ -129,6 +168,11 @@ impl Axis {
             Self::Asperity => AxisValue::Asperity(case.asperity),
             Self::FlowFactors => AxisValue::FlowFactors(case.flow_factors),
             Self::Linear => AxisValue::Linear(case.solver.linear),
+            Self::Elastic => AxisValue::Elastic(if case.elastic == ElasticInput::Rigid {
+                ElasticChoice::Rigid
+            } else {
+                ElasticChoice::Case
+            }),
         }
     }
 }
@@ -146,6 +190,8 @@ pub enum AxisValue {
     FlowFactors(FlowFactorModel),
     /// A linear solver.
     Linear(Linear),
+    /// Rigid or the case's compliance.
+    Elastic(ElasticChoice),
 }
 
 impl AxisValue {
@@ -157,6 +203,7 @@ impl AxisValue {
             Self::Asperity(_) => Axis::Asperity,
             Self::FlowFactors(_) => Axis::FlowFactors,
             Self::Linear(_) => Axis::Linear,
+            Self::Elastic(_) => Axis::Elastic,
         }
     }
 
@@ -168,6 +215,7 @@ impl AxisValue {
             Self::Asperity(a) => a.name(),
             Self::FlowFactors(f) => f.name(),
             Self::Linear(l) => l.name(),
+            Self::Elastic(e) => e.name(),
         }
     }
 
@@ -179,6 +227,8 @@ impl AxisValue {
             Self::Asperity(a) => case.asperity = a,
             Self::FlowFactors(f) => case.flow_factors = f,
             Self::Linear(l) => case.solver.linear = l,
+            Self::Elastic(ElasticChoice::Rigid) => case.elastic = ElasticInput::Rigid,
+            Self::Elastic(ElasticChoice::Case) => {}
         }
     }
 }
@@ -226,7 +276,10 @@ pub fn surface_plugins(axes: &[AxisValues]) -> Vec<Plugin> {
         .filter_map(|v| match *v {
             AxisValue::Asperity(a) => Some(Plugin::Asperity(a)),
             AxisValue::FlowFactors(f) => Some(Plugin::FlowFactors(f)),
-            AxisValue::Cavitation(_) | AxisValue::Couette(_) | AxisValue::Linear(_) => None,
+            AxisValue::Cavitation(_)
+            | AxisValue::Couette(_)
+            | AxisValue::Linear(_)
+            | AxisValue::Elastic(_) => None,
         })
         .collect()
 }
@@ -280,7 +333,7 @@ pub fn variants(base: &Case, axes: &[AxisValues]) -> Vec<Variant> {
 /// labels; listed per run in the cost block, not compared as quantities.
 /// Keys absent from a summary (the load-balance counts of a prescribed
 /// position) are left out.
-pub const COST_KEYS: [(&str, &str); 11] = [
+pub const COST_KEYS: [(&str, &str); 13] = [
     ("wall_time_s", "wall time [s]"),
     ("newton_iterations", "film iterations"),
     ("krylov_iterations", "GMRES iterations"),
@@ -292,6 +345,8 @@ pub const COST_KEYS: [(&str, &str); 11] = [
     ("total_krylov_iterations", "GMRES iterations (cycle)"),
     ("total_film_solves", "film solves (cycle)"),
     ("step_halvings", "step halvings"),
+    ("elastic.iterations", "elastic passes"),
+    ("total_elastic_iterations", "elastic passes (cycle)"),
 ];
 
 /// The numeric leaves of `value` as serialized to JSON, in document order

@@ -258,3 +258,47 @@ fn modal_truncation_converges_to_the_full_matrix() {
     assert!(errors[4] <= 1e-6, "all modes vs full: {}", errors[4]);
     assert!(errors[0] > 10.0 * errors[4]);
 }
+
+/// `bigend compare --elastic rigid,case` runs the case rigid and with its
+/// own compliance, one folder each.
+#[test]
+fn compare_runs_rigid_against_the_case_compliance() {
+    let dir = TempDir::new("el-compare");
+    let file = dir.write(
+        "el-compare.toml",
+        &case("[elastic]\nmodel = \"winkler\"\nliner_thickness = 1e-3\nliner_modulus = 1e9\n"),
+    );
+    let out_dir = dir.path().join("out");
+    let out = bigend_to(
+        &[
+            "compare",
+            &file.display().to_string(),
+            "--elastic",
+            "rigid,case",
+        ],
+        &out_dir,
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary = |run: &str| -> serde_json::Value {
+        let text =
+            std::fs::read_to_string(out_dir.join(run).join("summary.json")).expect("summary");
+        serde_json::from_str(&text).expect("json")
+    };
+    assert!(summary("rigid").get("elastic").is_none());
+    assert_eq!(summary("case")["elastic"]["model"], "winkler");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("elastic passes"), "{stdout}");
+    let bad = bigend_to(
+        &["compare", &file.display().to_string(), "--elastic", "soft"],
+        &out_dir,
+    );
+    let stderr = String::from_utf8_lossy(&bad.stderr);
+    assert!(
+        !bad.status.success() && stderr.starts_with("error: --elastic: unknown elastic choice"),
+        "{stderr}"
+    );
+}
