@@ -870,8 +870,9 @@ mod tests {
             e.to_string(),
             "--couette: unknown scheme \"\" (known: centred, upwind)"
         );
-        // The same messages as the case file.
-        for axis in Axis::ALL {
+        // The same messages as the case file (not the elastic axis: its
+        // values, rigid or the case's own, are not `elastic.model` names).
+        for axis in Axis::ALL.into_iter().filter(|&a| a != Axis::Elastic) {
             let key = axis.case_key();
             let (table, name) = key.split_once('.').unwrap();
             let text = if table == "model" {
@@ -960,6 +961,7 @@ mod tests {
                 AxisValue::Asperity(Asperity::None),
                 AxisValue::FlowFactors(FlowFactorModel::None),
                 AxisValue::Linear(Linear::Auto),
+                AxisValue::Elastic(ElasticChoice::Rigid),
             ]
         );
         assert_eq!(variants(&base(), &[])[0].case, base());
@@ -1093,14 +1095,16 @@ mod tests {
         assert_eq!(l[2].1, None);
     }
 
-    /// Every cost key is a key of a prescribed-load summary, so renaming a
-    /// summary field cannot silently drop it from the cost block.
+    /// Every cost key is a key of a prescribed-load summary (with a
+    /// compliance, for the elastic passes), so renaming a summary field
+    /// cannot silently drop it from the cost block.
     #[test]
     fn cost_keys_are_summary_keys() {
         let text = BASE
             .replace("circumferential = 120", "circumferential = 16")
             .replace("axial = 40", "axial = 5")
-            .replace("eccentricity_ratio = 0.6", "load_n = [500.0, 0.0]");
+            .replace("eccentricity_ratio = 0.6", "load_n = [500.0, 0.0]")
+            + "[elastic]\nmodel = \"winkler\"\nliner_thickness = 1e-3\nliner_modulus = 1e9\n";
         let case = Case::from_toml(&text).unwrap();
         let outcome = crate::solve::solve_steady(&case, case.grid).unwrap();
         let summary = Summary::new(&case, Path::new("c.toml"), &outcome);
