@@ -771,6 +771,44 @@ mod tests {
         }
     }
 
+    /// The amplitudes of a deflection made of the modes are recovered, and
+    /// the prediction extrapolates the last two commits.
+    #[test]
+    fn modal_state_fits_a_deflection_and_extrapolates() {
+        let n = 12;
+        let shapes: alloc::vec::Vec<f64> = (0..2 * n).map(|i| ((i * 5 % 7) as f64) - 3.0).collect();
+        let values = [1e-9, 2e-9];
+        let compliance = Compliance::Modal {
+            shapes: &shapes,
+            values: &values,
+        };
+        let truth = [2.5e-6, -1.0e-6];
+        let mut deflection = alloc::vec![0.0; n];
+        compliance.modal_field(&truth, &mut deflection);
+        let mut reals = alloc::vec![0.0; ModalState::<f64>::memory(2).reals];
+        let mut indices = [0usize; 2];
+        let mut memory = Memory::new(&mut reals, &mut [], &mut []);
+        let mut state = ModalState::new(2, &mut memory).unwrap();
+        state
+            .fit(
+                &compliance,
+                &deflection,
+                Memory::new(&mut [], &mut indices, &mut []),
+            )
+            .unwrap();
+        for (a, t) in state.amplitudes().iter().zip(truth) {
+            assert!((a - t).abs() < 1e-18, "{a} vs {t}");
+        }
+        // Commit a second state 1e-7 further on each mode: a step of ratio
+        // ½ predicts half that step further.
+        state.amplitudes[0] += 1e-7;
+        state.amplitudes[1] += 1e-7;
+        state.commit();
+        state.predict(0.5);
+        assert!((state.amplitudes()[0] - (truth[0] + 1.5e-7)).abs() < 1e-18);
+        assert!((state.amplitudes()[1] - (truth[1] + 1.5e-7)).abs() < 1e-18);
+    }
+
     #[test]
     fn modal_with_all_modes_equals_the_full_matrix_and_winkler_is_local() {
         let g = Grid::<f64>::new(8, 3, 1.0, AxialBoundary::Ambient).unwrap();
