@@ -46,6 +46,8 @@ pub struct CycleSummary {
     pub step_deg: f64,
     /// Operating radial clearance, m.
     pub clearance_m: f64,
+    /// Cold (assembly) radial clearance, m.
+    pub cold_clearance_m: f64,
     /// Minimum oil film thickness over the last cycle (MOFT), m.
     pub min_film_m: f64,
     /// Crank angle of the MOFT, degrees.
@@ -127,6 +129,7 @@ impl CycleSummary {
             speed_rpm: cycle.map_or(nan, |c| c.engine.speed_rpm),
             step_deg: cycle.map_or(nan, |c| c.step_deg),
             clearance_m: outcome.clearance,
+            cold_clearance_m: case.bearing.radial_clearance,
             min_film_m: moft.map_or(nan, |r| r.min_film_m),
             min_film_crank_deg: moft.map_or(nan, |r| r.crank_deg),
             min_film_angle_deg: moft.map_or(nan, |r| r.min_film_angle_deg),
