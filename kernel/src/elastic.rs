@@ -129,6 +129,16 @@ impl<T: Real> Compliance<'_, T> {
         }
     }
 
+    /// The variant's name: `rigid`, `winkler`, `full` or `modal`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::Rigid => "rigid",
+            Self::Winkler { .. } => "winkler",
+            Self::Full { .. } => "full",
+            Self::Modal { .. } => "modal",
+        }
+    }
+
     /// Checks sizes against `n` nodes and the values.
     ///
     /// # Errors
@@ -305,26 +315,37 @@ impl<'a, T: Real> Elastic<'a, T> {
         Ok(())
     }
 
+    /// Writes the elastic field of the gap, `δ + δ_off` (m per node), of
+    /// deflection `deflection` into `out`.
+    pub fn gap_field(&self, deflection: &[T], out: &mut [T]) {
+        out.copy_from_slice(deflection);
+        if let Some(offset) = self.offset {
+            for (f, o) in out.iter_mut().zip(offset) {
+                *f += *o;
+            }
+        }
+    }
+
     /// Memory of a solve with these inputs on `n` nodes besides the rigid
-    /// solve's: the gap offset (`N`) when there is any, and for a
-    /// compliance the pressures, the new deflection, the last accepted
-    /// film (pressure and void fraction, for a retreat) and the Anderson
-    /// history ([`Anderson::memory`]) and [`Compliance::memory`].
+    /// solve's: without a compliance, the gap field (`N`) when there is an
+    /// offset; with one, the gap field, the pressures and the last accepted
+    /// film (pressure and void fraction, for a retreat), `4 N`, and the
+    /// iteration's: the Anderson history ([`Anderson::memory`]) with the
+    /// image and the preconditioner (`2 N`), or the modal Newton's, and
+    /// [`Compliance::memory`].
     pub fn memory(&self, n: usize) -> MemReq {
-        let offset = if self.is_rigid() {
-            MemReq::default()
-        } else {
-            MemReq::reals(n)
-        };
         if self.compliance.is_rigid() {
-            return offset;
+            return if self.is_rigid() {
+                MemReq::default()
+            } else {
+                MemReq::reals(n)
+            };
         }
         let iteration = match self.compliance.modes() {
-            0 => Anderson::<T>::memory(n).and(MemReq::reals(n)),
+            0 => Anderson::<T>::memory(n).and(MemReq::reals(2 * n)),
             m => ModalNewton::<T>::memory(m).and(ModalState::<T>::memory(m)),
         };
-        offset
-            .and(MemReq::reals(4 * n))
+        MemReq::reals(4 * n)
             .and(iteration)
             .and(self.compliance.memory())
     }

@@ -76,15 +76,6 @@ pub fn ring_modes(nt: usize, nz: usize, scale: f64) -> (Vec<f64>, Vec<f64>) {
     (shapes, values)
 }
 
-fn name(c: &Compliance<'_, f64>) -> &'static str {
-    match c {
-        Compliance::Rigid => "rigid",
-        Compliance::Winkler { .. } => "Winkler",
-        Compliance::Full { .. } => "full",
-        Compliance::Modal { .. } => "modal",
-    }
-}
-
 fn stiff_reproduces_rigid<C: CavitationModel<f64> + Copy>(model: C) {
     let b = ross(model, 48, 16);
     let rigid = solve(&b, &Elastic::RIGID);
@@ -112,7 +103,7 @@ fn stiff_reproduces_rigid<C: CavitationModel<f64> + Copy>(model: C) {
         println!(
             "{}: stiff {}: |Δe|/|e| = {de:.2e}, Δp_max = {dp:.2e}, {} elastic iterations",
             C::NAME,
-            name(&compliance),
+            compliance.name(),
             stiff.balance.elastic_iterations
         );
         assert!(de <= 1e-6 && dp <= 1e-6, "{de:e} {dp:e}");
@@ -145,7 +136,7 @@ fn soft_converges_and_lowers_the_peak<C: CavitationModel<f64> + Copy>(model: C) 
         println!(
             "{}: {}: p_max {:.4} MPa (rigid {:.4}), ε {:.5} (rigid {:.5}), {} elastic iterations, {} Newton/sweeps, residual {:.1e}",
             C::NAME,
-            name(&compliance),
+            compliance.name(),
             soft.solution.max_pressure * 1e-6,
             p_max * 1e-6,
             soft.solution.eccentricity_ratio,

@@ -186,7 +186,7 @@ fn conserves_mass_along<C: CavitationModel<f64>>(
         };
         let report = stepper
             .step(b, &inputs, &mut state)
-            .unwrap_or_else(|e| panic!("step {step} ({}): {e:?}", compliance_name(elastic)));
+            .unwrap_or_else(|e| panic!("step {step} ({}): {e:?}", elastic.compliance.name()));
         let sol = report.solution;
         elastic_passes += report.balance.elastic_iterations;
         stepper.commit(b, &state);
@@ -217,15 +217,6 @@ fn conserves_mass_along<C: CavitationModel<f64>>(
     );
     assert!(reformations > 0, "the run must reform cavitated film");
     assert!(err <= tolerance, "mass balance error {err}");
-}
-
-fn compliance_name(elastic: &Elastic<'_, f64>) -> &'static str {
-    match elastic.compliance {
-        Compliance::Rigid => "rigid",
-        Compliance::Winkler { .. } => "Winkler",
-        Compliance::Full { .. } => "full",
-        Compliance::Modal { .. } => "modal",
-    }
 }
 
 #[test]

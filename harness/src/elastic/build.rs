@@ -79,10 +79,7 @@ impl ElasticData {
 
     /// Modes of a modal compliance (0 otherwise).
     pub fn modes(&self) -> usize {
-        match &self.compliance {
-            OwnedCompliance::Film(FilmCompliance::Modal { values, .. }) => values.len(),
-            _ => 0,
-        }
+        self.elastic(None).compliance.modes()
     }
 }
 

@@ -410,13 +410,7 @@ pub(crate) fn elastic_field<'m, T: Real>(
     if elastic.is_rigid() {
         return Ok(None);
     }
-    let n = deflection.len();
-    let field = memory.take_reals(n)?;
-    field.copy_from_slice(deflection);
-    if let Some(offset) = elastic.offset {
-        for (f, o) in field.iter_mut().zip(offset) {
-            *f += *o;
-        }
-    }
+    let field = memory.take_reals(deflection.len())?;
+    elastic.gap_field(deflection, field);
     Ok(Some(field))
 }

@@ -110,12 +110,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
         mem: Memory<'_, T>,
     ) -> Result<Equilibrium<T>, KernelError> {
         let n = self.grid.len();
-        scratch.field.copy_from_slice(&state.deflection[..n]);
-        if let Some(offset) = elastic.offset {
-            for (f, o) in scratch.field.iter_mut().zip(offset) {
-                *f += *o;
-            }
-        }
+        elastic.gap_field(&state.deflection[..n], scratch.field);
         let pass = self.solve_frozen(request, Some(scratch.field), state, mem)?;
         let p_ref = self.pressure_scale(request.op);
         for ((p, film), contact) in scratch
