@@ -5,7 +5,7 @@ use bigend_kernel::bearing::{Bearing, BearingSpec, SupplySpec};
 use bigend_kernel::film::SolverSettings;
 use bigend_kernel::gap::{BoreProfile, Clearance};
 use bigend_kernel::grid::AxialBoundary;
-use bigend_kernel::models::{AsperityModel, CavitationModel, NoDamage};
+use bigend_kernel::models::{AsperityModel, CavitationModel};
 
 /// Radial clearance of the bench bearing, m.
 pub const CLEARANCE: f64 = 50e-6;
@@ -47,7 +47,6 @@ pub fn default_bearing<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         settings,
         model,
         asperity,
-        NoDamage,
     )
     .expect("valid bench bearing")
 }

@@ -15,9 +15,15 @@
 //!   contact with a contact threshold and compliance (seed 000).
 //! * [`greenwood_tripp::GreenwoodTripp`]: Greenwood–Tripp asperity contact
 //!   pressure and area from the Gaussian functions `F_n` (seed 001).
+//! * [`cdi::CavitationDamageIndex`]: the cavitation damage index of vapour
+//!   collapse (seed 000), a damage law.
+//! * [`archard::ArchardWear`]: Archard wear of the running surface, a damage
+//!   law, and the fretting wear sum of the shell back (seed 001).
 #![no_std]
 #![deny(missing_docs)]
 
+pub mod archard;
+pub mod cdi;
 pub mod complementarity;
 pub mod greenwood_tripp;
 pub mod linear;
@@ -25,6 +31,8 @@ pub mod linear_contact;
 pub mod multigrid;
 pub mod p_theta;
 
+pub use archard::ArchardWear;
+pub use cdi::CavitationDamageIndex;
 pub use complementarity::Complementarity;
 pub use linear_contact::LinearContact;
 pub use p_theta::PTheta;

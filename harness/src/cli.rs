@@ -9,6 +9,8 @@ use crate::case::{Case, CaseKind};
 use crate::compare::{Axis, AxisValues, compare, surface_plugins, table};
 use crate::cycle::run_cycle;
 use crate::cycle_report::{CycleSummary, write_pressure_maps, write_timeseries};
+use crate::damage::fretting::fretting_of;
+use crate::damage::{write_damage_maps, write_fretting};
 use crate::error::Error;
 use crate::refine::{level_header, level_row, orders_table, refine};
 use crate::report::{Summary, write_json};
@@ -157,27 +159,48 @@ fn refinable(case: &Case, file: &Path) -> Result<(), Error> {
 fn run(file: &Path, out: Option<&Path>, stdout: &mut impl Write) -> Result<(), Error> {
     let case = Case::load(file)?;
     let dir = output_dir(out, &case);
-    match case.kind {
+    // The fretting history first: a bad file fails before the solve.
+    let fretting = fretting_of(case.damage.fretting.as_ref()).map_err(|source| Error::Solve {
+        file: file.to_path_buf(),
+        key: "damage.fretting_history".into(),
+        context: String::new(),
+        source,
+    })?;
+    let mut paths = Vec::new();
+    let table = match case.kind {
         CaseKind::Steady => {
             let outcome = run_steady(&case, file, case.grid, "")?;
-            let summary = Summary::new(&case, file, &outcome);
-            let path = write_json(&dir, "summary.json", &summary)?;
-            write!(stdout, "{}", summary.table()).map_err(Error::Stdout)?;
-            writeln!(stdout, "wrote {}", path.display()).map_err(Error::Stdout)?;
+            let mut summary = Summary::new(&case, file, &outcome);
+            if let Some(f) = &fretting {
+                summary.damage.add_fretting(f);
+                paths.push(write_fretting(&dir, f)?);
+            }
+            paths.push(write_json(&dir, "summary.json", &summary)?);
+            summary.table()
         }
         CaseKind::Cycle => {
             let outcome = run_cycle(&case, file, case.grid, "")?;
-            let summary = CycleSummary::new(&case, file, &outcome);
-            let paths = [
-                write_timeseries(&dir, &outcome.rows)?,
-                write_pressure_maps(&dir, &outcome)?,
-                write_json(&dir, "summary.json", &summary)?,
-            ];
-            write!(stdout, "{}", summary.table()).map_err(Error::Stdout)?;
-            for path in paths {
-                writeln!(stdout, "wrote {}", path.display()).map_err(Error::Stdout)?;
+            let mut summary = CycleSummary::new(&case, file, &outcome);
+            paths.push(write_timeseries(&dir, &outcome.rows)?);
+            paths.push(write_pressure_maps(&dir, &outcome)?);
+            if !outcome.damage.is_empty() {
+                paths.push(write_damage_maps(
+                    &dir,
+                    &outcome.damage,
+                    outcome.maps.grid(),
+                )?);
             }
+            if let Some(f) = &fretting {
+                summary.damage.add_fretting(f);
+                paths.push(write_fretting(&dir, f)?);
+            }
+            paths.push(write_json(&dir, "summary.json", &summary)?);
+            summary.table()
         }
+    };
+    write!(stdout, "{table}").map_err(Error::Stdout)?;
+    for path in paths {
+        writeln!(stdout, "wrote {}", path.display()).map_err(Error::Stdout)?;
     }
     Ok(())
 }

@@ -1118,6 +1118,7 @@ mod tests {
             flow_factors: case.flow_factors,
             clearance: 1e-5,
             rows: Vec::new(),
+            damage: Vec::new(),
             maps: crate::cycle::PressureMaps {
                 theta_deg: Vec::new(),
                 z_m: Vec::new(),

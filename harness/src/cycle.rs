@@ -12,14 +12,15 @@
 //! and repeats cycles until the largest change of the journal position at
 //! the same crank angle between two consecutive cycles is below
 //! `cycle.periodicity_tolerance · c` (or `cycle.max_cycles` is reached).
-//! The time series and the cycle-averaged pressure maps are those of the
-//! last cycle. `ω_ref` is the crank speed for the whole run.
+//! The time series, the cycle-averaged pressure maps and the damage maps
+//! ([`crate::damage`]) are those of the last cycle. `ω_ref` is the crank speed for the whole run.
 
 use core::time::Duration;
 use std::io::IsTerminal as _;
 use std::path::Path;
 use std::time::Instant;
 
+use crate::damage::{DamageMap, DamageRun, MapGrid};
 use crate::elastic::{self, ElasticData};
 use bigend_kernel::KernelError;
 use bigend_kernel::bearing::{Bearing, SupplySpec};
@@ -90,6 +91,16 @@ pub struct PressureMaps {
     pub asperity: Vec<f64>,
 }
 
+impl PressureMaps {
+    /// The node positions of the maps.
+    pub fn grid(&self) -> MapGrid<'_> {
+        MapGrid {
+            theta_deg: &self.theta_deg,
+            z_m: &self.z_m,
+        }
+    }
+}
+
 /// A solved cycle case.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CycleOutcome {
@@ -109,6 +120,8 @@ pub struct CycleOutcome {
     pub rows: Vec<CycleRow>,
     /// Cycle-averaged pressure maps of the last cycle.
     pub maps: PressureMaps,
+    /// The damage maps of the last cycle (`model.damage`; empty without).
+    pub damage: Vec<DamageMap>,
     /// Cycles run.
     pub cycles_run: u32,
     /// Largest `|e(φ) − e(φ − 720°)|/c` between the last two cycles (infinite after one cycle).
@@ -242,8 +255,9 @@ fn base_supplies(case: &Case) -> Vec<(SupplySpec<f64>, Option<f64>)> {
         .collect()
 }
 
-/// The stepper's world: bearing, cycle, the case's supplies and the
-/// reusable buffer of this step's supplies.
+/// The stepper's world: bearing, cycle, the case's supplies, the
+/// reusable buffer of this step's supplies and the damage laws observing
+/// the committed steps.
 struct Drive<'a, C, A> {
     bearing: &'a Bearing<f64, C, A>,
     elastic: &'a ElasticData,
@@ -254,6 +268,7 @@ struct Drive<'a, C, A> {
     supplies: Vec<SupplySpec<f64>>,
     max_depth: u32,
     halvings: u32,
+    damage: DamageRun,
 }
 
 impl<C, A> Drive<'_, C, A> {
@@ -321,7 +336,7 @@ impl<C: CavitationModel<f64>, A: AsperityModel<f64>> Drive<'_, C, A> {
         let result = stepper.step(self.bearing, &inputs, state);
         match result {
             Ok(report) => {
-                stepper.commit(self.bearing, state);
+                stepper.commit(self.bearing, state, &mut self.damage);
                 counts.iterations += u64::from(report.balance.film_iterations);
                 counts.factorizations += u64::from(report.balance.factorizations);
                 counts.krylov_iterations += u64::from(report.balance.krylov_iterations);
@@ -403,6 +418,7 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         supplies: Vec::new(),
         max_depth: cycle.max_step_halvings,
         halvings: 0,
+        damage: DamageRun::new(&case.damage, n),
     };
     drive.place_supplies(0.0);
     stepper
@@ -411,6 +427,7 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
             &drive.supplies,
             &data.elastic(start_offset.as_deref()),
             &mut state,
+            &mut drive.damage,
         )
         .map_err(kernel)?;
     let steps = cycle.steps_per_cycle;
@@ -436,6 +453,7 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         rows.clear();
         film_sum.fill(0.0);
         asperity_sum.fill(0.0);
+        drive.damage.clear_maps();
         for k in 0..steps {
             let from = k as f64 * cycle.step_deg;
             let to = (k + 1) as f64 * cycle.step_deg;
@@ -494,6 +512,7 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         film: mean(film_sum),
         asperity: mean(asperity_sum),
     };
+    let damage = drive.damage.maps();
     Ok(CycleOutcome {
         grid,
         cavitation: case.cavitation,
@@ -503,6 +522,7 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         clearance: c,
         rows,
         maps,
+        damage,
         cycles_run,
         periodicity_error,
         periodic: periodicity_error <= cycle.periodicity_tolerance,

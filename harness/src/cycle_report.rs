@@ -2,7 +2,7 @@
 //! look at first), `timeseries.csv` (one row per crank-angle step of the
 //! last cycle) and `pressure_mean.csv` (the cycle-averaged film, asperity
 //! and total pressure on the grid, the averages seed 000 compares with
-//! EXCITE).
+//! EXCITE); with damage laws `damage.csv` ([`crate::damage`]).
 
 use core::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -11,6 +11,7 @@ use serde::Serialize;
 
 use crate::case::{Case, Linear, couette_name, integrator_name};
 use crate::cycle::{CycleOutcome, CycleRow};
+use crate::damage::DamageSummary;
 use crate::error::Error;
 use crate::report::create_dir;
 use crate::report::linear_note;
@@ -94,6 +95,9 @@ pub struct CycleSummary {
     pub max_deflection_m: f64,
     /// Wall time of setup and all cycles, s.
     pub wall_time_s: f64,
+    /// The damage figures (`model.damage`, `damage.fretting_history`).
+    #[serde(flatten)]
+    pub damage: DamageSummary,
 }
 
 /// The row of `rows` with the largest `key` (the first on ties).
@@ -159,6 +163,7 @@ impl CycleSummary {
             total_elastic_iterations: outcome.total_elastic_iterations,
             max_deflection_m: rows.iter().map(|r| r.max_deflection_m).fold(0.0, f64::max),
             wall_time_s: outcome.wall_time.as_secs_f64(),
+            damage: DamageSummary::new(&case.damage, &outcome.damage, outcome.maps.grid()),
         }
     }
 
@@ -237,6 +242,9 @@ impl CycleSummary {
                 ),
             );
         }
+        for (label, value) in self.damage.lines() {
+            line(label, value);
+        }
         line("wall time", format!("{:.3} s", self.wall_time_s));
         format!(
             "{} (cycle, {}{}, asperity {}, flow factors {}, {} {}°, {:.0} rpm)\n{t}",
@@ -296,7 +304,7 @@ pub fn write_pressure_maps(dir: &Path, outcome: &CycleOutcome) -> Result<PathBuf
 }
 
 /// Writes a CSV file through `fill`, creating its folder.
-fn write_csv(
+pub(crate) fn write_csv(
     path: &Path,
     fill: impl FnOnce(&mut csv::Writer<std::fs::File>) -> Result<(), csv::Error>,
 ) -> Result<(), Error> {

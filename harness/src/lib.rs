@@ -30,6 +30,7 @@ pub mod cli;
 pub mod compare;
 pub mod cycle;
 pub mod cycle_report;
+pub mod damage;
 pub mod elastic;
 pub mod error;
 pub mod refine;

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use crate::case::{Asperity, Case, FlowFactorModel, Linear, SteadyTarget, couette_name};
+use crate::damage::DamageSummary;
 use crate::error::Error;
 use crate::solve::Outcome;
 
@@ -144,6 +145,9 @@ pub struct Summary {
     pub film_iterations_total: Option<u32>,
     /// Wall time of setup and solve, s.
     pub wall_time_s: f64,
+    /// The fretting figures (`damage.fretting_history`; set by the run).
+    #[serde(flatten)]
+    pub damage: DamageSummary,
 }
 
 /// The elastic part of a steady summary.
@@ -236,6 +240,7 @@ impl Summary {
             film_solves: balance.map(|b| b.film_solves),
             film_iterations_total: balance.map(|b| b.film_iterations),
             wall_time_s: outcome.wall_time.as_secs_f64(),
+            damage: DamageSummary::default(),
         }
     }
 
@@ -333,6 +338,9 @@ impl Summary {
         }
         if let Some(n) = self.film_iterations_total {
             row("film iterations (all)", n.to_string(), "");
+        }
+        for (label, value) in self.damage.lines() {
+            row(label, value, "");
         }
         row("wall time", fix(self.wall_time_s, 3), "s");
         let asperity = if contact {

@@ -10,7 +10,7 @@ use bigend_kernel::bearing::{Bearing, BearingSpec, OperatingPoint, SupplySpec};
 use bigend_kernel::film::{LoadBalance, SolverSettings};
 use bigend_kernel::flow_factors::FlowFactors;
 use bigend_kernel::gap::{BoreProfile, Clearance, CrushRelief, Lemon};
-use bigend_kernel::models::{AsperityModel, CavitationModel, NoContact, NoDamage};
+use bigend_kernel::models::{AsperityModel, CavitationModel, NoContact};
 use bigend_kernel::{InputField, KernelError, Solver};
 
 use crate::case::{
@@ -220,7 +220,6 @@ pub fn build_bearing<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         solver_settings(case),
         cavitation,
         asperity,
-        NoDamage,
     )?
     .with_friction(case.surface.friction)?;
     Ok(match average {
@@ -295,6 +294,7 @@ pub fn kernel_key(err: &KernelError, case: &Case) -> String {
             InputField::RotatingMass => "engine.rotating_mass".into(),
             InputField::CrankSpeed => "engine.speed_rpm".into(),
             InputField::Compliance => "elastic".into(),
+            InputField::Damage => "model.damage".into(),
             // Not case inputs: the harness built them.
             InputField::TimeStep | InputField::Field => table.into(),
         },

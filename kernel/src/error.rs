@@ -64,6 +64,8 @@ pub enum InputField {
     SolverSettings,
     /// Elastic compliance or gap offset ([`crate::elastic`]).
     Compliance,
+    /// Damage storage made for another grid ([`crate::damage::Damage`]).
+    Damage,
     /// A caller-provided field (gap, pressure, void fraction, elastic displacement) has a bad length or value.
     Field,
 }
@@ -98,6 +100,7 @@ impl fmt::Display for InputField {
             Self::TimeStep => f.write_str("time step"),
             Self::SolverSettings => f.write_str("solver settings"),
             Self::Compliance => f.write_str("elastic compliance"),
+            Self::Damage => f.write_str("damage storage"),
             Self::Field => f.write_str("field"),
         }
     }

@@ -14,9 +14,10 @@
 //!   the shared finite-volume flux discretisation.
 //! * [`flow_factors`]: Patir–Cheng average-flow and shear-stress factors of
 //!   rough surfaces, the Wu–Zheng contact factor and the Gaussian mean gap.
-//! * [`models`]: the three plug-in traits — [`models::CavitationModel`],
-//!   [`models::AsperityModel`], [`models::DamageLaw`] — and their no-op
-//!   implementations.
+//! * [`models`]: the film plug-in traits — [`models::CavitationModel`],
+//!   [`models::AsperityModel`] — and their no-op implementations.
+//! * [`damage`]: the third plug-in, [`damage::DamageLaw`], which observes
+//!   the stepper's committed steps (tuples of laws, caller-owned maps).
 //! * [`bearing`]: the steady solve entry points (prescribed position and
 //!   prescribed load) and the film integrals engineers look at.
 //! * [`coupled`]: the film bordered by the journal position (the load
@@ -67,6 +68,7 @@ extern crate alloc;
 
 pub mod bearing;
 pub mod coupled;
+pub mod damage;
 pub mod elastic;
 pub mod error;
 pub mod film;

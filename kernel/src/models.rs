@@ -1,4 +1,4 @@
-//! The three plug-in traits and their no-op implementations.
+//! The film plug-in traits and their no-op implementations.
 //!
 //! A bearing is generic over one implementation of each
 //! ([`crate::bearing::Bearing`]`<T, C, A, D>`); the choice is made at compile
@@ -9,8 +9,9 @@
 //!   [`crate::film`] for `P` and `r` (complementarity, p-θ).
 //! * [`AsperityModel`]: asperity contact pressure from the local gap
 //!   (none, Greenwood–Tripp, linear complementarity).
-//! * [`DamageLaw`]: accumulates a damage map from consecutive committed film
-//!   states (none, cavitation damage index, Archard wear).
+//!
+//! The third plug-in, the damage law, observes the stepper's committed
+//! steps instead of the bearing's solves: [`crate::damage`].
 
 use crate::coupled::{BorderedFilm, CoupledReport, outer_memory, solve_outer};
 use crate::error::KernelError;
@@ -125,57 +126,5 @@ impl<T: Real> AsperityModel<T> for NoContact {
     #[inline]
     fn pressure(&self, _h: T) -> T {
         T::zero()
-    }
-}
-
-/// One committed film state, as a damage law sees it.
-#[derive(Debug, Clone, Copy)]
-pub struct FilmSnapshot<'a, T> {
-    /// Gap per node, m.
-    pub gap: &'a [T],
-    /// Void fraction per node.
-    pub void_fraction: &'a [T],
-    /// Film pressure per node, Pa.
-    pub pressure: &'a [T],
-    /// Sliding speed `U`, m/s.
-    pub sliding_speed: T,
-}
-
-/// A damage law: accumulates a per-node damage map over committed steps.
-pub trait DamageLaw<T: Real> {
-    /// Name as used in case files (`damage = "…"`).
-    const NAME: &'static str;
-
-    /// Adds the damage of the step from `before` to `after` (duration `dt`, s)
-    /// to `map` (one value per node, node areas from `grid`).
-    ///
-    /// # Errors
-    /// [`KernelError::BufferTooSmall`] if `map` or a snapshot field is shorter than the grid.
-    fn accumulate(
-        &self,
-        grid: &Grid<T>,
-        before: &FilmSnapshot<'_, T>,
-        after: &FilmSnapshot<'_, T>,
-        dt: T,
-        map: &mut [T],
-    ) -> Result<(), KernelError>;
-}
-
-/// No damage accounting.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct NoDamage;
-
-impl<T: Real> DamageLaw<T> for NoDamage {
-    const NAME: &'static str = "none";
-
-    fn accumulate(
-        &self,
-        _grid: &Grid<T>,
-        _before: &FilmSnapshot<'_, T>,
-        _after: &FilmSnapshot<'_, T>,
-        _dt: T,
-        _map: &mut [T],
-    ) -> Result<(), KernelError> {
-        Ok(())
     }
 }

@@ -6,10 +6,10 @@
 //! the state ([`StepState`]: the film fields and the journal position).
 //!
 //! ```text
-//! stepper.start(&bearing, supplies, &elastic, &mut state)?;   // initial film: history level 1
+//! stepper.start(&bearing, supplies, &elastic, &mut state, &mut damage)?; // initial film: history level 1
 //! loop {
 //!     let report = stepper.step(&bearing, &inputs, &mut state)?;   // solve, state updated
-//!     stepper.commit(&state);                                       // history shifts
+//!     stepper.commit(&bearing, &state, &mut damage);                // history shifts, damage observes
 //! }
 //! ```
 //!
@@ -43,6 +43,11 @@
 //! as they were at the last commit (the gap and contact pressure are
 //! refilled by the next solve), so the caller can retry, for example with a
 //! shorter step.
+//! The observer of `start` and `commit` (a [`crate::damage::Damage`], or
+//! `()` for none) sees the initial film and every committed step
+//! ([`crate::damage::CommittedStep`]); a failed or replaced step is never
+//! observed.
+//!
 //! Nothing here allocates: the stepper carves all it needs from the
 //! [`Memory`] given to [`Stepper::new`] ([`Stepper::memory`] says how much).
 
@@ -50,11 +55,12 @@ use crate::bearing::{
     Bearing, Equilibrium, FilmRequest, FilmState, OperatingPoint, SteadySolution, SupplySpec,
 };
 use crate::coupled::{CoupledReport, norm2};
+use crate::damage::{CommittedStep, Scales, StepObserver};
 use crate::elastic::{Elastic, ModalState};
 use crate::error::{InputField, KernelError};
 use crate::film::{TimeTerm, liquid_content};
 use crate::memory::{MemReq, Memory};
-use crate::models::{AsperityModel, CavitationModel, DamageLaw};
+use crate::models::{AsperityModel, CavitationModel};
 use crate::scalar::{Real, cst};
 
 /// Time integration of the film's storage term (`cycle.integrator`).
@@ -115,6 +121,8 @@ pub struct StepReport<T> {
 struct Pending<T> {
     dt: T,
     x: [T; 2],
+    /// Journal speed relative to the bore, rad/s.
+    journal_speed: T,
 }
 
 /// The time stepper (module docs).
@@ -149,16 +157,16 @@ const PER_NODE: usize = 6;
 impl<'m, T: Real> Stepper<'m, T> {
     /// Memory a stepper needs for `bearing` with rigid surfaces: its history
     /// (`6 N`) and the bearing's solve memory.
-    pub fn memory<C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>>(
-        bearing: &Bearing<T, C, A, D>,
+    pub fn memory<C: CavitationModel<T>, A: AsperityModel<T>>(
+        bearing: &Bearing<T, C, A>,
     ) -> MemReq {
         Self::memory_with(bearing, &Elastic::RIGID)
     }
 
     /// Memory a stepper needs for `bearing` with steps of elastic inputs
     /// like `elastic` (the same compliance; [`Bearing::memory_with`]).
-    pub fn memory_with<C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>>(
-        bearing: &Bearing<T, C, A, D>,
+    pub fn memory_with<C: CavitationModel<T>, A: AsperityModel<T>>(
+        bearing: &Bearing<T, C, A>,
         elastic: &Elastic<'_, T>,
     ) -> MemReq {
         let m = elastic.compliance.modes();
@@ -179,8 +187,8 @@ impl<'m, T: Real> Stepper<'m, T> {
     /// # Errors
     /// [`InputField::Speed`] for a bad reference speed;
     /// [`KernelError::BufferTooSmall`] when `memory` is short of [`Stepper::memory`].
-    pub fn new<C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>>(
-        bearing: &Bearing<T, C, A, D>,
+    pub fn new<C: CavitationModel<T>, A: AsperityModel<T>>(
+        bearing: &Bearing<T, C, A>,
         integrator: Integrator,
         reference_speed: T,
         mut memory: Memory<'m, T>,
@@ -223,19 +231,22 @@ impl<'m, T: Real> Stepper<'m, T> {
     /// (e.g. a flooded film, or a steady solution) at `state.displacement`,
     /// with supplies `supplies` and the state's deflection plus the offset
     /// of `elastic` there; fills the gap and the contact pressure and
-    /// commits it as history level 1.
+    /// commits it as history level 1; `observer` sees it as the initial film.
     ///
     /// # Errors
-    /// Buffer errors, a bad supply or elastic input, or a displacement at the wall.
-    pub fn start<C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>>(
+    /// Buffer errors, a bad supply or elastic input, an observer made for
+    /// another grid ([`InputField::Damage`]), or a displacement at the wall.
+    pub fn start<C: CavitationModel<T>, A: AsperityModel<T>>(
         &mut self,
-        bearing: &Bearing<T, C, A, D>,
+        bearing: &Bearing<T, C, A>,
         supplies: &[SupplySpec<T>],
         elastic: &Elastic<'_, T>,
         state: &mut StepState<'_, T>,
+        observer: &mut impl StepObserver<T>,
     ) -> Result<(), KernelError> {
         bearing.check_state(&state.film)?;
         elastic.validate(bearing.grid().len())?;
+        observer.validate(bearing.grid().len())?;
         let m = elastic.compliance.modes();
         match &self.modal {
             Some(modal) if modal.amplitudes().len() != m => {
@@ -264,6 +275,7 @@ impl<'m, T: Real> Stepper<'m, T> {
         self.levels = 1;
         self.pending = None;
         self.save(bearing, state);
+        observer.start(&self.committed(bearing, state, T::zero(), T::zero()));
         Ok(())
     }
 
@@ -275,9 +287,9 @@ impl<'m, T: Real> Stepper<'m, T> {
     /// [`InputField::TimeStep`] before [`Stepper::start`] or for a bad step,
     /// [`InputField::Speed`], [`InputField::Load`], supply errors, and the
     /// film and load-balance errors (`NotConverged`, `FilmCollapse`, …).
-    pub fn step<C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>>(
+    pub fn step<C: CavitationModel<T>, A: AsperityModel<T>>(
         &mut self,
-        bearing: &Bearing<T, C, A, D>,
+        bearing: &Bearing<T, C, A>,
         inputs: &StepInputs<'_, T>,
         state: &mut StepState<'_, T>,
     ) -> Result<StepReport<T>, KernelError> {
@@ -346,6 +358,7 @@ impl<'m, T: Real> Stepper<'m, T> {
                 self.pending = Some(Pending {
                     dt,
                     x: bearing.border_of(solution.displacement),
+                    journal_speed: inputs.journal_speed,
                 });
                 Ok(StepReport { solution, balance })
             }
@@ -356,16 +369,24 @@ impl<'m, T: Real> Stepper<'m, T> {
         }
     }
 
-    /// Accepts the last successful step: the history moves one step on.
-    /// Does nothing if there is no successful step since the last commit.
-    pub fn commit<C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>>(
+    /// Accepts the last successful step: the history moves one step on and
+    /// `observer` sees the step. Does nothing if there is no successful step
+    /// since the last commit.
+    pub fn commit<C: CavitationModel<T>, A: AsperityModel<T>>(
         &mut self,
-        bearing: &Bearing<T, C, A, D>,
+        bearing: &Bearing<T, C, A>,
         state: &StepState<'_, T>,
+        observer: &mut impl StepObserver<T>,
     ) {
         let Some(done) = self.pending.take() else {
             return;
         };
+        observer.commit(&self.committed(
+            bearing,
+            state,
+            done.journal_speed * bearing.radius(),
+            done.dt / self.reference_speed,
+        ));
         core::mem::swap(&mut self.content, &mut self.content_prev);
         self.save(bearing, state);
         if let Some(modal) = &mut self.modal {
@@ -375,6 +396,33 @@ impl<'m, T: Real> Stepper<'m, T> {
         self.x_now = done.x;
         self.dt_prev = done.dt;
         self.levels = 2;
+    }
+
+    /// The state's film as an observer sees it, after a step of `dt` (s) at
+    /// sliding speed `sliding_speed` (m/s).
+    fn committed<'s, C: CavitationModel<T>, A: AsperityModel<T>>(
+        &self,
+        bearing: &'s Bearing<T, C, A>,
+        state: &'s StepState<'_, T>,
+        sliding_speed: T,
+        dt: T,
+    ) -> CommittedStep<'s, T> {
+        let n = bearing.grid().len();
+        let f = &state.film;
+        CommittedStep {
+            grid: bearing.grid(),
+            gap: &f.gap[..n],
+            void_fraction: &f.void_fraction[..n],
+            pressure: &f.pressure[..n],
+            asperity_pressure: &f.asperity_pressure[..n],
+            scales: Scales {
+                clearance: bearing.clearance(),
+                radius: bearing.radius(),
+                pressure: bearing.pressure_scale(&self.operating_point(T::zero())),
+            },
+            sliding_speed,
+            dt,
+        }
     }
 
     /// History levels available (0 before [`Stepper::start`], 1 after it, 2
@@ -424,9 +472,9 @@ impl<'m, T: Real> Stepper<'m, T> {
     }
 
     /// Saves the state's film as the committed one, and its content as `m_n`.
-    fn save<C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>>(
+    fn save<C: CavitationModel<T>, A: AsperityModel<T>>(
         &mut self,
-        bearing: &Bearing<T, C, A, D>,
+        bearing: &Bearing<T, C, A>,
         state: &StepState<'_, T>,
     ) {
         let n = bearing.grid().len();
@@ -443,9 +491,9 @@ impl<'m, T: Real> Stepper<'m, T> {
     }
 
     /// Puts the committed film and position back into `state`.
-    fn restore<C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>>(
+    fn restore<C: CavitationModel<T>, A: AsperityModel<T>>(
         &mut self,
-        bearing: &Bearing<T, C, A, D>,
+        bearing: &Bearing<T, C, A>,
         state: &mut StepState<'_, T>,
     ) {
         let n = bearing.grid().len();

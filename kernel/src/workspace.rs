@@ -7,7 +7,7 @@ use alloc::vec::Vec;
 
 use crate::bearing::{Bearing, FilmState};
 use crate::memory::{MemReq, Memory};
-use crate::models::{AsperityModel, CavitationModel, DamageLaw};
+use crate::models::{AsperityModel, CavitationModel};
 use crate::scalar::Real;
 
 /// Film fields and memory for one bearing, allocated once.
@@ -70,8 +70,8 @@ impl<T: Real> Workspace<T> {
     }
 
     /// Buffers sized for the steady solves of `bearing`.
-    pub fn new<C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>>(
-        bearing: &Bearing<T, C, A, D>,
+    pub fn new<C: CavitationModel<T>, A: AsperityModel<T>>(
+        bearing: &Bearing<T, C, A>,
     ) -> Self {
         Self::with_memory(bearing.grid().len(), bearing.memory())
     }

@@ -27,7 +27,7 @@ use bigend_formulations::{Complementarity, PTheta};
 use bigend_kernel::bearing::{Bearing, OperatingPoint, SteadySolution, SupplySpec};
 use bigend_kernel::film::{CouetteScheme, SolverSettings};
 use bigend_kernel::grid::AxialBoundary;
-use bigend_kernel::models::{CavitationModel, NoContact, NoDamage};
+use bigend_kernel::models::{CavitationModel, NoContact};
 use bigend_kernel::workspace::Workspace;
 
 use crate::common::{CLEARANCE, DIAMETER, OMEGA, rel, spec};
@@ -73,7 +73,6 @@ fn solve<C: CavitationModel<f64>>(
         settings,
         model,
         NoContact,
-        NoDamage,
     )
     .expect("valid bearing");
     let mut ws = Workspace::new(&b);

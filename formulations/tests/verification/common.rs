@@ -4,7 +4,7 @@ use bigend_kernel::bearing::{Bearing, BearingSpec, OperatingPoint, SteadySolutio
 use bigend_kernel::film::SolverSettings;
 use bigend_kernel::gap::{BoreProfile, Clearance};
 use bigend_kernel::grid::AxialBoundary;
-use bigend_kernel::models::{AsperityModel, CavitationModel, NoContact, NoDamage};
+use bigend_kernel::models::{AsperityModel, CavitationModel, NoContact};
 use bigend_kernel::workspace::Workspace;
 
 /// Journal bearing of seed size: D = 50 mm, c = 50 µm, μ = 0.01 Pa s.
@@ -46,7 +46,6 @@ pub fn bearing<C: CavitationModel<f64>>(
         SolverSettings::default(),
         model,
         NoContact,
-        NoDamage,
     )
     .expect("valid bearing")
 }

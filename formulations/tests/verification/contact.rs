@@ -16,7 +16,7 @@ use bigend_formulations::{Complementarity, LinearContact};
 use bigend_kernel::bearing::{Bearing, Equilibrium, OperatingPoint, SupplySpec};
 use bigend_kernel::film::SolverSettings;
 use bigend_kernel::grid::AxialBoundary;
-use bigend_kernel::models::{AsperityModel, NoContact, NoDamage};
+use bigend_kernel::models::{AsperityModel, NoContact};
 use bigend_kernel::workspace::Workspace;
 
 use crate::common::{CLEARANCE, DIAMETER, OMEGA, spec};
@@ -62,7 +62,6 @@ fn heavy_bearing<A: AsperityModel<f64>>(asperity: A) -> Bearing<f64, Complementa
         SolverSettings::default(),
         Complementarity::new(),
         asperity,
-        NoDamage,
     )
     .expect("valid bearing")
 }

@@ -34,7 +34,7 @@ fn run<C: CavitationModel<f64>>(
         displacement: [0.0, 0.0],
     };
     stepper
-        .start(b, supplies, &Elastic::RIGID, &mut state)
+        .start(b, supplies, &Elastic::RIGID, &mut state, &mut ())
         .expect("start");
     let mut eps = Vec::with_capacity(steps);
     for step in 1..=steps {
@@ -47,7 +47,7 @@ fn run<C: CavitationModel<f64>>(
         };
         match stepper.step(b, &inputs, &mut state) {
             Ok(report) => {
-                stepper.commit(b, &state);
+                stepper.commit(b, &state, &mut ());
                 eps.push(Some(report.solution.eccentricity_ratio));
             }
             Err(e) => {
@@ -158,7 +158,6 @@ fn rotating_load<C: CavitationModel<f64> + Copy>(model: C) {
         bigend_kernel::film::SolverSettings::default(),
         model,
         bigend_kernel::models::NoContact,
-        bigend_kernel::models::NoDamage,
     )
     .expect("bearing");
     let w0 = 1500.0;

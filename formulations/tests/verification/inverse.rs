@@ -81,7 +81,6 @@ fn monolithic_load_balance_matches_outer_with_fewer_factorisations() {
                 },
                 Complementarity::new(),
                 bigend_kernel::models::NoContact,
-                bigend_kernel::models::NoDamage,
             )
             .expect("bearing");
             let mut ws = Workspace::new(&b);

@@ -163,7 +163,7 @@ fn conserves_mass_along<C: CavitationModel<f64>>(
         displacement: position(0.0),
     };
     stepper
-        .start(b, &supplies, elastic, &mut state)
+        .start(b, &supplies, elastic, &mut state, &mut ())
         .expect("start");
     let mut was_cavitated = vec![false; n];
     let mut volumes = vec![v0];
@@ -189,7 +189,7 @@ fn conserves_mass_along<C: CavitationModel<f64>>(
             .unwrap_or_else(|e| panic!("step {step} ({}): {e:?}", elastic.compliance.name()));
         let sol = report.solution;
         elastic_passes += report.balance.elastic_iterations;
-        stepper.commit(b, &state);
+        stepper.commit(b, &state, &mut ());
         inflow += dt * (sol.supply_flow - sol.side_flow);
         volumes.push(sol.liquid_volume);
         reformations += was_cavitated

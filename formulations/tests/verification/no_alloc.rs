@@ -96,7 +96,7 @@ fn step_allocations<C: CavitationModel<f64>>(
         }]
     };
     stepper
-        .start(&b, &hole(0.0), elastic, &mut state)
+        .start(&b, &hole(0.0), elastic, &mut state, &mut ())
         .expect("start");
     let dt = 2.0 * core::f64::consts::PI / OMEGA / 72.0;
     let mut step_at = |step: usize| {
@@ -116,7 +116,7 @@ fn step_allocations<C: CavitationModel<f64>>(
             elastic: *elastic,
         };
         stepper.step(&b, &inputs, &mut state).expect("step");
-        stepper.commit(&b, &state);
+        stepper.commit(&b, &state, &mut ());
     };
     for step in 1..=setup_steps {
         step_at(step);

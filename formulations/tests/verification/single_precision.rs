@@ -10,7 +10,7 @@ use bigend_kernel::bearing::{Bearing, BearingSpec, OperatingPoint, SupplySpec};
 use bigend_kernel::film::SolverSettings;
 use bigend_kernel::gap::{BoreProfile, Clearance};
 use bigend_kernel::grid::AxialBoundary;
-use bigend_kernel::models::{CavitationModel, NoContact, NoDamage};
+use bigend_kernel::models::{CavitationModel, NoContact};
 use bigend_kernel::workspace::Workspace;
 
 use crate::common::grooved_at_max_gap;
@@ -41,7 +41,6 @@ fn check<C: CavitationModel<f32> + CavitationModel<f64> + Copy>(model: C) {
         settings,
         model,
         NoContact,
-        NoDamage,
     )
     .expect("valid f32 bearing");
     let mut ws = Workspace::new(&b);

@@ -44,7 +44,7 @@ fn check<C: CavitationModel<f64>>(model: C) {
         displacement: [(eps * CLEARANCE) - e_dot * dt, 0.0],
     };
     stepper
-        .start(&b, &supply, &Elastic::RIGID, &mut state)
+        .start(&b, &supply, &Elastic::RIGID, &mut state, &mut ())
         .expect("start");
     let inputs = StepInputs {
         target: StepTarget::Displacement([eps * CLEARANCE, 0.0]),

@@ -20,6 +20,7 @@
 mod checks;
 mod curve;
 mod cycle;
+mod damage;
 mod elastic;
 mod input;
 mod issue;
@@ -40,6 +41,7 @@ pub use cycle::{
     MAX_STEP_HALVINGS, MAX_STEPS_PER_CYCLE, OMEGA_REL_COLUMN, PRESSURE_COLUMNS, RelativeSpeed,
     integrator_name,
 };
+pub use damage::{DAMAGE_LAWS, DamageInput, DamageLaw, FrettingInput};
 pub use elastic::{ELASTIC_MODELS, ElasticInput, MAX_RING_ORDER, Reduction};
 pub use input::{
     BearingInput, CaseKind, GridSize, MAX_AXIAL, MAX_CIRCUMFERENTIAL, Profile, SolverInput,
@@ -90,6 +92,8 @@ pub struct Case {
     /// Imported bore shape (`bearing.profile.shape`, CSV `theta_deg,z_m,dh_m`),
     /// resolved against the case file's folder.
     pub bore_shape: Option<std::path::PathBuf>,
+    /// The damage laws observing a cycle run and the fretting history (`model.damage`, `[damage]`).
+    pub damage: DamageInput,
 }
 
 impl Case {

@@ -3,6 +3,8 @@
 
 use serde::Deserialize;
 
+use super::damage::{RawDamage, RawDamageLaws};
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields, expecting = "a case file")]
 pub(super) struct RawCase {
@@ -19,6 +21,7 @@ pub(super) struct RawCase {
     pub(super) cycle: Option<RawCycle>,
     pub(super) supply: Option<Vec<RawSupply>>,
     pub(super) elastic: Option<RawElastic>,
+    pub(super) damage: Option<RawDamage>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -117,6 +120,7 @@ pub(super) struct RawModel {
     pub(super) cavitation: Option<String>,
     pub(super) asperity: Option<String>,
     pub(super) flow_factors: Option<String>,
+    pub(super) damage: Option<RawDamageLaws>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -11,6 +11,7 @@ use bigend_kernel::supply::MAX_SUPPLIES;
 use super::Case;
 use super::checks::{count, finite, in_range, non_negative, positive, required};
 use super::cycle::validate_cycle;
+use super::damage::validate_damage;
 use super::elastic::{ElasticInput, validate_elastic};
 use super::input::{
     BearingInput, CaseKind, GridSize, MAX_AXIAL, MAX_CIRCUMFERENTIAL, Profile, SolverInput,
@@ -94,6 +95,7 @@ pub(super) fn validate(raw: RawCase, also: &[Plugin], dir: &Path) -> Result<Case
             Asperity::parse(&name).map_err(|message| CaseIssue::new("model.asperity", message))?
         }
     };
+    let damage_laws = model.damage;
     let flow_factors = match model.flow_factors {
         None => FlowFactorModel::None,
         Some(name) => FlowFactorModel::parse(&name)
@@ -214,9 +216,11 @@ pub(super) fn validate(raw: RawCase, also: &[Plugin], dir: &Path) -> Result<Case
             "only applies to case.kind = \"cycle\" (the loads are given per crank angle)",
         ));
     }
+    let damage = validate_damage(damage_laws, raw.damage, kind, asperity, dir)?;
     Ok(Case {
         name,
         kind,
+        damage,
         bore_shape: bore_shape.map(|s| dir.join(s)),
         elastic,
         bearing,

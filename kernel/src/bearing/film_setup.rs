@@ -23,7 +23,7 @@ use crate::film::{
 use crate::gap::{BoreProfile, GapInputs, fill_gap};
 use crate::grid::Grid;
 use crate::memory::Memory;
-use crate::models::{AsperityModel, CavitationModel, DamageLaw};
+use crate::models::{AsperityModel, CavitationModel};
 use crate::scalar::{Real, cst};
 use crate::supply::SupplyRegion;
 
@@ -191,7 +191,7 @@ pub(crate) struct SetupBuffers<'a, T> {
     pub(crate) elastic: Option<&'a [T]>,
 }
 
-impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Bearing<T, C, A, D> {
+impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
     /// The gap law of this bearing at operating point `op` with elastic
     /// field `elastic` (m per node).
     fn gap_law<'a>(&'a self, op: &OperatingPoint<T>, elastic: Option<&'a [T]>) -> GapLaw<'a, T, A> {

@@ -27,7 +27,7 @@ use crate::flow_factors::FlowFactors;
 use crate::gap::{BoreProfile, Clearance};
 use crate::grid::{AxialBoundary, Grid};
 use crate::memory::{MemReq, Memory};
-use crate::models::{AsperityModel, CavitationModel, DamageLaw, NoContact, NoDamage};
+use crate::models::{AsperityModel, CavitationModel, NoContact};
 use crate::scalar::{Real, cst};
 use crate::supply::{Supplies, SupplyRegion, SupplyShape, push_supply};
 use film_setup::{SetupBuffers, elastic_field};
@@ -194,9 +194,12 @@ pub struct FilmState<'a, T> {
     pub deflection: &'a mut [T],
 }
 
-/// A bearing with its formulations: `C` cavitation, `A` asperity contact, `D` damage.
+/// A bearing with its formulations: `C` cavitation, `A` asperity contact.
+///
+/// Damage laws are not part of the bearing: they observe the committed
+/// steps of a [`crate::stepper::Stepper`] ([`crate::damage`]).
 #[derive(Debug, Clone)]
-pub struct Bearing<T, C, A = NoContact, D = NoDamage> {
+pub struct Bearing<T, C, A = NoContact> {
     grid: Grid<T>,
     spec: BearingSpec<T>,
     radius: T,
@@ -209,10 +212,9 @@ pub struct Bearing<T, C, A = NoContact, D = NoDamage> {
     roughness: Option<(T, FlowFactors<T>)>,
     cavitation: C,
     asperity: A,
-    damage: D,
 }
 
-impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Bearing<T, C, A, D> {
+impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
     /// Builds a bearing on an `n_theta × n_z` grid.
     ///
     /// # Errors
@@ -229,7 +231,6 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
         settings: SolverSettings<T>,
         cavitation: C,
         asperity: A,
-        damage: D,
     ) -> Result<Self, KernelError> {
         let bad = |field| Err(KernelError::InvalidInput { field });
         if !(spec.diameter > T::zero() && spec.diameter.is_finite()) {
@@ -264,7 +265,6 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
             roughness: None,
             cavitation,
             asperity,
-            damage,
         })
     }
 
@@ -347,10 +347,6 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Beari
         &self.asperity
     }
 
-    /// The damage law.
-    pub fn damage(&self) -> &D {
-        &self.damage
-    }
 
     /// Pressure scale `p_ref = μ ω_ref (R/c)²`, Pa.
     pub fn pressure_scale(&self, op: &OperatingPoint<T>) -> T {

@@ -27,7 +27,7 @@ use crate::elastic::{
 use crate::error::{KernelError, Solver};
 use crate::linalg::{lu_factor_in_place, lu_solve_in_place};
 use crate::memory::Memory;
-use crate::models::{AsperityModel, CavitationModel, DamageLaw};
+use crate::models::{AsperityModel, CavitationModel};
 use crate::scalar::{Real, cst, to_f64};
 
 /// Forward-difference step of the modal Jacobian: the gap change of the
@@ -71,7 +71,7 @@ impl<'m, T: Real> Scratch<'m, T> {
     }
 }
 
-impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Bearing<T, C, A, D> {
+impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
     /// Solves `request` with the compliance of `elastic`, starting from
     /// the deflection in `state` (Anderson) or the amplitudes in `modal`
     /// (modal Newton; a fresh state on `mem` when `None`). The report adds

@@ -26,7 +26,7 @@ use super::{Bearing, CavitatedShear, OperatingPoint};
 use crate::film::{FilmProblem, FilmReport, boundary_flows, liquid_volume};
 use crate::flow_factors::phi_f;
 use crate::grid::wrap_angle;
-use crate::models::{AsperityModel, CavitationModel, DamageLaw};
+use crate::models::{AsperityModel, CavitationModel};
 use crate::scalar::{Real, cst};
 
 /// Void fraction above which a node counts as cavitated in [`SteadySolution::cavitated_fraction`].
@@ -90,7 +90,7 @@ pub struct SteadySolution<T> {
     pub film: FilmReport<T>,
 }
 
-impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>, D: DamageLaw<T>> Bearing<T, C, A, D> {
+impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
     #[allow(clippy::too_many_arguments)]
     pub(super) fn integrate(
         &self,
