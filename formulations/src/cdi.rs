@@ -21,6 +21,12 @@
 //! so "none after" means `r ≤ threshold`, and the vapour volume of such a
 //! node counts as zero.
 //!
+//! Only film nodes count: a node that a moving supply region (a crankpin
+//! oil hole) floods during the step loses its vapour by the boundary
+//! condition, in one step whatever the step length, which would make the
+//! index grow as `1/Δt` under refinement; its vapour is dropped without an
+//! event ([`CommittedStep::is_film`]).
+//!
 //! Maps (m³/s and a count per node): the index itself and the number of
 //! collapse events. State: the vapour volume after the last observed step
 //! (m³). The index is per node, so it scales with the node area: compare
@@ -90,7 +96,8 @@ impl<T: Real> DamageLaw<T> for CavitationDamageIndex<T> {
         for k in 0..n {
             let before = state[k];
             let after = self.vapour_volume(step, k);
-            if before > T::zero() && after == T::zero() && step.dt > T::zero() {
+            let film = step.is_film(k);
+            if film && before > T::zero() && after == T::zero() && step.dt > T::zero() {
                 index[k] += before / step.dt;
                 events[k] += T::one();
             }

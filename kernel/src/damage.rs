@@ -31,6 +31,7 @@
 use crate::error::{InputField, KernelError, check_len};
 use crate::grid::Grid;
 use crate::scalar::Real;
+use crate::supply::{NodeCondition, SupplyRegion, node_condition};
 
 /// The scales that turn the kernel's dimensionless fields into SI.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -56,6 +57,9 @@ pub struct CommittedStep<'a, T> {
     pub pressure: &'a [T],
     /// Asperity contact pressure per node, Pa.
     pub asperity_pressure: &'a [T],
+    /// The supply regions of the step (dimensionless, [`crate::supply`]):
+    /// the nodes they flood are not film nodes ([`CommittedStep::is_film`]).
+    pub supplies: &'a [SupplyRegion<T>],
     /// Scales to SI.
     pub scales: Scales<T>,
     /// Sliding speed `U = ω_rel R` of the journal surface over the bore at the end of the step, m/s.
@@ -75,6 +79,17 @@ impl<T: Real> CommittedStep<'_, T> {
     #[inline]
     pub fn pressure_pa(&self, k: usize) -> T {
         self.pressure[k] * self.scales.pressure
+    }
+
+    /// Whether node `k` is a film node at the end of the step: neither in
+    /// a supply region nor on an ambient edge, whose pressure and void
+    /// fraction the boundary condition sets.
+    pub fn is_film(&self, k: usize) -> bool {
+        let n_z = self.grid.n_z();
+        matches!(
+            node_condition(self.grid, self.supplies, T::zero(), k / n_z, k % n_z),
+            NodeCondition::Free
+        )
     }
 
     /// Control-volume area of node `k`, m².

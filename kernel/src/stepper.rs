@@ -62,6 +62,7 @@ use crate::film::{TimeTerm, liquid_content};
 use crate::memory::{MemReq, Memory};
 use crate::models::{AsperityModel, CavitationModel};
 use crate::scalar::{Real, cst};
+use crate::supply::{SupplyRegion, Supplies};
 
 /// Time integration of the film's storage term (`cycle.integrator`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -117,12 +118,14 @@ pub struct StepReport<T> {
 }
 
 /// A successful step waiting for its commit.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 struct Pending<T> {
     dt: T,
     x: [T; 2],
     /// Journal speed relative to the bore, rad/s.
     journal_speed: T,
+    /// The step's supply regions (dimensionless), for the observer.
+    supplies: Supplies<T>,
 }
 
 /// The time stepper (module docs).
@@ -275,7 +278,7 @@ impl<'m, T: Real> Stepper<'m, T> {
         self.levels = 1;
         self.pending = None;
         self.save(bearing, state);
-        observer.start(&self.committed(bearing, state, T::zero(), T::zero()));
+        observer.start(&self.committed(bearing, state, &regions, T::zero(), T::zero()));
         Ok(())
     }
 
@@ -359,6 +362,7 @@ impl<'m, T: Real> Stepper<'m, T> {
                     dt,
                     x: bearing.border_of(solution.displacement),
                     journal_speed: inputs.journal_speed,
+                    supplies: regions,
                 });
                 Ok(StepReport { solution, balance })
             }
@@ -384,6 +388,7 @@ impl<'m, T: Real> Stepper<'m, T> {
         observer.commit(&self.committed(
             bearing,
             state,
+            &done.supplies,
             done.journal_speed * bearing.radius(),
             done.dt / self.reference_speed,
         ));
@@ -398,12 +403,13 @@ impl<'m, T: Real> Stepper<'m, T> {
         self.levels = 2;
     }
 
-    /// The state's film as an observer sees it, after a step of `dt` (s) at
-    /// sliding speed `sliding_speed` (m/s).
+    /// The state's film as an observer sees it, with supply regions
+    /// `supplies`, after a step of `dt` (s) at sliding speed `sliding_speed` (m/s).
     fn committed<'s, C: CavitationModel<T>, A: AsperityModel<T>>(
         &self,
         bearing: &'s Bearing<T, C, A>,
         state: &'s StepState<'_, T>,
+        supplies: &'s [SupplyRegion<T>],
         sliding_speed: T,
         dt: T,
     ) -> CommittedStep<'s, T> {
@@ -415,6 +421,7 @@ impl<'m, T: Real> Stepper<'m, T> {
             void_fraction: &f.void_fraction[..n],
             pressure: &f.pressure[..n],
             asperity_pressure: &f.asperity_pressure[..n],
+            supplies,
             scales: Scales {
                 clearance: bearing.clearance(),
                 radius: bearing.radius(),

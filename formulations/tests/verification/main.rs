@@ -10,6 +10,7 @@ mod common;
 mod compliant_long_bearing;
 mod contact;
 mod cycle;
+mod damage;
 mod elastic;
 mod friction;
 mod inverse;

@@ -5,6 +5,8 @@
 //! prescribed load (the bordered Newton or the outer iteration) and a
 //! prescribed position, with moving supplies, under both formulations and
 //! the block-cyclic and multigrid linear solvers of the complementarity Newton.
+//! Both damage laws (the CDI and Archard wear, as a tuple) observe every
+//! commit on storage made before the count.
 //!
 //! With the sparse LU (feature `sparse`) the symbolic analysis and the
 //! factor storage are set up by the first factorisation on a grid, which
@@ -17,7 +19,8 @@
 //! forbids it.
 
 use bigend_formulations::multigrid::Multigrid;
-use bigend_formulations::{Complementarity, PTheta};
+use bigend_formulations::{ArchardWear, CavitationDamageIndex, Complementarity, PTheta};
+use bigend_kernel::damage::Damage;
 use bigend_kernel::bearing::SupplySpec;
 use bigend_kernel::elastic::{Compliance, Elastic};
 use bigend_kernel::models::CavitationModel;
@@ -95,8 +98,20 @@ fn step_allocations<C: CavitationModel<f64>>(
             pressure: 2e5,
         }]
     };
+    // Both damage laws observe every commit, on storage made here.
+    type Laws = (CavitationDamageIndex<f64>, ArchardWear<f64>);
+    let n = b.grid().len();
+    let (mut maps, mut own) = (
+        vec![0.0; Damage::<f64, Laws>::maps_len(n)],
+        vec![0.0; Damage::<f64, Laws>::state_len(n)],
+    );
+    let laws = (
+        CavitationDamageIndex::default(),
+        ArchardWear { coefficient: 1e-17 },
+    );
+    let mut damage = Damage::new(laws, b.grid(), &mut maps, &mut own).expect("damage storage");
     stepper
-        .start(&b, &hole(0.0), elastic, &mut state, &mut ())
+        .start(&b, &hole(0.0), elastic, &mut state, &mut damage)
         .expect("start");
     let dt = 2.0 * core::f64::consts::PI / OMEGA / 72.0;
     let mut step_at = |step: usize| {
@@ -116,7 +131,7 @@ fn step_allocations<C: CavitationModel<f64>>(
             elastic: *elastic,
         };
         stepper.step(&b, &inputs, &mut state).expect("step");
-        stepper.commit(&b, &state, &mut ());
+        stepper.commit(&b, &state, &mut damage);
     };
     for step in 1..=setup_steps {
         step_at(step);

@@ -362,13 +362,22 @@ pub fn write_damage_maps(
         w.write_record(&header)?;
         for k in 0..nodes {
             let (theta, z) = grid.at(k);
-            let mut record = vec![theta.to_string(), z.to_string(), shell_of(theta).to_owned()];
-            record.extend(columns.iter().map(|(_, v)| v[k].to_string()));
-            w.write_record(&record)?;
+            let mut record = vec![Cell::Number(theta), Cell::Number(z), Cell::Text(shell_of(theta))];
+            record.extend(columns.iter().map(|(_, v)| Cell::Number(v[k])));
+            w.serialize(&record)?;
         }
         Ok(())
     })?;
     Ok(path)
+}
+
+/// One field of a CSV record: numbers as the csv crate writes them
+/// (shortest round-trip form).
+#[derive(Serialize)]
+#[serde(untagged)]
+enum Cell<'a> {
+    Number(f64),
+    Text(&'a str),
 }
 
 /// Writes `fretting.csv` (one row per shell-back node of the history) to `dir`.
