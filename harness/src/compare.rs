@@ -44,6 +44,7 @@ use crate::case::{
 };
 use crate::cycle::run_cycle;
 use crate::cycle_report::{CycleSummary, write_pressure_maps, write_timeseries};
+use crate::damage::write_damage_maps;
 use crate::error::Error;
 use crate::report::{Summary, write_json};
 use crate::solve::run_steady;
@@ -593,6 +594,9 @@ fn run_summary(
             let outcome = run_cycle(case, file, case.grid, context)?;
             write_timeseries(run_dir, &outcome.rows)?;
             write_pressure_maps(run_dir, &outcome)?;
+            if !outcome.damage.is_empty() {
+                write_damage_maps(run_dir, &outcome.damage, outcome.maps.grid())?;
+            }
             serde_json::to_value(CycleSummary::new(case, file, &outcome))
         }
     };

@@ -6,10 +6,10 @@ mod bad_input;
 mod compare;
 #[path = "cli/contact.rs"]
 mod contact;
-#[path = "cli/damage.rs"]
-mod damage;
 #[path = "cli/cycle_input.rs"]
 mod cycle_input;
+#[path = "cli/damage.rs"]
+mod damage;
 #[path = "cli/elastic.rs"]
 mod elastic;
 #[path = "cli/reformation.rs"]

@@ -62,7 +62,7 @@ use crate::film::{TimeTerm, liquid_content};
 use crate::memory::{MemReq, Memory};
 use crate::models::{AsperityModel, CavitationModel};
 use crate::scalar::{Real, cst};
-use crate::supply::{SupplyRegion, Supplies};
+use crate::supply::{Supplies, SupplyRegion};
 
 /// Time integration of the film's storage term (`cycle.integrator`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

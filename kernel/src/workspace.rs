@@ -70,9 +70,7 @@ impl<T: Real> Workspace<T> {
     }
 
     /// Buffers sized for the steady solves of `bearing`.
-    pub fn new<C: CavitationModel<T>, A: AsperityModel<T>>(
-        bearing: &Bearing<T, C, A>,
-    ) -> Self {
+    pub fn new<C: CavitationModel<T>, A: AsperityModel<T>>(bearing: &Bearing<T, C, A>) -> Self {
         Self::with_memory(bearing.grid().len(), bearing.memory())
     }
 

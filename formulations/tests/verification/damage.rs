@@ -75,7 +75,9 @@ fn run<D: DamageLaw<f64>>(law: D, history: &[(Fields, f64)]) -> Vec<f64> {
     for (fields, dt) in rest {
         damage.commit(&fields.step(&g, 10.0, *dt));
     }
-    let out = (0..D::MAPS).flat_map(|m| damage.map(m).unwrap().to_vec()).collect();
+    let out = (0..D::MAPS)
+        .flat_map(|m| damage.map(m).unwrap().to_vec())
+        .collect();
     drop(damage);
     out
 }
@@ -212,8 +214,16 @@ fn archard_wear_equals_the_hand_sum() {
     assert!((w0 * 1e3 - 4.637e-12 * (20.0 * 1.0 + 35.0 * 2.0)).abs() < 1e-24);
     // Rounding only: the law sums in another order (1e-15 relative).
     assert!((wear[0] - w0).abs() <= 1e-15 * w0, "{} vs {w0}", wear[0]);
-    assert!((wear[11] - w11).abs() <= 1e-15 * w11, "{} vs {w11}", wear[11]);
-    assert!(wear.iter().enumerate().all(|(k, &x)| k == 0 || k == 11 || x == 0.0));
+    assert!(
+        (wear[11] - w11).abs() <= 1e-15 * w11,
+        "{} vs {w11}",
+        wear[11]
+    );
+    assert!(
+        wear.iter()
+            .enumerate()
+            .all(|(k, &x)| k == 0 || k == 11 || x == 0.0)
+    );
 }
 
 #[test]
@@ -225,11 +235,17 @@ fn a_tuple_of_laws_writes_each_laws_maps() {
     let cdi = run(CavitationDamageIndex::default(), &history);
     let archard = run(ArchardWear { coefficient: 1e-17 }, &history);
     let both = run(
-        (CavitationDamageIndex::default(), ArchardWear { coefficient: 1e-17 }),
+        (
+            CavitationDamageIndex::default(),
+            ArchardWear { coefficient: 1e-17 },
+        ),
         &history,
     );
     assert_eq!(both, [cdi, archard].concat());
-    let law = (CavitationDamageIndex::<f64>::default(), ArchardWear { coefficient: 1e-17 });
+    let law = (
+        CavitationDamageIndex::<f64>::default(),
+        ArchardWear { coefficient: 1e-17 },
+    );
     let names: Vec<_> = (0..3).map(|m| law.map_info(m).unwrap().name).collect();
     assert_eq!(names, ["cdi_m3_per_s", "collapse_events", "wear_m"]);
     assert!(law.map_info(3).is_none());
@@ -246,7 +262,10 @@ fn damage_storage_is_checked() {
     assert!(short.is_err(), "24 state values are needed");
     let (mut maps, mut state) = (vec![1.0; 48], vec![0.0; 24]);
     let ok = Damage::new(CavitationDamageIndex::default(), &g, &mut maps, &mut state).unwrap();
-    assert!(ok.map(0).unwrap().iter().all(|&x| x == 0.0), "maps start at zero");
+    assert!(
+        ok.map(0).unwrap().iter().all(|&x| x == 0.0),
+        "maps start at zero"
+    );
     assert!(ok.map(2).is_none());
     assert!(ok.validate(g.len()).is_ok());
     assert!(ok.validate(g.len() + 1).is_err(), "another grid");

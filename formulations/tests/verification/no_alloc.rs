@@ -20,8 +20,8 @@
 
 use bigend_formulations::multigrid::Multigrid;
 use bigend_formulations::{ArchardWear, CavitationDamageIndex, Complementarity, PTheta};
-use bigend_kernel::damage::Damage;
 use bigend_kernel::bearing::SupplySpec;
+use bigend_kernel::damage::Damage;
 use bigend_kernel::elastic::{Compliance, Elastic};
 use bigend_kernel::models::CavitationModel;
 use bigend_kernel::stepper::{Integrator, StepInputs, StepState, StepTarget, Stepper};

@@ -15,7 +15,6 @@
 //! keeps its position over the steps; a (node, step) pair appears once;
 //! pressures are non-negative. Errors name the file and line.
 
-use std::collections::BTreeMap;
 use bigend_formulations::archard::archard_depth;
 use serde::Serialize;
 
@@ -88,11 +87,7 @@ impl Fretting {
 /// [`ElasticDataError`] naming the file and line of the first problem.
 pub fn read_fretting(input: &FrettingInput) -> Result<Fretting, ElasticDataError> {
     let file = input.history.display().to_string();
-    parse_fretting(
-        &read_text(&input.history, &file)?,
-        &file,
-        input.coefficient,
-    )
+    parse_fretting(&read_text(&input.history, &file)?, &file, input.coefficient)
 }
 
 /// [`read_fretting`] on the file's contents `text` with coefficient `k_g`
@@ -115,66 +110,93 @@ pub fn parse_fretting(text: &str, file: &str, k_g: f64) -> Result<Fretting, Elas
             )
         })
     };
-    // Per node: its first line, and the node's wear so far.
-    let mut nodes: BTreeMap<u64, (usize, FrettingNode)> = BTreeMap::new();
-    let mut seen: BTreeMap<(u64, u64), usize> = BTreeMap::new();
+    let mut entries = Vec::with_capacity(records.len());
     for (line, record) in &records {
         let line = *line;
-        let node = integer(record, 0, "node", line)?;
-        let theta_deg = finite_field(record, 1, "theta_deg", file, line)?;
-        let z_m = finite_field(record, 2, "z_m", file, line)?;
-        let step = integer(record, 3, "step", line)?;
-        finite_field(record, 4, "crank_deg", file, line)?;
-        let pressure = finite_field(record, 5, "contact_pressure_pa", file, line)?;
-        let slip = finite_field(record, 6, "slip_m", file, line)?;
-        if pressure < 0.0 {
-            return Err(ElasticDataError::line(
-                file,
-                line,
-                format!("contact_pressure_pa must be non-negative, got {pressure}"),
-            ));
-        }
-        if let Some(first) = seen.insert((node, step), line) {
-            return Err(ElasticDataError::line(
-                file,
-                line,
-                format!("node {node} at step {step} repeats line {first}"),
-            ));
-        }
-        let (first, entry) = nodes.entry(node).or_insert((
+        let entry = Entry {
+            node: integer(record, 0, "node", line)?,
+            theta_deg: finite_field(record, 1, "theta_deg", file, line)?,
+            z_m: finite_field(record, 2, "z_m", file, line)?,
+            step: integer(record, 3, "step", line)?,
+            pressure: finite_field(record, 5, "contact_pressure_pa", file, line)?,
+            slip: finite_field(record, 6, "slip_m", file, line)?,
             line,
-            FrettingNode {
-                node,
-                theta_deg,
-                z_m,
-                wear_m: 0.0,
-                max_slip_m: 0.0,
-                steps: 0,
-            },
-        ));
-        if (entry.theta_deg - theta_deg).abs() > POSITION_TOLERANCE
-            || (entry.z_m - z_m).abs() > POSITION_TOLERANCE
-        {
+        };
+        finite_field(record, 4, "crank_deg", file, line)?;
+        if entry.pressure < 0.0 {
             return Err(ElasticDataError::line(
                 file,
                 line,
-                format!("node {node} moved: its position differs from line {first}"),
+                format!(
+                    "contact_pressure_pa must be non-negative, got {}",
+                    entry.pressure
+                ),
             ));
         }
-        entry.wear_m += archard_depth(k_g, pressure, slip);
-        entry.max_slip_m = entry.max_slip_m.max(slip.abs());
-        entry.steps += 1;
+        entries.push(entry);
     }
-    let steps = seen
-        .keys()
-        .map(|&(_, step)| step)
-        .collect::<std::collections::BTreeSet<_>>()
-        .len();
+    entries.sort_by_key(|e| (e.node, e.step, e.line));
+    if let Some(w) = entries
+        .windows(2)
+        .find(|w| (w[0].node, w[0].step) == (w[1].node, w[1].step))
+    {
+        return Err(ElasticDataError::line(
+            file,
+            w[1].line,
+            format!(
+                "node {} at step {} repeats line {}",
+                w[1].node, w[1].step, w[0].line
+            ),
+        ));
+    }
+    let mut nodes = Vec::new();
+    for set in entries.chunk_by(|a, b| a.node == b.node) {
+        // The node's position is that of its first line in the file.
+        let first = set.iter().min_by_key(|e| e.line).unwrap_or(&set[0]);
+        if let Some(moved) = set.iter().find(|e| {
+            (e.theta_deg - first.theta_deg).abs() > POSITION_TOLERANCE
+                || (e.z_m - first.z_m).abs() > POSITION_TOLERANCE
+        }) {
+            return Err(ElasticDataError::line(
+                file,
+                moved.line,
+                format!(
+                    "node {} moved: its position differs from line {}",
+                    moved.node, first.line
+                ),
+            ));
+        }
+        nodes.push(FrettingNode {
+            node: first.node,
+            theta_deg: first.theta_deg,
+            z_m: first.z_m,
+            wear_m: set
+                .iter()
+                .map(|e| archard_depth(k_g, e.pressure, e.slip))
+                .sum(),
+            max_slip_m: set.iter().map(|e| e.slip.abs()).fold(0.0, f64::max),
+            steps: u32::try_from(set.len()).unwrap_or(u32::MAX),
+        });
+    }
+    let mut steps: Vec<u64> = entries.iter().map(|e| e.step).collect();
+    steps.sort_unstable();
+    steps.dedup();
     Ok(Fretting {
-        nodes: nodes.into_values().map(|(_, n)| n).collect(),
-        steps,
+        nodes,
+        steps: steps.len(),
         coefficient: k_g,
     })
+}
+
+/// One line of a history.
+struct Entry {
+    node: u64,
+    theta_deg: f64,
+    z_m: f64,
+    step: u64,
+    pressure: f64,
+    slip: f64,
+    line: usize,
 }
 
 /// Reads the fretting history of `input`, for a run: the error as the
@@ -225,29 +247,40 @@ mod tests {
         let node1 = 4.637e-12 * (20.0 * 0.002 + 35.0 * 0.003 + 0.0 * 0.004) * 1e-3;
         let node2 = 4.637e-12 * (10.0 * 0.001 + 5.0 * 0.006 + 60.0 * 0.0005) * 1e-3;
         // Rounding only: a few ulps of the sums (1e-13 relative).
-        assert!((f.nodes[0].wear_m - node1).abs() <= 1e-13 * node1, "{:?}", f.nodes[0]);
-        assert!((f.nodes[1].wear_m - node2).abs() <= 1e-13 * node2, "{:?}", f.nodes[1]);
+        assert!(
+            (f.nodes[0].wear_m - node1).abs() <= 1e-13 * node1,
+            "{:?}",
+            f.nodes[0]
+        );
+        assert!(
+            (f.nodes[1].wear_m - node2).abs() <= 1e-13 * node2,
+            "{:?}",
+            f.nodes[1]
+        );
         assert!((node1 - 6.72365e-16).abs() < 1e-21);
         assert_eq!(f.max_wear().unwrap().node, 1);
         assert!((f.max_slip() - 0.006e-3).abs() < 1e-18);
         assert_eq!(f.nodes[1].steps, 3);
     }
 
-    /// k_g = 4.637e-12 mm²/N in m²/N (1 mm² = 1e-6 m²).
+    /// k_g = 4.637e-12 mm²/N in m²/N (1 mm² = 1e-6 m²), to rounding.
     fn seed_001_k() -> f64 {
-        let k = 4.637e-12 * 1e-6;
-        assert_eq!(
-            k,
-            bigend_formulations::archard::SEED_001_FRETTING_COEFFICIENT
-        );
+        let k = bigend_formulations::archard::SEED_001_FRETTING_COEFFICIENT;
+        assert!((k - 4.637e-12 * 1e-6).abs() <= 1e-15 * k);
         k
     }
 
     #[test]
     fn bad_histories_name_the_line() {
         assert!(message("").contains("no history lines"));
-        assert!(message("1,90,0,0,0,-1,0\n").contains("line 2: contact_pressure_pa must be non-negative"));
-        assert!(message("1,90,0,0,0,1,0\n1,90,0,0,5,1,0\n").contains("line 3: node 1 at step 0 repeats line 2"));
+        assert!(
+            message("1,90,0,0,0,-1,0\n")
+                .contains("line 2: contact_pressure_pa must be non-negative")
+        );
+        assert!(
+            message("1,90,0,0,0,1,0\n1,90,0,0,5,1,0\n")
+                .contains("line 3: node 1 at step 0 repeats line 2")
+        );
         assert!(message("1,90,0,0,0,1,0\n1,91,0,1,5,1,0\n").contains("line 3: node 1 moved"));
         assert!(message("x,90,0,0,0,1,0\n").contains("node `x` is not a non-negative integer"));
         assert!(message("1,90,0,0,0,1,nan\n").contains("slip_m `nan` is not finite"));

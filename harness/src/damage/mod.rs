@@ -306,7 +306,10 @@ impl DamageSummary {
                 }
                 _ => " (no collapse event)".to_owned(),
             };
-            lines.push(("cavitation damage index (max)", format!("{max:.4e} m³/s{at}")));
+            lines.push((
+                "cavitation damage index (max)",
+                format!("{max:.4e} m³/s{at}"),
+            ));
         }
         if let Some(events) = self.collapse_events {
             lines.push(("vapour collapse events", events.to_string()));
@@ -352,7 +355,10 @@ pub fn write_damage_maps(
         if m.name == "cdi_m3_per_s" {
             let max = m.values.iter().copied().fold(0.0, f64::max);
             let scale = if max > 0.0 { 1.0 / max } else { 0.0 };
-            columns.push(("cdi_normalised", m.values.iter().map(|v| v * scale).collect()));
+            columns.push((
+                "cdi_normalised",
+                m.values.iter().map(|v| v * scale).collect(),
+            ));
         }
     }
     let nodes = grid.theta_deg.len() * grid.z_m.len();
@@ -362,7 +368,11 @@ pub fn write_damage_maps(
         w.write_record(&header)?;
         for k in 0..nodes {
             let (theta, z) = grid.at(k);
-            let mut record = vec![Cell::Number(theta), Cell::Number(z), Cell::Text(shell_of(theta))];
+            let mut record = vec![
+                Cell::Number(theta),
+                Cell::Number(z),
+                Cell::Text(shell_of(theta)),
+            ];
             record.extend(columns.iter().map(|(_, v)| Cell::Number(v[k])));
             w.serialize(&record)?;
         }

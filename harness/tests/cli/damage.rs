@@ -30,16 +30,22 @@ fn run(label: &str, text: &str, extra: &[(&str, &str)]) -> (TempDir, std::proces
     for (name, body) in extra {
         dir.write(name, body);
     }
-    let out = bigend_to(&["run", &file.display().to_string()], &dir.path().join("out"));
+    let out = bigend_to(
+        &["run", &file.display().to_string()],
+        &dir.path().join("out"),
+    );
     (dir, out)
 }
 
 fn rejects(label: &str, text: &str, extra: &[(&str, &str)], key: &str, what: &str) {
     let (dir, out) = run(label, text, extra);
-    let file = dir.path().join(format!("{label}.toml")).display().to_string();
+    let file = dir
+        .path()
+        .join(format!("{label}.toml"))
+        .display()
+        .to_string();
     check_error(&out, &file, key, what);
 }
-
 
 #[test]
 fn cycle_with_both_laws_writes_maps_and_figures() {
@@ -52,7 +58,10 @@ fn cycle_with_both_laws_writes_maps_and_figures() {
     assert!(out.status.success(), "{stderr}");
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("cavitation damage index (max)"), "{stdout}");
-    assert!(stdout.contains("wrote ") && stdout.contains("damage.csv"), "{stdout}");
+    assert!(
+        stdout.contains("wrote ") && stdout.contains("damage.csv"),
+        "{stdout}"
+    );
     let out_dir = dir.path().join("out");
     let maps = std::fs::read_to_string(out_dir.join("damage.csv")).expect("damage.csv");
     let mut lines = maps.lines();
@@ -66,10 +75,9 @@ fn cycle_with_both_laws_writes_maps_and_figures() {
     assert_eq!(rows.len(), 48 * 9, "one row per node");
     let col = |i: usize| -> Vec<f64> { rows.iter().map(|r| r[i].parse().unwrap()).collect() };
     let (cdi, normalised, events) = (col(3), col(4), col(5));
-    let summary: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(out_dir.join("summary.json")).unwrap(),
-    )
-    .unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
+            .unwrap();
     assert_eq!(summary["damage"], serde_json::json!(["cdi", "archard"]));
     // The figures are those of the map.
     let max = cdi.iter().copied().fold(0.0, f64::max);
@@ -78,7 +86,10 @@ fn cycle_with_both_laws_writes_maps_and_figures() {
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-15 * b.abs();
     assert!(close(num(&summary["cdi_max"]), max));
     let top = cdi.iter().position(|&v| v == max).unwrap();
-    assert!(close(num(&summary["cdi_max_angle_deg"]), rows[top][0].parse().unwrap()));
+    assert!(close(
+        num(&summary["cdi_max_angle_deg"]),
+        rows[top][0].parse().unwrap()
+    ));
     assert_eq!(summary["cdi_max_shell"], rows[top][2].as_str());
     assert_eq!(normalised[top], 1.0);
     assert!(normalised.iter().all(|&v| (0.0..=1.0).contains(&v)));
@@ -88,7 +99,11 @@ fn cycle_with_both_laws_writes_maps_and_figures() {
         "event count"
     );
     // Every node with damage had an event, and back.
-    assert!(cdi.iter().zip(&events).all(|(&c, &e)| (c > 0.0) == (e > 0.0)));
+    assert!(
+        cdi.iter()
+            .zip(&events)
+            .all(|(&c, &e)| (c > 0.0) == (e > 0.0))
+    );
     for shell in ["rod", "cap"] {
         let peak = &summary[format!("cdi_{shell}_shell")];
         if !peak.is_null() {
@@ -96,18 +111,28 @@ fn cycle_with_both_laws_writes_maps_and_figures() {
         }
     }
     let wear = col(6);
-    assert!(close(num(&summary["wear_max_m"]), wear.iter().copied().fold(0.0, f64::max)));
+    assert!(close(
+        num(&summary["wear_max_m"]),
+        wear.iter().copied().fold(0.0, f64::max)
+    ));
     assert!(wear.iter().all(|&w| w >= 0.0 && w.is_finite()));
 }
 
 #[test]
 fn runs_without_damage_write_no_damage_output() {
     let (dir, out) = run("damage-none", &cycle_with("", ""), &[]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let out_dir = dir.path().join("out");
     assert!(!out_dir.join("damage.csv").exists());
     let summary = std::fs::read_to_string(out_dir.join("summary.json")).unwrap();
-    assert!(!summary.contains("cdi_max") && !summary.contains("\"damage\""), "{summary}");
+    assert!(
+        !summary.contains("cdi_max") && !summary.contains("\"damage\""),
+        "{summary}"
+    );
 }
 
 /// Seed 001's fretting sum on a steady case: two nodes, two steps, by hand in
@@ -123,11 +148,14 @@ fn fretting_history_gives_the_hand_sum() {
     dir.write("shell-back.csv", history);
     let out_dir = dir.path().join("out");
     let out = bigend_to(&["run", &file.display().to_string()], &out_dir);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let summary: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(out_dir.join("summary.json")).unwrap(),
-    )
-    .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
+            .unwrap();
     // Node 7: 4.637e-12 × (40 × 0.001 + 80 × 0.0025) mm = 1.11288e-12 mm.
     let node7_mm = 4.637e-12 * (40.0 * 0.001 + 80.0 * 0.0025);
     let wear = num(&summary["fretting_wear_max_m"]);
@@ -137,7 +165,10 @@ fn fretting_history_gives_the_hand_sum() {
     assert_eq!(num(&summary["fretting_max_slip_m"]), 0.02e-3);
     assert_eq!(num(&summary["fretting_steps"]), 2.0);
     let table = std::fs::read_to_string(out_dir.join("fretting.csv")).unwrap();
-    assert!(table.starts_with("node,theta_deg,z_m,wear_m,max_slip_m,steps\n"), "{table}");
+    assert!(
+        table.starts_with("node,theta_deg,z_m,wear_m,max_slip_m,steps\n"),
+        "{table}"
+    );
     assert_eq!(table.lines().count(), 3);
 }
 
@@ -166,7 +197,11 @@ fn bad_damage_input_names_the_key() {
     );
     rejects(
         "damage-steady",
-        &BASE.replacen("cavitation = \"complementarity\"", "cavitation = \"complementarity\"\ndamage = \"cdi\"", 1),
+        &BASE.replacen(
+            "cavitation = \"complementarity\"",
+            "cavitation = \"complementarity\"\ndamage = \"cdi\"",
+            1,
+        ),
         &[],
         "model.damage",
         "a steady case has none",

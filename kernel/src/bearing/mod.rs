@@ -347,7 +347,6 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
         &self.asperity
     }
 
-
     /// Pressure scale `p_ref = μ ω_ref (R/c)²`, Pa.
     pub fn pressure_scale(&self, op: &OperatingPoint<T>) -> T {
         let rc = self.radius / self.clearance;
