@@ -10,6 +10,8 @@ mod contact;
 mod cycle_input;
 #[path = "cli/damage.rs"]
 mod damage;
+#[path = "cli/damage_trends.rs"]
+mod damage_trends;
 #[path = "cli/elastic.rs"]
 mod elastic;
 #[path = "cli/reformation.rs"]
