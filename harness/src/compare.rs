@@ -1132,6 +1132,7 @@ mod tests {
             cycles_run: 1,
             periodicity_error: f64::INFINITY,
             periodic: false,
+            wear_updates: 0,
             total_newton_iterations: 1,
             total_factorizations: 1,
             total_krylov_iterations: 1,

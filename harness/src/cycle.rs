@@ -13,14 +13,22 @@
 //! the same crank angle between two consecutive cycles is below
 //! `cycle.periodicity_tolerance · c` (or `cycle.max_cycles` is reached).
 //! The time series, the cycle-averaged pressure maps and the damage maps
-//! ([`crate::damage`]) are those of the last cycle. `ω_ref` is the crank speed for the whole run.
+//! ([`crate::damage`]) are those of the last cycle.
+//!
+//! **Wear update** (`cycle.wear_update`): once the cycle is periodic (or
+//! `cycle.max_cycles` cycles of the stage have run), the Archard wear map
+//! of the last cycle times `cycles_per_update` is added to the worn depth,
+//! which deepens the bore (a gap offset, like an imported bore shape), and
+//! a new stage of cycles runs on the worn bore; after `updates` updates the
+//! last stage's cycle is the result, and `damage.csv` gets the worn depth
+//! (`worn_m`). `ω_ref` is the crank speed for the whole run.
 
 use core::time::Duration;
 use std::io::IsTerminal as _;
 use std::path::Path;
 use std::time::Instant;
 
-use crate::damage::{DamageMap, DamageRun, MapGrid};
+use crate::damage::{DamageMap, DamageRun, MapGrid, WEAR_MAP, WORN_MAP};
 use crate::elastic::{self, ElasticData};
 use bigend_kernel::KernelError;
 use bigend_kernel::bearing::{Bearing, SupplySpec};
@@ -126,8 +134,10 @@ pub struct CycleOutcome {
     pub cycles_run: u32,
     /// Largest `|e(φ) − e(φ − 720°)|/c` between the last two cycles (infinite after one cycle).
     pub periodicity_error: f64,
-    /// Whether the periodicity tolerance was met.
+    /// Whether the periodicity tolerance was met (in the last stage).
     pub periodic: bool,
+    /// Wear updates of the bore made (`cycle.wear_update`; 0 without).
+    pub wear_updates: u32,
     /// Film iterations over all steps of all cycles.
     pub total_newton_iterations: u64,
     /// Film-Jacobian factorisations over all steps of all cycles.
@@ -261,8 +271,11 @@ fn base_supplies(case: &Case) -> Vec<(SupplySpec<f64>, Option<f64>)> {
 struct Drive<'a, C, A> {
     bearing: &'a Bearing<f64, C, A>,
     elastic: &'a ElasticData,
-    /// The gap offset of the step being solved (bore shape, inertia deformation).
+    /// The gap offset of the step being solved (bore shape, inertia
+    /// deformation, worn depth).
     offset: Vec<f64>,
+    /// Wear depth fed back into the bore so far (`cycle.wear_update`), m per node.
+    worn: Option<Vec<f64>>,
     cycle: &'a CycleInput,
     base: Vec<(SupplySpec<f64>, Option<f64>)>,
     supplies: Vec<SupplySpec<f64>>,
@@ -325,7 +338,7 @@ impl<C: CavitationModel<f64>, A: AsperityModel<f64>> Drive<'_, C, A> {
     ) -> Result<StepReport<f64>, KernelError> {
         let (load, omega_rel) = self.cycle.load_at(to);
         self.place_supplies(to);
-        let offset = self.elastic.offset_at(to, &mut self.offset);
+        let offset = gap_offset(self.elastic, self.worn.as_deref(), to, &mut self.offset);
         let inputs = StepInputs {
             target: StepTarget::Load(load),
             journal_speed: omega_rel,
@@ -353,6 +366,28 @@ impl<C: CavitationModel<f64>, A: AsperityModel<f64>> Drive<'_, C, A> {
             Err(e) => Err(e),
         }
     }
+}
+
+/// The gap offset at crank angle `crank_deg` in `out`: the data's offset
+/// (bore shape, inertia deformation) plus the worn depth `worn`; `None`
+/// without either.
+fn gap_offset<'o>(
+    data: &ElasticData,
+    worn: Option<&[f64]>,
+    crank_deg: f64,
+    out: &'o mut [f64],
+) -> Option<&'o [f64]> {
+    let shaped = data.offset_at(crank_deg, out).is_some();
+    let Some(worn) = worn else {
+        return shaped.then_some(out);
+    };
+    if !shaped {
+        out.fill(0.0);
+    }
+    for (o, w) in out.iter_mut().zip(worn) {
+        *o += w;
+    }
+    Some(out)
 }
 
 fn row(crank_deg: f64, report: &StepReport<f64>, iterations: u64, deflection: &[f64]) -> CycleRow {
@@ -397,7 +432,8 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     let n = bearing.grid().len();
     let data = elastic::build(case, bearing.grid(), bearing.radius()).map_err(|e| (None, e))?;
     let mut offset = vec![0.0; n];
-    let start_offset = data.offset_at(0.0, &mut offset).map(<[f64]>::to_vec);
+    let worn = cycle.wear_update.map(|_| vec![0.0; n]);
+    let start_offset = gap_offset(&data, worn.as_deref(), 0.0, &mut offset).map(<[f64]>::to_vec);
     let need = Stepper::memory_with(&bearing, &data.elastic(start_offset.as_deref()));
     check_memory(grid, n, need).map_err(|e| (None, e))?;
     let mut ws = Workspace::with_memory(n, need);
@@ -413,6 +449,7 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         bearing: &bearing,
         elastic: &data,
         offset,
+        worn,
         cycle,
         base: base_supplies(case),
         supplies: Vec::new(),
@@ -444,7 +481,26 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     let mut asperity_sum = vec![0.0; n];
     let mut totals = Counts::default();
     let (mut cycles_run, mut periodicity_error) = (0u32, f64::INFINITY);
-    while cycles_run < cycle.max_cycles {
+    let (mut stage_cycles, mut updates_done) = (0u32, 0u32);
+    loop {
+        if stage_cycles == cycle.max_cycles || periodicity_error <= cycle.periodicity_tolerance {
+            // The stage is over: feed its wear into the bore, or stop.
+            match (cycle.wear_update, drive.worn.as_mut()) {
+                (Some(w), Some(worn)) if updates_done < w.updates => {
+                    let maps = drive.damage.maps();
+                    if let Some(wear) = maps.iter().find(|m| m.name == WEAR_MAP) {
+                        for (d, w_cycle) in worn.iter_mut().zip(&wear.values) {
+                            *d += w_cycle * w.cycles_per_update;
+                        }
+                    }
+                    updates_done += 1;
+                    (stage_cycles, periodicity_error) = (0, f64::INFINITY);
+                    previous.clear();
+                }
+                _ => break,
+            }
+        }
+        stage_cycles += 1;
         cycles_run += 1;
         if let Some(bar) = &progress {
             bar.reset();
@@ -498,9 +554,6 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
                 .fold(0.0, f64::max);
         }
         previous = orbit;
-        if periodicity_error <= cycle.periodicity_tolerance {
-            break;
-        }
     }
     if let Some(bar) = progress {
         bar.finish_and_clear();
@@ -512,7 +565,13 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         film: mean(film_sum),
         asperity: mean(asperity_sum),
     };
-    let damage = drive.damage.maps();
+    let mut damage = drive.damage.maps();
+    if let Some(worn) = drive.worn.take() {
+        damage.push(DamageMap {
+            name: WORN_MAP,
+            values: worn,
+        });
+    }
     Ok(CycleOutcome {
         grid,
         cavitation: case.cavitation,
@@ -526,6 +585,7 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         cycles_run,
         periodicity_error,
         periodic: periodicity_error <= cycle.periodicity_tolerance,
+        wear_updates: updates_done,
         total_newton_iterations: totals.iterations,
         total_factorizations: totals.factorizations,
         total_krylov_iterations: totals.krylov_iterations,

@@ -163,7 +163,12 @@ impl CycleSummary {
             total_elastic_iterations: outcome.total_elastic_iterations,
             max_deflection_m: rows.iter().map(|r| r.max_deflection_m).fold(0.0, f64::max),
             wall_time_s: outcome.wall_time.as_secs_f64(),
-            damage: DamageSummary::new(&case.damage, &outcome.damage, outcome.maps.grid()),
+            damage: DamageSummary {
+                wear_updates: cycle
+                    .and_then(|c| c.wear_update)
+                    .map(|_| outcome.wear_updates),
+                ..DamageSummary::new(&case.damage, &outcome.damage, outcome.maps.grid())
+            },
         }
     }
 

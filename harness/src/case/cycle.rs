@@ -168,6 +168,23 @@ pub struct CycleInput {
     pub max_cycles: u32,
     /// Retries with halved steps when a step fails.
     pub max_step_halvings: u32,
+    /// Archard wear fed back into the bore profile (`cycle.wear_update`), if asked for.
+    pub wear_update: Option<WearUpdate>,
+}
+
+/// Largest `cycle.wear_update.updates`.
+pub const MAX_WEAR_UPDATES: u32 = 1000;
+
+/// Archard wear of the running surface fed back into the gap
+/// (`cycle.wear_update`): after a periodic cycle, its wear map times
+/// `cycles_per_update` deepens the bore, and the cycle runs to periodicity
+/// again on the worn bore, `updates` times.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WearUpdate {
+    /// Updates of the bore profile (≥ 1).
+    pub updates: u32,
+    /// Engine cycles one update stands for (> 0).
+    pub cycles_per_update: f64,
 }
 
 impl CycleInput {
@@ -370,6 +387,24 @@ pub(super) fn validate_cycle(
         0,
         MAX_STEP_HALVINGS,
     )?;
+    let wear_update = c
+        .wear_update
+        .map(|w| -> Result<WearUpdate, CaseIssue> {
+            Ok(WearUpdate {
+                updates: small(
+                    "cycle.wear_update.updates",
+                    Some(required("cycle.wear_update.updates", w.updates)?),
+                    1,
+                    1,
+                    MAX_WEAR_UPDATES,
+                )?,
+                cycles_per_update: positive(
+                    "cycle.wear_update.cycles_per_update",
+                    required("cycle.wear_update.cycles_per_update", w.cycles_per_update)?,
+                )?,
+            })
+        })
+        .transpose()?;
     Ok(CycleInput {
         engine,
         load,
@@ -379,6 +414,7 @@ pub(super) fn validate_cycle(
         periodicity_tolerance,
         max_cycles,
         max_step_halvings,
+        wear_update,
     })
 }
 

@@ -38,8 +38,8 @@ use std::path::Path;
 pub use curve::{CYCLE_DEG, CurveIssue, CycleCurve};
 pub use cycle::{
     CycleInput, DIAGRAM_COLUMNS, EngineInput, INTEGRATORS, Integrator, LoadInput, MAX_CYCLES,
-    MAX_STEP_HALVINGS, MAX_STEPS_PER_CYCLE, OMEGA_REL_COLUMN, PRESSURE_COLUMNS, RelativeSpeed,
-    integrator_name,
+    MAX_STEP_HALVINGS, MAX_STEPS_PER_CYCLE, MAX_WEAR_UPDATES, OMEGA_REL_COLUMN, PRESSURE_COLUMNS,
+    RelativeSpeed, WearUpdate, integrator_name,
 };
 pub use damage::{DAMAGE_LAWS, DamageInput, DamageLaw, FrettingInput};
 pub use elastic::{ELASTIC_MODELS, ElasticInput, MAX_RING_ORDER, Reduction};

@@ -213,6 +213,14 @@ pub(super) struct RawCycle {
     pub(super) periodicity_tolerance: Option<f64>,
     pub(super) max_cycles: Option<i64>,
     pub(super) max_step_halvings: Option<i64>,
+    pub(super) wear_update: Option<RawWearUpdate>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "a table")]
+pub(super) struct RawWearUpdate {
+    pub(super) updates: Option<i64>,
+    pub(super) cycles_per_update: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]

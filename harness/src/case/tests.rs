@@ -162,6 +162,8 @@ fn every_key_is_documented() {
         "cycle.periodicity_tolerance",
         "cycle.max_cycles",
         "cycle.max_step_halvings",
+        "cycle.wear_update.updates",
+        "cycle.wear_update.cycles_per_update",
     ];
     let surface = SURFACE_KEYS.iter().map(|(k, _)| format!("surface.{k}"));
     for key in keys.iter().map(|k| (*k).to_owned()).chain(surface) {

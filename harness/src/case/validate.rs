@@ -217,6 +217,14 @@ pub(super) fn validate(raw: RawCase, also: &[Plugin], dir: &Path) -> Result<Case
         ));
     }
     let damage = validate_damage(damage_laws, raw.damage, kind, asperity, dir)?;
+    if cycle.as_ref().is_some_and(|c| c.wear_update.is_some())
+        && !damage.has(super::damage::DamageLaw::Archard)
+    {
+        return Err(CaseIssue::new(
+            "cycle.wear_update",
+            "feeds the Archard wear back into the bore: it needs \"archard\" in model.damage",
+        ));
+    }
     Ok(Case {
         name,
         kind,

@@ -131,6 +131,11 @@ impl StepObserver<f64> for DamageRun {
     }
 }
 
+/// Name of the Archard wear map of the running surface.
+pub const WEAR_MAP: &str = "wear_m";
+/// Name of the worn depth fed back into the bore (`cycle.wear_update`).
+pub const WORN_MAP: &str = "worn_m";
+
 /// One damage map on the film grid (axial fastest).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DamageMap {
@@ -235,6 +240,12 @@ pub struct DamageSummary {
     /// Its axial position, m.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub wear_max_z_m: Option<f64>,
+    /// Largest worn depth fed back into the bore (`cycle.wear_update`), m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub worn_max_m: Option<f64>,
+    /// Wear updates of the bore made.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wear_updates: Option<u32>,
     /// Largest fretting wear depth of the shell back, m.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub fretting_wear_max_m: Option<f64>,
@@ -276,7 +287,10 @@ impl DamageSummary {
             // Counts are whole numbers held as f64.
             s.collapse_events = Some(events.values.iter().sum::<f64>() as u64);
         }
-        if let Some(wear) = map("wear_m") {
+        if let Some(worn) = map(WORN_MAP) {
+            s.worn_max_m = Some(worn.values.iter().copied().fold(0.0, f64::max));
+        }
+        if let Some(wear) = map(WEAR_MAP) {
             let peak = grid.peak(&wear.values, |_| true);
             s.wear_max_m = Some(peak.map_or(0.0, |p| p.value));
             s.wear_max_angle_deg = peak.map(|p| p.angle_deg);
@@ -320,6 +334,12 @@ impl DamageSummary {
                 _ => " (no contact)".to_owned(),
             };
             lines.push(("Archard wear per cycle (max)", format!("{max:.4e} m{at}")));
+        }
+        if let (Some(max), Some(n)) = (self.worn_max_m, self.wear_updates) {
+            lines.push((
+                "worn depth fed back (max)",
+                format!("{max:.4e} m after {n} wear updates"),
+            ));
         }
         if let Some(max) = self.fretting_wear_max_m {
             lines.push((

@@ -118,6 +118,45 @@ fn cycle_with_both_laws_writes_maps_and_figures() {
     assert!(wear.iter().all(|&w| w >= 0.0 && w.is_finite()));
 }
 
+/// `cycle.wear_update`: the last cycle's wear times `cycles_per_update`
+/// deepens the bore, twice; the worn depth is the sum of the two stages'
+/// wear, so it is at least one cycle's wear times the factor.
+#[test]
+fn wear_update_deepens_the_bore() {
+    let text = cycle_with(
+        "asperity = \"greenwood-tripp\"\ndamage = \"archard\"",
+        &format!("\n{GT_SURFACE}[damage]\nwear_coefficient = 1e-17\n"),
+    )
+    .replacen(
+        "max_cycles = 3",
+        "max_cycles = 3\nwear_update = { updates = 2, cycles_per_update = 1e3 }",
+        1,
+    );
+    let (dir, out) = run("wear-update", &text, &[]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out_dir = dir.path().join("out");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(num(&summary["wear_updates"]), 2.0);
+    let (worn, wear) = (num(&summary["worn_max_m"]), num(&summary["wear_max_m"]));
+    assert!(wear > 0.0, "contact wears the bore");
+    assert!(
+        worn >= 1e3 * wear * 0.5 && worn.is_finite(),
+        "{worn} vs {wear}"
+    );
+    let maps = std::fs::read_to_string(out_dir.join("damage.csv")).unwrap();
+    assert!(maps.lines().next().unwrap().ends_with(",wear_m,worn_m"));
+    assert!(
+        num(&summary["cycles_run"]) >= 6.0,
+        "three stages of at least two cycles"
+    );
+}
+
 #[test]
 fn runs_without_damage_write_no_damage_output() {
     let (dir, out) = run("damage-none", &cycle_with("", ""), &[]);
@@ -243,6 +282,32 @@ fn bad_damage_input_names_the_key() {
         &[],
         "damage.wear",
         "unknown key (expected one of `wear_coefficient`",
+    );
+    rejects(
+        "wear-update-without-archard",
+        &cycle_with("damage = \"cdi\"", "").replacen(
+            "max_cycles = 3",
+            "max_cycles = 3\nwear_update = { updates = 1, cycles_per_update = 10.0 }",
+            1,
+        ),
+        &[],
+        "cycle.wear_update",
+        "needs \"archard\" in model.damage",
+    );
+    rejects(
+        "wear-update-zero",
+        &cycle_with(
+            "asperity = \"greenwood-tripp\"\ndamage = \"archard\"",
+            &format!("\n{GT_SURFACE}"),
+        )
+        .replacen(
+            "max_cycles = 3",
+            "max_cycles = 3\nwear_update = { updates = 0, cycles_per_update = 10.0 }",
+            1,
+        ),
+        &[],
+        "cycle.wear_update.updates",
+        "must be at least 1",
     );
     rejects(
         "fretting-coefficient-alone",
