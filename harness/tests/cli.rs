@@ -123,6 +123,29 @@ pub fn run_fixture(name: &str) -> (Value, String) {
     (summary, String::from_utf8_lossy(&out.stdout).into_owned())
 }
 
+/// Runs `bigend run` on the case `text` (file `<label>.toml`) with the data
+/// files `files` (name, contents) beside it, checks that it succeeds, and
+/// returns the folder (outputs in `out/`) and its `summary.json`.
+pub fn run_text(label: &str, text: &str, files: &[(&str, &str)]) -> (TempDir, Value) {
+    let dir = TempDir::new(label);
+    let file = dir.write(&format!("{label}.toml"), text);
+    for (name, body) in files {
+        dir.write(name, body);
+    }
+    let out_dir = dir.path().join("out");
+    let out = bigend_to(&["run", &file.display().to_string()], &out_dir);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(out_dir.join("summary.json")).expect("summary.json written");
+    (
+        dir,
+        serde_json::from_str(&text).expect("summary.json is JSON"),
+    )
+}
+
 /// A JSON number as `f64`; NaN if it is not a number.
 pub fn num(v: &Value) -> f64 {
     v.as_f64().unwrap_or(f64::NAN)

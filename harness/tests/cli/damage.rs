@@ -3,7 +3,7 @@
 //! and the one-line errors of bad damage input.
 
 use super::bad_input::check_error;
-use super::{BASE, GT_SURFACE, TempDir, bigend_to, num};
+use super::{BASE, GT_SURFACE, TempDir, bigend_to, num, run_text};
 
 /// The valid cycle case of `cycle_input` and its pressure curve.
 const CYCLE: &str = include_str!("../data/cycle-case.toml");
@@ -182,19 +182,8 @@ fn fretting_history_gives_the_hand_sum() {
                    7,10,0.0,0,0,40e6,0.001e-3\n7,10,0.0,1,360,80e6,0.0025e-3\n\
                    8,200,0.004,0,0,5e6,0.01e-3\n8,200,0.004,1,360,0,0.02e-3\n";
     let text = format!("{BASE}\n[damage]\nfretting_history = \"shell-back.csv\"\n");
-    let dir = TempDir::new("fretting");
-    let file = dir.write("fretting.toml", &text);
-    dir.write("shell-back.csv", history);
+    let (dir, summary) = run_text("fretting", &text, &[("shell-back.csv", history)]);
     let out_dir = dir.path().join("out");
-    let out = bigend_to(&["run", &file.display().to_string()], &out_dir);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
-            .unwrap();
     // Node 7: 4.637e-12 × (40 × 0.001 + 80 × 0.0025) mm = 1.11288e-12 mm.
     let node7_mm = 4.637e-12 * (40.0 * 0.001 + 80.0 * 0.0025);
     let wear = num(&summary["fretting_wear_max_m"]);

@@ -22,7 +22,7 @@
 //! the inertia load collapses as the gas load presses the journal back; the
 //! crush reliefs reach 5–50 % of it.
 
-use super::{TempDir, bigend_to, fixture, num};
+use super::{fixture, num, run_text};
 
 /// Fixture `name` on a 48 × 12 grid, eye rigid, at `step_deg`.
 fn coarse(name: &str, step_deg: f64) -> String {
@@ -41,20 +41,10 @@ fn coarse(name: &str, step_deg: f64) -> String {
         .replacen("step_deg = 1.0", &format!("step_deg = {step_deg}"), 1)
 }
 
-/// Runs `text` and returns its `summary.json`.
+/// Runs `text` with the fixtures' pressure curve beside it; its `summary.json`.
 fn summary(label: &str, text: &str) -> serde_json::Value {
-    let dir = TempDir::new(label);
-    let file = dir.write(&format!("{label}.toml"), text);
     let pressure = std::fs::read_to_string(fixture("hp-full-load-pressure.csv")).unwrap();
-    dir.write("hp-full-load-pressure.csv", &pressure);
-    let out_dir = dir.path().join("out");
-    let out = bigend_to(&["run", &file.display().to_string()], &out_dir);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap()).unwrap()
+    run_text(label, text, &[("hp-full-load-pressure.csv", &pressure)]).1
 }
 
 #[test]
