@@ -14,7 +14,11 @@
 //!   time. At 12500 rpm they are not (the journal crosses the clearance
 //!   within one step when the load reverses at firing TDC, at every step
 //!   tried, so those events grow as `1/Δt`: +73 % from 1° to 0.5°), so the
-//!   refinement check is made where the model converges.
+//!   refinement check is made where the model converges on this grid. On
+//!   the full fixture (96 × 24, elastic eye) the maximum at 8500 rpm moves
+//!   −0.7 % from 1° to 0.5° but +20 % from 0.5° to 0.25°, and the maps
+//!   differ node by node by about 47 % (L2) between any two steps (events
+//!   shift between neighbouring nodes): the issue note has the study.
 //!
 //! Not asserted, because the model does not predict it (see the note):
 //! seed 000's maxima in the crush reliefs near 90° and 270°. Here the
