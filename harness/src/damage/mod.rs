@@ -155,6 +155,9 @@ pub fn shell_of(theta_deg: f64) -> &'static str {
     }
 }
 
+/// Relative difference below which two map values tie ([`MapGrid`]'s peaks).
+pub const TIE: f64 = 1e-9;
+
 /// The largest value of a map and where it sits.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Peak {
@@ -184,14 +187,17 @@ impl MapGrid<'_> {
         (self.theta_deg[k / nz], self.z_m[k % nz])
     }
 
-    /// The largest positive value of `values` on the nodes `keep` accepts
-    /// (the first on ties), `None` when there is none.
+    /// The largest positive value of `values` on the nodes `keep` accepts,
+    /// `None` when there is none. Values within [`TIE`] (relative) of each
+    /// other are ties, which go to the first node (θ, then z ascending): a
+    /// map symmetric about the mid-plane then reports one place whatever
+    /// its rounding.
     fn peak(&self, values: &[f64], keep: impl Fn(&str) -> bool) -> Option<Peak> {
         let mut best: Option<Peak> = None;
         for (k, &v) in values.iter().enumerate() {
             let (angle_deg, z_m) = self.at(k);
             let shell = shell_of(angle_deg);
-            if v > 0.0 && keep(shell) && best.is_none_or(|b| v > b.value) {
+            if v > 0.0 && keep(shell) && best.is_none_or(|b| v > b.value * (1.0 + TIE)) {
                 best = Some(Peak {
                     value: v,
                     angle_deg,
@@ -423,4 +429,38 @@ pub fn write_fretting(
         fretting.nodes.iter().try_for_each(|n| w.serialize(n))
     })?;
     Ok(path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn peaks_break_rounding_ties_towards_the_first_node() {
+        let (theta, z) = ([0.0, 90.0, 180.0, 270.0], [-1e-3, 0.0, 1e-3]);
+        let grid = MapGrid {
+            theta_deg: &theta,
+            z_m: &z,
+        };
+        let mut values = vec![0.0; 12];
+        // A mirror pair at 180° whose upper node is larger by rounding.
+        values[6] = 2.0;
+        values[8] = 2.0 * (1.0 + 1e-12);
+        values[1] = 1.0;
+        let peak = grid.peak(&values, |_| true).unwrap();
+        assert_eq!(
+            (peak.angle_deg, peak.z_m, peak.shell),
+            (180.0, -1e-3, "cap")
+        );
+        assert_eq!(peak.value, 2.0);
+        let rod = grid.peak(&values, |s| s == "rod").unwrap();
+        assert_eq!((rod.angle_deg, rod.z_m, rod.value), (0.0, 0.0, 1.0));
+        // A real maximum wins.
+        values[10] = 2.1;
+        assert_eq!(grid.peak(&values, |_| true).unwrap().angle_deg, 270.0);
+        assert_eq!(shell_of(90.0), "cap");
+        assert_eq!(shell_of(270.0), "rod");
+        assert_eq!(shell_of(-45.0), "rod");
+        assert!(grid.peak(&[0.0; 12], |_| true).is_none());
+    }
 }

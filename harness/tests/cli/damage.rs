@@ -84,14 +84,24 @@ fn cycle_with_both_laws_writes_maps_and_figures() {
     assert!(max > 0.0, "the whirling film cavitates and reforms");
     // serde_json reads floats to within an ulp (no `float_roundtrip`).
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-15 * b.abs();
-    assert!(close(num(&summary["cdi_max"]), max));
-    let top = cdi.iter().position(|&v| v == max).unwrap();
-    assert!(close(
+    // The reported node: the first whose index ties with the largest
+    // (within 1e-9 relative, the map is symmetric about the mid-plane).
+    let (angle, z) = (
         num(&summary["cdi_max_angle_deg"]),
-        rows[top][0].parse().unwrap()
-    ));
+        num(&summary["cdi_max_z_m"]),
+    );
+    let top = rows
+        .iter()
+        .position(|r| close(r[0].parse().unwrap(), angle) && close(r[1].parse().unwrap(), z))
+        .expect("the reported node is a node");
+    assert!(cdi[top] >= max * (1.0 - 1e-9), "{} vs {max}", cdi[top]);
+    assert!(close(num(&summary["cdi_max"]), cdi[top]));
+    assert!(
+        cdi[..top].iter().all(|&v| v < max * (1.0 - 1e-9)),
+        "the first such node"
+    );
     assert_eq!(summary["cdi_max_shell"], rows[top][2].as_str());
-    assert_eq!(normalised[top], 1.0);
+    assert!(normalised[top] >= 1.0 - 1e-9);
     assert!(normalised.iter().all(|&v| (0.0..=1.0).contains(&v)));
     assert_eq!(
         num(&summary["collapse_events"]),
