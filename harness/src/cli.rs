@@ -12,6 +12,7 @@ use crate::cycle_report::{CycleSummary, write_pressure_maps, write_timeseries};
 use crate::damage::fretting::fretting_of;
 use crate::damage::{write_damage_maps, write_fretting};
 use crate::error::Error;
+use crate::plots::write_cycle_plots;
 use crate::refine::{level_header, level_row, orders_table, refine};
 use crate::report::{Summary, write_json};
 use crate::solve::run_steady;
@@ -28,13 +29,16 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Run a steady case and write DIR/summary.json.
+    /// Run a case and write DIR/summary.json, the case kind's tables and maps, and plots.
     Run {
         /// The case file (TOML, see docs/cases.md).
         case: PathBuf,
         /// Output folder [default: out/NAME, NAME = case.name of the case file].
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
+        /// Write no plots (PNG and SVG figures, written after the solve).
+        #[arg(long)]
+        no_plots: bool,
     },
     /// Run a case on successively refined grids and write DIR/refinement.json.
     Refine {
@@ -131,7 +135,11 @@ pub fn output_dir(out: Option<&Path>, case: &Case) -> PathBuf {
 /// Any [`Error`]: unreadable or invalid case file, failed solve, unwritable output.
 pub fn execute(cli: &Cli, stdout: &mut impl Write) -> Result<(), Error> {
     match &cli.command {
-        Command::Run { case, out } => run(case, out.as_deref(), stdout),
+        Command::Run {
+            case,
+            out,
+            no_plots,
+        } => run(case, out.as_deref(), !*no_plots, stdout),
         Command::Refine {
             case,
             levels,
@@ -156,7 +164,7 @@ fn refinable(case: &Case, file: &Path) -> Result<(), Error> {
     }
 }
 
-fn run(file: &Path, out: Option<&Path>, stdout: &mut impl Write) -> Result<(), Error> {
+fn run(file: &Path, out: Option<&Path>, plots: bool, stdout: &mut impl Write) -> Result<(), Error> {
     let case = Case::load(file)?;
     let dir = output_dir(out, &case);
     // The fretting history first: a bad file fails before the solve.
@@ -167,6 +175,7 @@ fn run(file: &Path, out: Option<&Path>, stdout: &mut impl Write) -> Result<(), E
         source,
     })?;
     let mut paths = Vec::new();
+    let mut plot_note = None;
     let table = match case.kind {
         CaseKind::Steady => {
             let outcome = run_steady(&case, file, case.grid, "")?;
@@ -195,10 +204,25 @@ fn run(file: &Path, out: Option<&Path>, stdout: &mut impl Write) -> Result<(), E
                 paths.push(write_fretting(&dir, f)?);
             }
             paths.push(write_json(&dir, "summary.json", &summary)?);
+            if plots {
+                let start = std::time::Instant::now();
+                let figures = write_cycle_plots(&dir, &case, &outcome)?;
+                plot_note = Some((figures.len(), start.elapsed()));
+                paths.extend(figures);
+            }
             summary.table()
         }
     };
     write!(stdout, "{table}").map_err(Error::Stdout)?;
+    if let Some((n, time)) = plot_note {
+        writeln!(
+            stdout,
+            "  {:<34} {n} files in {:.3} s",
+            "plots (after the solve)",
+            time.as_secs_f64()
+        )
+        .map_err(Error::Stdout)?;
+    }
     for path in paths {
         writeln!(stdout, "wrote {}", path.display()).map_err(Error::Stdout)?;
     }

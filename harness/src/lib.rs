@@ -33,6 +33,7 @@ pub mod cycle_report;
 pub mod damage;
 pub mod elastic;
 pub mod error;
+pub mod plots;
 pub mod refine;
 pub mod report;
 pub mod setup;

@@ -14,6 +14,8 @@ mod damage;
 mod damage_trends;
 #[path = "cli/elastic.rs"]
 mod elastic;
+#[path = "cli/plots.rs"]
+mod plots;
 #[path = "cli/reformation.rs"]
 mod reformation;
 #[path = "cli/runs.rs"]

@@ -1,0 +1,240 @@
+//! Plots of a run, written after the solve (plotters; each as PNG and SVG).
+//!
+//! A cycle run writes, into its output folder:
+//!
+//! * `moft`: the minimum film thickness and its shell angle over the cycle;
+//! * `peak_pressures`: the peak film and asperity pressures over the cycle;
+//! * `friction_power`: the friction power over the cycle;
+//! * `load_polar`: the polar load diagram in the rod frame (the force on
+//!   the bore), the crank angle marked every 90°;
+//! * `orbit`: the journal orbit `e/c` inside the clearance circle, the
+//!   crank angle marked every 90°;
+//! * `map_pressure_mean`: the cycle-averaged film pressure on the unrolled
+//!   bearing; with damage laws `map_cdi` and `map_wear`.
+//!
+//! `bigend run --no-plots` skips them.
+
+mod figure;
+mod lines;
+mod maps;
+
+use std::path::{Path, PathBuf};
+
+use crate::case::{Case, SupplyKind};
+use crate::cycle::CycleOutcome;
+use crate::damage::{DamageMap, WEAR_MAP};
+use crate::error::Error;
+use figure::render;
+use lines::{Chart, Mark, Stack};
+use maps::{Feature, MapFigure};
+
+/// The supply features of `case` for a map (mm and degrees).
+fn features(case: &Case) -> Vec<Feature> {
+    case.supplies
+        .iter()
+        .map(|s| match s.kind {
+            SupplyKind::AxialGroove => Feature::Groove(s.angle_deg),
+            SupplyKind::Hole { z, diameter } => Feature::Hole(s.angle_deg, z * 1e3, diameter * 1e3),
+            SupplyKind::CrankpinHole { z, diameter } => Feature::Track(z * 1e3, diameter * 1e3),
+        })
+        .collect()
+}
+
+/// A map of `values` (in the plotted unit) on the grid of `outcome`.
+fn map(
+    case: &Case,
+    outcome: &CycleOutcome,
+    title: &str,
+    unit: &str,
+    values: Vec<f64>,
+) -> MapFigure {
+    let radius_mm = 0.5 * case.bearing.diameter * 1e3;
+    MapFigure {
+        title: format!("{}: {title}", case.name),
+        unit: unit.to_owned(),
+        theta_deg: outcome.maps.theta_deg.clone(),
+        z_mm: outcome.maps.z_m.iter().map(|z| z * 1e3).collect(),
+        values,
+        features: features(case),
+        deg_per_mm: 180.0 / (core::f64::consts::PI * radius_mm),
+    }
+}
+
+/// Writes the plots of the cycle run `outcome` of `case` into `dir`.
+///
+/// # Errors
+/// [`Error::Write`] naming the file.
+pub fn write_cycle_plots(
+    dir: &Path,
+    case: &Case,
+    outcome: &CycleOutcome,
+) -> Result<Vec<PathBuf>, Error> {
+    let rows = &outcome.rows;
+    let series = |f: &dyn Fn(&crate::cycle::CycleRow) -> f64| -> Vec<(f64, f64)> {
+        rows.iter().map(|r| (r.crank_deg, f(r))).collect()
+    };
+    let name = &case.name;
+    let crank = "crank angle φ [deg]";
+    let mut written = Vec::new();
+    let moft = Stack {
+        charts: vec![
+            Chart::new(
+                &format!("{name}: minimum film thickness"),
+                crank,
+                "MOFT [µm]",
+            )
+            .with("minimum film", series(&|r| r.min_film_m * 1e6), Mark::Line)
+            .over_crank_angle(),
+            Chart::new("where it sits", crank, "shell angle [deg]")
+                .with(
+                    "angle of the minimum film",
+                    series(&|r| r.min_film_angle_deg),
+                    Mark::Dots,
+                )
+                .over_crank_angle(),
+        ],
+        size: (1000, 800),
+    };
+    written.extend(render(&moft, dir, "moft")?);
+    let pressures = Stack {
+        charts: vec![
+            Chart::new(&format!("{name}: peak pressures"), crank, "pressure [MPa]")
+                .with(
+                    "peak film pressure",
+                    series(&|r| r.max_pressure_pa * 1e-6),
+                    Mark::Line,
+                )
+                .with(
+                    "peak asperity pressure",
+                    series(&|r| r.max_asperity_pressure_pa * 1e-6),
+                    Mark::Line,
+                )
+                .over_crank_angle(),
+        ],
+        size: (1000, 600),
+    };
+    written.extend(render(&pressures, dir, "peak_pressures")?);
+    let friction = Stack {
+        charts: vec![
+            Chart::new(
+                &format!("{name}: friction power"),
+                crank,
+                "friction power [W]",
+            )
+            .with(
+                "friction power",
+                series(&|r| r.friction_power_w),
+                Mark::Line,
+            )
+            .over_crank_angle(),
+        ],
+        size: (1000, 600),
+    };
+    written.extend(render(&friction, dir, "friction_power")?);
+    let every_90 = |point: &dyn Fn(&crate::cycle::CycleRow) -> (f64, f64)| {
+        rows.iter()
+            .filter(|r| (r.crank_deg % 90.0).abs() < 1e-9)
+            .map(|r| {
+                let (x, y) = point(r);
+                (x, y, format!("{:.0}°", r.crank_deg), r.crank_deg > 360.0)
+            })
+            .collect::<Vec<_>>()
+    };
+    let load = |r: &crate::cycle::CycleRow| (r.wx_n * 1e-3, r.wy_n * 1e-3);
+    let w_max = rows
+        .iter()
+        .map(|r| r.wx_n.hypot(r.wy_n))
+        .fold(0.0, f64::max)
+        * 1e-3
+        * 1.08;
+    let mut polar = Chart::new(
+        &format!("{name}: polar load diagram (rod frame, force on the bore)"),
+        "W_x [kN] (along the rod, + towards the small end)",
+        "W_y [kN]",
+    )
+    .with("load", rows.iter().map(load).collect(), Mark::Line);
+    polar.markers = every_90(&load);
+    polar.x_range = Some((-w_max.max(1e-9), w_max.max(1e-9)));
+    polar.y_range = polar.x_range;
+    written.extend(render(
+        &Stack {
+            charts: vec![polar],
+            size: (800, 800),
+        },
+        dir,
+        "load_polar",
+    )?);
+    let c = outcome.clearance;
+    let orbit_point = |r: &crate::cycle::CycleRow| (r.ex_m / c, r.ey_m / c);
+    let e_max = rows
+        .iter()
+        .map(|r| r.eccentricity_ratio)
+        .fold(1.0, f64::max)
+        * 1.08;
+    let circle = (0..=180)
+        .map(|k| {
+            let a = f64::from(k) / 180.0 * core::f64::consts::TAU;
+            (a.cos(), a.sin())
+        })
+        .collect();
+    let mut orbit = Chart::new(
+        &format!("{name}: journal orbit (rod frame)"),
+        "e_x / c [–]",
+        "e_y / c [–]",
+    )
+    .with(
+        "journal centre",
+        rows.iter().map(orbit_point).collect(),
+        Mark::Line,
+    )
+    .with("clearance circle |e| = c", circle, Mark::Dashed);
+    orbit.markers = every_90(&orbit_point);
+    orbit.x_range = Some((-e_max, e_max));
+    orbit.y_range = orbit.x_range;
+    written.extend(render(
+        &Stack {
+            charts: vec![orbit],
+            size: (800, 800),
+        },
+        dir,
+        "orbit",
+    )?);
+    let mean = map(
+        case,
+        outcome,
+        "cycle-averaged film pressure",
+        "mean film pressure [MPa]",
+        outcome.maps.film.iter().map(|p| p * 1e-6).collect(),
+    );
+    written.extend(render(&mean, dir, "map_pressure_mean")?);
+    for DamageMap {
+        name: map_name,
+        values,
+    } in &outcome.damage
+    {
+        let figure = match *map_name {
+            "cdi_m3_per_s" => map(
+                case,
+                outcome,
+                "cavitation damage index (last cycle)",
+                "CDI [mm³/s per node]",
+                values.iter().map(|v| v * 1e9).collect(),
+            ),
+            m if m == WEAR_MAP => map(
+                case,
+                outcome,
+                "Archard wear of the running surface per cycle",
+                "wear depth [nm]",
+                values.iter().map(|v| v * 1e9).collect(),
+            ),
+            _ => continue,
+        };
+        let stem = if *map_name == WEAR_MAP {
+            "map_wear"
+        } else {
+            "map_cdi"
+        };
+        written.extend(render(&figure, dir, stem)?);
+    }
+    Ok(written)
+}
