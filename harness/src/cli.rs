@@ -12,7 +12,7 @@ use crate::cycle_report::{CycleSummary, write_pressure_maps, write_timeseries};
 use crate::damage::fretting::fretting_of;
 use crate::damage::{write_damage_maps, write_fretting};
 use crate::error::Error;
-use crate::plots::write_cycle_plots;
+use crate::plots::{write_cycle_plots, write_steady_plots};
 use crate::refine::{level_header, level_row, orders_table, refine};
 use crate::report::{Summary, write_json};
 use crate::solve::run_steady;
@@ -185,6 +185,12 @@ fn run(file: &Path, out: Option<&Path>, plots: bool, stdout: &mut impl Write) ->
                 paths.push(write_fretting(&dir, f)?);
             }
             paths.push(write_json(&dir, "summary.json", &summary)?);
+            if plots {
+                let start = std::time::Instant::now();
+                let figures = write_steady_plots(&dir, &case, &outcome)?;
+                plot_note = Some((figures.len(), start.elapsed()));
+                paths.extend(figures);
+            }
             summary.table()
         }
         CaseKind::Cycle => {

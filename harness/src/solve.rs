@@ -154,7 +154,7 @@ impl Deformation {
 }
 
 /// A solved steady case.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Outcome {
     /// The grid solved on.
     pub grid: GridSize,
@@ -174,8 +174,23 @@ pub struct Outcome {
     pub balance: Option<Balance>,
     /// The elastic deformation, for a case with a compliance.
     pub deformation: Option<Deformation>,
+    /// The solved film fields, for maps and plots.
+    pub fields: SteadyFields,
     /// Wall time of setup and solve.
     pub wall_time: Duration,
+}
+
+/// The film fields of a steady solution on the grid (nodes axial fastest).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SteadyFields {
+    /// Shell angle of each node column, degrees.
+    pub theta_deg: Vec<f64>,
+    /// Axial position of each node row, m.
+    pub z_m: Vec<f64>,
+    /// Film pressure per node, Pa.
+    pub pressure_pa: Vec<f64>,
+    /// Void fraction per node.
+    pub void_fraction: Vec<f64>,
 }
 
 /// Solves the steady case `case` on `grid` with its cavitation formulation
@@ -288,6 +303,14 @@ pub fn solve_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         }
     };
     let deformation = Deformation::of(case.elastic.name(), &data, &ws.deflection, &report);
+    let g = bearing.grid();
+    let p_ref = bearing.pressure_scale(&op);
+    let fields = SteadyFields {
+        theta_deg: (0..g.n_theta()).map(|i| g.theta(i).to_degrees()).collect(),
+        z_m: (0..g.n_z()).map(|j| g.zeta(j) * bearing.radius()).collect(),
+        pressure_pa: ws.pressure[..g.len()].iter().map(|p| p * p_ref).collect(),
+        void_fraction: ws.void_fraction[..g.len()].to_vec(),
+    };
     Ok(Outcome {
         grid,
         cavitation: case.cavitation,
@@ -298,6 +321,7 @@ pub fn solve_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         solution,
         balance,
         deformation,
+        fields,
         wall_time: start.elapsed(),
     })
 }

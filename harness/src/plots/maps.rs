@@ -202,7 +202,7 @@ impl MapFigure {
             .disable_mesh()
             .disable_x_axis()
             .y_labels(8)
-            .y_label_formatter(&|v| format_tick(*v))
+            .y_label_formatter(&|v| format_tick(*v, hi.abs().max(lo.abs())))
             .y_desc(&self.unit)
             .label_style((FAMILY, 14))
             .axis_desc_style((FAMILY, 16))
@@ -221,10 +221,11 @@ impl MapFigure {
 }
 
 /// A colour-bar tick with three significant digits: plain for moderate
-/// magnitudes, else scientific.
-fn format_tick(v: f64) -> String {
+/// magnitudes, else scientific; 0 for rounding noise against the bar's
+/// largest magnitude `scale`.
+fn format_tick(v: f64, scale: f64) -> String {
     let a = v.abs();
-    if a == 0.0 {
+    if a <= 1e-9 * scale {
         "0".to_owned()
     } else if (1e-2..1e5).contains(&a) {
         let decimals = (2 - a.log10().floor() as i32).max(0) as usize;

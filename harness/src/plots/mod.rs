@@ -12,6 +12,10 @@
 //! * `map_pressure_mean`: the cycle-averaged film pressure on the unrolled
 //!   bearing; with damage laws `map_cdi` and `map_wear`.
 //!
+//! A steady run writes `map_pressure` and `map_void_fraction` (the film on
+//! the unrolled bearing) and `midplane_pressure` (pressure and void
+//! fraction along θ in the row nearest the mid-plane).
+//!
 //! `bigend run --no-plots` skips them.
 
 mod figure;
@@ -24,6 +28,7 @@ use crate::case::{Case, SupplyKind};
 use crate::cycle::CycleOutcome;
 use crate::damage::{DamageMap, WEAR_MAP};
 use crate::error::Error;
+use crate::solve::Outcome;
 use figure::render;
 use lines::{Chart, Mark, Stack};
 use maps::{Feature, MapFigure};
@@ -40,10 +45,11 @@ fn features(case: &Case) -> Vec<Feature> {
         .collect()
 }
 
-/// A map of `values` (in the plotted unit) on the grid of `outcome`.
+/// A map of `values` (in the plotted unit) on the grid of node columns
+/// `theta_deg` (degrees) and rows `z_m` (m).
 fn map(
     case: &Case,
-    outcome: &CycleOutcome,
+    (theta_deg, z_m): (&[f64], &[f64]),
     title: &str,
     unit: &str,
     values: Vec<f64>,
@@ -52,8 +58,8 @@ fn map(
     MapFigure {
         title: format!("{}: {title}", case.name),
         unit: unit.to_owned(),
-        theta_deg: outcome.maps.theta_deg.clone(),
-        z_mm: outcome.maps.z_m.iter().map(|z| z * 1e3).collect(),
+        theta_deg: theta_deg.to_vec(),
+        z_mm: z_m.iter().map(|z| z * 1e3).collect(),
         values,
         features: features(case),
         deg_per_mm: 180.0 / (core::f64::consts::PI * radius_mm),
@@ -199,9 +205,10 @@ pub fn write_cycle_plots(
         dir,
         "orbit",
     )?);
+    let grid = (&outcome.maps.theta_deg[..], &outcome.maps.z_m[..]);
     let mean = map(
         case,
-        outcome,
+        grid,
         "cycle-averaged film pressure",
         "mean film pressure [MPa]",
         outcome.maps.film.iter().map(|p| p * 1e-6).collect(),
@@ -215,14 +222,14 @@ pub fn write_cycle_plots(
         let figure = match *map_name {
             "cdi_m3_per_s" => map(
                 case,
-                outcome,
+                grid,
                 "cavitation damage index (last cycle)",
                 "CDI [mm³/s per node]",
                 values.iter().map(|v| v * 1e9).collect(),
             ),
             m if m == WEAR_MAP => map(
                 case,
-                outcome,
+                grid,
                 "Archard wear of the running surface per cycle",
                 "wear depth [nm]",
                 values.iter().map(|v| v * 1e9).collect(),
@@ -236,5 +243,70 @@ pub fn write_cycle_plots(
         };
         written.extend(render(&figure, dir, stem)?);
     }
+    Ok(written)
+}
+
+/// Writes the plots of the steady run `outcome` of `case` into `dir`.
+///
+/// # Errors
+/// [`Error::Write`] naming the file.
+pub fn write_steady_plots(
+    dir: &Path,
+    case: &Case,
+    outcome: &Outcome,
+) -> Result<Vec<PathBuf>, Error> {
+    let f = &outcome.fields;
+    let grid = (&f.theta_deg[..], &f.z_m[..]);
+    let mut written = Vec::new();
+    let pressure = map(
+        case,
+        grid,
+        "film pressure",
+        "film pressure [MPa]",
+        f.pressure_pa.iter().map(|p| p * 1e-6).collect(),
+    );
+    written.extend(render(&pressure, dir, "map_pressure")?);
+    let void = map(
+        case,
+        grid,
+        "void fraction (cavitated film)",
+        "void fraction r [–]",
+        f.void_fraction.clone(),
+    );
+    written.extend(render(&void, dir, "map_void_fraction")?);
+    let n_z = f.z_m.len();
+    let mid = (0..n_z)
+        .min_by(|&a, &b| f.z_m[a].abs().total_cmp(&f.z_m[b].abs()))
+        .unwrap_or(0);
+    let along = |field: &[f64], scale: f64| -> Vec<(f64, f64)> {
+        f.theta_deg
+            .iter()
+            .enumerate()
+            .map(|(i, &theta)| (theta, field[i * n_z + mid] * scale))
+            .collect()
+    };
+    let shell = "shell angle θ [deg]";
+    let mut top = Chart::new(
+        &format!(
+            "{}: mid-plane pressure (z = {:.2} mm)",
+            case.name,
+            f.z_m[mid] * 1e3
+        ),
+        shell,
+        "film pressure [MPa]",
+    )
+    .with("film pressure", along(&f.pressure_pa, 1e-6), Mark::Line);
+    top.x_range = Some((0.0, 360.0));
+    let mut bottom = Chart::new("cavitated zone", shell, "void fraction r [–]").with(
+        "void fraction",
+        along(&f.void_fraction, 1.0),
+        Mark::Line,
+    );
+    bottom.x_range = Some((0.0, 360.0));
+    let profile = Stack {
+        charts: vec![top, bottom],
+        size: (1000, 800),
+    };
+    written.extend(render(&profile, dir, "midplane_pressure")?);
     Ok(written)
 }

@@ -1,4 +1,4 @@
-//! The plots of a cycle run (issue 11): every PNG decodes at its size with
+//! The plots of cycle and steady runs (issue 11): every PNG decodes at its size with
 //! more than a handful of colours (not blank), every SVG is a closed `<svg>`
 //! document with text and drawing elements, and `--no-plots` writes none.
 
@@ -87,6 +87,29 @@ fn cycle_run_writes_readable_plots() {
         !out_dir.join("map_wear.png").exists(),
         "no wear law, no wear map"
     );
+}
+
+#[test]
+fn steady_run_writes_its_maps_and_profile() {
+    let dir = TempDir::new("steady-plots");
+    let file = dir.write("steady-plots.toml", super::BASE);
+    let out_dir = dir.path().join("out");
+    let out = bigend_to(&["run", &file.display().to_string()], &out_dir);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for (stem, size) in [
+        ("map_pressure", (1200, 520)),
+        ("map_void_fraction", (1200, 520)),
+        ("midplane_pressure", (1000, 800)),
+    ] {
+        let (w, h, colours) = decode(&out_dir.join(format!("{stem}.png")));
+        assert_eq!((w, h), size, "{stem}.png size");
+        assert!(colours > 20, "{stem}.png has {colours} colours");
+        assert!(out_dir.join(format!("{stem}.svg")).exists());
+    }
 }
 
 #[test]
