@@ -1123,6 +1123,7 @@ mod tests {
             clearance: 1e-5,
             rows: Vec::new(),
             damage: Vec::new(),
+            snapshots: crate::cycle::Snapshots::default(),
             maps: crate::cycle::PressureMaps {
                 theta_deg: Vec::new(),
                 z_m: Vec::new(),

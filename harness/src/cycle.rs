@@ -31,7 +31,7 @@ use std::time::Instant;
 use crate::damage::{DamageMap, DamageRun, MapGrid, WEAR_MAP, WORN_MAP};
 use crate::elastic::{self, ElasticData};
 use bigend_kernel::KernelError;
-use bigend_kernel::bearing::{Bearing, SupplySpec};
+use bigend_kernel::bearing::{Bearing, FilmState, SupplySpec};
 use bigend_kernel::models::{AsperityModel, CavitationModel};
 use bigend_kernel::stepper::{StepInputs, StepReport, StepState, StepTarget, Stepper};
 use bigend_kernel::workspace::Workspace;
@@ -99,6 +99,70 @@ pub struct PressureMaps {
     pub asperity: Vec<f64>,
 }
 
+/// A field on the film grid at one crank angle.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Snapshot {
+    /// Crank angle at the end of the step, degrees.
+    pub crank_deg: f64,
+    /// One value per node (axial fastest).
+    pub values: Vec<f64>,
+}
+
+/// Film fields of the last cycle at the crank angles engineers look at.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Snapshots {
+    /// Film pressure (Pa) at the step of the peak film pressure (POFP; the first on ties).
+    pub peak_pressure: Snapshot,
+    /// Void fraction at `cycle.void_map_crank_deg`, or else at the step of the MOFT.
+    pub void_fraction: Snapshot,
+    /// The smallest minimum film so far (the MOFT's step when no angle is given).
+    min_film: f64,
+    /// The largest peak film pressure so far, Pa.
+    peak_pa: f64,
+}
+
+impl Snapshots {
+    /// Forgets the fields: a new cycle starts.
+    fn clear(&mut self) {
+        *self = Self::default();
+    }
+
+    /// Takes the film `film` (pressure scale `p_ref`) of the step `row`
+    /// where it is one to keep.
+    fn observe(
+        &mut self,
+        row: &CycleRow,
+        void_at: Option<f64>,
+        film: &FilmState<'_, f64>,
+        p_ref: f64,
+    ) {
+        let first = self.peak_pressure.values.is_empty();
+        if first || row.max_pressure_pa > self.peak_pa {
+            self.peak_pa = row.max_pressure_pa;
+            self.peak_pressure = Snapshot {
+                crank_deg: row.crank_deg,
+                values: film.pressure.iter().map(|p| p * p_ref).collect(),
+            };
+        }
+        let take_void = match void_at {
+            // The step that ends nearest the chosen angle (halved steps are not rows).
+            Some(deg) => {
+                first || (row.crank_deg - deg).abs() < (self.void_fraction.crank_deg - deg).abs()
+            }
+            None => first || row.min_film_m < self.min_film,
+        };
+        if take_void {
+            self.void_fraction = Snapshot {
+                crank_deg: row.crank_deg,
+                values: film.void_fraction.to_vec(),
+            };
+        }
+        if first || row.min_film_m < self.min_film {
+            self.min_film = row.min_film_m;
+        }
+    }
+}
+
 impl PressureMaps {
     /// The node positions of the maps.
     pub fn grid(&self) -> MapGrid<'_> {
@@ -130,6 +194,8 @@ pub struct CycleOutcome {
     pub maps: PressureMaps,
     /// The damage maps of the last cycle (`model.damage`; empty without).
     pub damage: Vec<DamageMap>,
+    /// Film fields at two crank angles of the last cycle.
+    pub snapshots: Snapshots,
     /// Cycles run.
     pub cycles_run: u32,
     /// Largest `|e(φ) − e(φ − 720°)|/c` between the last two cycles (infinite after one cycle).
@@ -477,6 +543,7 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     let progress = progress_bar(steps as u64);
     let mut previous: Vec<[f64; 2]> = Vec::new();
     let mut rows = Vec::with_capacity(steps);
+    let mut snapshots = Snapshots::default();
     let mut film_sum = vec![0.0; n];
     let mut asperity_sum = vec![0.0; n];
     let mut totals = Counts::default();
@@ -510,6 +577,7 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         film_sum.fill(0.0);
         asperity_sum.fill(0.0);
         drive.damage.clear_maps();
+        snapshots.clear();
         for k in 0..steps {
             let from = k as f64 * cycle.step_deg;
             let to = (k + 1) as f64 * cycle.step_deg;
@@ -531,7 +599,9 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
             totals.krylov_iterations += counts.krylov_iterations;
             totals.film_solves += counts.film_solves;
             totals.elastic_iterations += counts.elastic_iterations;
-            rows.push(row(to, &report, counts.iterations, state.film.deflection));
+            let r = row(to, &report, counts.iterations, state.film.deflection);
+            snapshots.observe(&r, cycle.void_map_crank_deg, &state.film, p_ref);
+            rows.push(r);
             for (sum, p) in film_sum.iter_mut().zip(state.film.pressure.iter()) {
                 *sum += p * p_ref;
             }
@@ -582,6 +652,7 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         rows,
         maps,
         damage,
+        snapshots,
         cycles_run,
         periodicity_error,
         periodic: periodicity_error <= cycle.periodicity_tolerance,

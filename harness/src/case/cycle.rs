@@ -170,6 +170,9 @@ pub struct CycleInput {
     pub max_step_halvings: u32,
     /// Archard wear fed back into the bore profile (`cycle.wear_update`), if asked for.
     pub wear_update: Option<WearUpdate>,
+    /// Crank angle of the void-fraction map (`cycle.void_map_crank_deg`,
+    /// degrees in `(0, 720]`); `None`: the crank angle of the MOFT.
+    pub void_map_crank_deg: Option<f64>,
 }
 
 /// Largest `cycle.wear_update.updates`.
@@ -405,6 +408,23 @@ pub(super) fn validate_cycle(
             })
         })
         .transpose()?;
+    let void_map_crank_deg = c
+        .void_map_crank_deg
+        .map(|deg| {
+            let deg = super::checks::finite("cycle.void_map_crank_deg", deg)?;
+            if deg > 0.0 && deg <= CYCLE_DEG {
+                Ok(deg)
+            } else {
+                Err(CaseIssue::new(
+                    "cycle.void_map_crank_deg",
+                    format!(
+                        "must be in (0, 720] (a crank angle of the cycle), got {}",
+                        fmt_number(deg)
+                    ),
+                ))
+            }
+        })
+        .transpose()?;
     Ok(CycleInput {
         engine,
         load,
@@ -415,6 +435,7 @@ pub(super) fn validate_cycle(
         max_cycles,
         max_step_halvings,
         wear_update,
+        void_map_crank_deg,
     })
 }
 

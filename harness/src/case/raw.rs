@@ -214,6 +214,7 @@ pub(super) struct RawCycle {
     pub(super) max_cycles: Option<i64>,
     pub(super) max_step_halvings: Option<i64>,
     pub(super) wear_update: Option<RawWearUpdate>,
+    pub(super) void_map_crank_deg: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]

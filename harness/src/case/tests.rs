@@ -162,6 +162,7 @@ fn every_key_is_documented() {
         "cycle.periodicity_tolerance",
         "cycle.max_cycles",
         "cycle.max_step_halvings",
+        "cycle.void_map_crank_deg",
         "cycle.wear_update.updates",
         "cycle.wear_update.cycles_per_update",
     ];

@@ -10,7 +10,10 @@
 //! * `orbit`: the journal orbit `e/c` inside the clearance circle, the
 //!   crank angle marked every 90°;
 //! * `map_pressure_mean`: the cycle-averaged film pressure on the unrolled
-//!   bearing; with damage laws `map_cdi` and `map_wear`.
+//!   bearing; `map_pressure_peak`: the film pressure at the crank angle of
+//!   the peak film pressure; `map_void_fraction`: the void fraction at
+//!   `cycle.void_map_crank_deg` (default the MOFT's crank angle); with
+//!   damage laws `map_cdi` and `map_wear`.
 //!
 //! A steady run writes `map_pressure` and `map_void_fraction` (the film on
 //! the unrolled bearing) and `midplane_pressure` (pressure and void
@@ -214,6 +217,43 @@ pub fn write_cycle_plots(
         outcome.maps.film.iter().map(|p| p * 1e-6).collect(),
     );
     written.extend(render(&mean, dir, "map_pressure_mean")?);
+    let snaps = &outcome.snapshots;
+    let peak = map(
+        case,
+        grid,
+        &format!(
+            "film pressure at the peak (crank angle {:.1}°)",
+            snaps.peak_pressure.crank_deg
+        ),
+        "film pressure [MPa]",
+        snaps
+            .peak_pressure
+            .values
+            .iter()
+            .map(|p| p * 1e-6)
+            .collect(),
+    );
+    written.extend(render(&peak, dir, "map_pressure_peak")?);
+    let void = map(
+        case,
+        grid,
+        &format!(
+            "void fraction at crank angle {:.1}°{}",
+            snaps.void_fraction.crank_deg,
+            if case
+                .cycle
+                .as_ref()
+                .is_some_and(|c| c.void_map_crank_deg.is_some())
+            {
+                ""
+            } else {
+                " (the MOFT's)"
+            }
+        ),
+        "void fraction r [–]",
+        snaps.void_fraction.values.clone(),
+    );
+    written.extend(render(&void, dir, "map_void_fraction")?);
     for DamageMap {
         name: map_name,
         values,

@@ -8,13 +8,15 @@ const CYCLE: &str = include_str!("../data/cycle-case.toml");
 const PRESSURE: &str = include_str!("../data/cycle-pressure.csv");
 
 /// The figures of a cycle run with the CDI, and their pixel sizes.
-const FIGURES: [(&str, u32, u32); 7] = [
+const FIGURES: [(&str, u32, u32); 9] = [
     ("moft", 1000, 800),
     ("peak_pressures", 1000, 600),
     ("friction_power", 1000, 600),
     ("load_polar", 800, 800),
     ("orbit", 800, 800),
     ("map_pressure_mean", 1200, 520),
+    ("map_pressure_peak", 1200, 520),
+    ("map_void_fraction", 1200, 520),
     ("map_cdi", 1200, 520),
 ];
 
@@ -131,4 +133,24 @@ fn no_plots_writes_no_figures() {
         })
         .count();
     assert_eq!(figures, 0);
+}
+
+#[test]
+fn void_map_angle_outside_the_cycle_is_refused() {
+    let dir = TempDir::new("void-at");
+    let text = CYCLE.replacen(
+        "step_deg = 1.0",
+        "step_deg = 4.0\nvoid_map_crank_deg = 800.0",
+        1,
+    );
+    let file = dir.write("void-at.toml", &text);
+    dir.write("cycle-pressure.csv", PRESSURE);
+    let file = file.display().to_string();
+    let out = bigend_to(&["run", &file], &dir.path().join("out"));
+    super::bad_input::check_error(
+        &out,
+        &file,
+        "cycle.void_map_crank_deg",
+        "must be in (0, 720]",
+    );
 }
