@@ -132,7 +132,7 @@ fn one_cycle_case(entry: &Entry) -> Case {
 
 /// One cycle of `case` from the centred, flooded start.
 fn run(case: &Case, file: &Path) -> CycleOutcome {
-    run_cycle(case, file, case.grid, "").expect("the cycle runs")
+    run_cycle(case, file, case.grid, "", false).expect("the cycle runs")
 }
 
 fn benches(c: &mut Criterion) {

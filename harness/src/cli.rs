@@ -16,6 +16,7 @@ use crate::plots::{write_cycle_plots, write_steady_plots};
 use crate::refine::{level_header, level_row, orders_table, refine};
 use crate::report::{Summary, write_json};
 use crate::solve::run_steady;
+use crate::vtk::{Frame, Surface, write_cycle_vtk, write_steady_vtk};
 
 /// bigend: journal-bearing lubrication (mass-conserving Reynolds, cavitation).
 #[derive(Debug, Parser)]
@@ -39,6 +40,10 @@ pub enum Command {
         /// Write no plots (PNG and SVG figures, written after the solve).
         #[arg(long)]
         no_plots: bool,
+        /// Also write the film fields for ParaView (VTK XML structured grids;
+        /// a cycle: every step of the last cycle, a `.pvd` index and the averages).
+        #[arg(long)]
+        vtk: bool,
     },
     /// Run a case on successively refined grids and write DIR/refinement.json.
     Refine {
@@ -139,7 +144,16 @@ pub fn execute(cli: &Cli, stdout: &mut impl Write) -> Result<(), Error> {
             case,
             out,
             no_plots,
-        } => run(case, out.as_deref(), !*no_plots, stdout),
+            vtk,
+        } => run(
+            case,
+            out.as_deref(),
+            Outputs {
+                plots: !*no_plots,
+                vtk: *vtk,
+            },
+            stdout,
+        ),
         Command::Refine {
             case,
             levels,
@@ -164,7 +178,19 @@ fn refinable(case: &Case, file: &Path) -> Result<(), Error> {
     }
 }
 
-fn run(file: &Path, out: Option<&Path>, plots: bool, stdout: &mut impl Write) -> Result<(), Error> {
+/// The optional outputs of `bigend run`.
+#[derive(Debug, Clone, Copy)]
+struct Outputs {
+    plots: bool,
+    vtk: bool,
+}
+
+fn run(
+    file: &Path,
+    out: Option<&Path>,
+    outputs: Outputs,
+    stdout: &mut impl Write,
+) -> Result<(), Error> {
     let case = Case::load(file)?;
     let dir = output_dir(out, &case);
     // The fretting history first: a bad file fails before the solve.
@@ -176,6 +202,7 @@ fn run(file: &Path, out: Option<&Path>, plots: bool, stdout: &mut impl Write) ->
     })?;
     let mut paths = Vec::new();
     let mut plot_note = None;
+    let mut vtk_note = None;
     let table = match case.kind {
         CaseKind::Steady => {
             let outcome = run_steady(&case, file, case.grid, "")?;
@@ -185,7 +212,16 @@ fn run(file: &Path, out: Option<&Path>, plots: bool, stdout: &mut impl Write) ->
                 paths.push(write_fretting(&dir, f)?);
             }
             paths.push(write_json(&dir, "summary.json", &summary)?);
-            if plots {
+            if outputs.vtk {
+                let start = std::time::Instant::now();
+                paths.push(write_steady_vtk(
+                    &dir,
+                    steady_surface(&case, &outcome),
+                    &steady_frame(&outcome),
+                )?);
+                vtk_note = Some(start.elapsed());
+            }
+            if outputs.plots {
                 let start = std::time::Instant::now();
                 let figures = write_steady_plots(&dir, &case, &outcome)?;
                 plot_note = Some((figures.len(), start.elapsed()));
@@ -194,7 +230,7 @@ fn run(file: &Path, out: Option<&Path>, plots: bool, stdout: &mut impl Write) ->
             summary.table()
         }
         CaseKind::Cycle => {
-            let outcome = run_cycle(&case, file, case.grid, "")?;
+            let outcome = run_cycle(&case, file, case.grid, "", outputs.vtk)?;
             let mut summary = CycleSummary::new(&case, file, &outcome);
             paths.push(write_timeseries(&dir, &outcome.rows)?);
             paths.push(write_pressure_maps(&dir, &outcome)?);
@@ -210,7 +246,12 @@ fn run(file: &Path, out: Option<&Path>, plots: bool, stdout: &mut impl Write) ->
                 paths.push(write_fretting(&dir, f)?);
             }
             paths.push(write_json(&dir, "summary.json", &summary)?);
-            if plots {
+            if outputs.vtk {
+                let start = std::time::Instant::now();
+                paths.extend(write_cycle_vtk_of(&dir, &case, &outcome)?);
+                vtk_note = Some(start.elapsed());
+            }
+            if outputs.plots {
                 let start = std::time::Instant::now();
                 let figures = write_cycle_plots(&dir, &case, &outcome)?;
                 plot_note = Some((figures.len(), start.elapsed()));
@@ -220,6 +261,15 @@ fn run(file: &Path, out: Option<&Path>, plots: bool, stdout: &mut impl Write) ->
         }
     };
     write!(stdout, "{table}").map_err(Error::Stdout)?;
+    if let Some(time) = vtk_note {
+        writeln!(
+            stdout,
+            "  {:<34} {:.3} s",
+            "ParaView fields (after the solve)",
+            time.as_secs_f64()
+        )
+        .map_err(Error::Stdout)?;
+    }
     if let Some((n, time)) = plot_note {
         writeln!(
             stdout,
@@ -233,6 +283,47 @@ fn run(file: &Path, out: Option<&Path>, plots: bool, stdout: &mut impl Write) ->
         writeln!(stdout, "wrote {}", path.display()).map_err(Error::Stdout)?;
     }
     Ok(())
+}
+
+/// The bearing surface of a steady outcome.
+fn steady_surface<'a>(case: &Case, outcome: &'a crate::solve::Outcome) -> Surface<'a> {
+    Surface {
+        theta_deg: &outcome.fields.theta_deg,
+        z_m: &outcome.fields.z_m,
+        radius: 0.5 * case.bearing.diameter,
+    }
+}
+
+/// The steady film as one VTK frame.
+fn steady_frame(outcome: &crate::solve::Outcome) -> Frame {
+    let f = &outcome.fields;
+    Frame {
+        crank_deg: 0.0,
+        gap_m: f.gap_m.clone(),
+        pressure_pa: f.pressure_pa.clone(),
+        void_fraction: f.void_fraction.clone(),
+        asperity_pressure_pa: f.asperity_pressure_pa.clone(),
+    }
+}
+
+/// Writes the frames and cycle averages of a cycle outcome.
+fn write_cycle_vtk_of(
+    dir: &Path,
+    case: &Case,
+    outcome: &crate::cycle::CycleOutcome,
+) -> Result<Vec<PathBuf>, Error> {
+    let m = &outcome.maps;
+    let surface = Surface {
+        theta_deg: &m.theta_deg,
+        z_m: &m.z_m,
+        radius: 0.5 * case.bearing.diameter,
+    };
+    let mut means: Vec<(&str, &[f64])> = vec![
+        ("mean_pressure_pa", &m.film),
+        ("mean_asperity_pressure_pa", &m.asperity),
+    ];
+    means.extend(outcome.damage.iter().map(|d| (d.name, &d.values[..])));
+    write_cycle_vtk(dir, surface, &outcome.frames, &means)
 }
 
 fn refine_cmd(

@@ -591,7 +591,7 @@ fn run_summary(
             serde_json::to_value(Summary::new(case, file, &outcome))
         }
         CaseKind::Cycle => {
-            let outcome = run_cycle(case, file, case.grid, context)?;
+            let outcome = run_cycle(case, file, case.grid, context, false)?;
             write_timeseries(run_dir, &outcome.rows)?;
             write_pressure_maps(run_dir, &outcome)?;
             if !outcome.damage.is_empty() {
@@ -1124,6 +1124,7 @@ mod tests {
             rows: Vec::new(),
             damage: Vec::new(),
             snapshots: crate::cycle::Snapshots::default(),
+            frames: Vec::new(),
             maps: crate::cycle::PressureMaps {
                 theta_deg: Vec::new(),
                 z_m: Vec::new(),

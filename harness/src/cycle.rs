@@ -30,6 +30,7 @@ use std::time::Instant;
 
 use crate::damage::{DamageMap, DamageRun, MapGrid, WEAR_MAP, WORN_MAP};
 use crate::elastic::{self, ElasticData};
+use crate::vtk::Frame;
 use bigend_kernel::KernelError;
 use bigend_kernel::bearing::{Bearing, FilmState, SupplySpec};
 use bigend_kernel::models::{AsperityModel, CavitationModel};
@@ -196,6 +197,8 @@ pub struct CycleOutcome {
     pub damage: Vec<DamageMap>,
     /// Film fields at two crank angles of the last cycle.
     pub snapshots: Snapshots,
+    /// The film of every step of the last cycle (when asked for, `--vtk`).
+    pub frames: Vec<Frame>,
     /// Cycles run.
     pub cycles_run: u32,
     /// Largest `|e(φ) − e(φ − 720°)|/c` between the last two cycles (infinite after one cycle).
@@ -242,6 +245,7 @@ pub fn run_cycle(
     file: &Path,
     grid: GridSize,
     context: &str,
+    frames: bool,
 ) -> Result<CycleOutcome, Error> {
     let fail = |key: String, extra: String, source: SolveError| Error::Solve {
         file: file.to_path_buf(),
@@ -268,6 +272,7 @@ pub fn run_cycle(
         cycle,
         grid,
         contact,
+        frames,
     };
     let outcome = setup::with_cavitation(case, grid, job);
     outcome.map_err(|(failure, source)| match failure {
@@ -297,6 +302,8 @@ struct CycleJob<'c> {
     cycle: &'c CycleInput,
     grid: GridSize,
     contact: Contact,
+    /// Whether to keep the film of every step of the last cycle.
+    frames: bool,
 }
 
 impl CavitationJob for CycleJob<'_> {
@@ -309,11 +316,12 @@ impl CavitationJob for CycleJob<'_> {
             cycle,
             grid,
             contact,
+            frames,
         } = self;
         match contact {
-            Contact::None(a) => run_with(case, cycle, grid, cavitation, a),
-            Contact::GreenwoodTripp(a) => run_with(case, cycle, grid, cavitation, a),
-            Contact::Linear(a) => run_with(case, cycle, grid, cavitation, a),
+            Contact::None(a) => run_with(case, cycle, grid, cavitation, a, frames),
+            Contact::GreenwoodTripp(a) => run_with(case, cycle, grid, cavitation, a, frames),
+            Contact::Linear(a) => run_with(case, cycle, grid, cavitation, a, frames),
         }
     }
 }
@@ -492,6 +500,7 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     grid: GridSize,
     cavitation: C,
     asperity: A,
+    keep_frames: bool,
 ) -> RunResult {
     let start = Instant::now();
     let bearing = setup::build_bearing(case, grid, cavitation, asperity).map_err(|e| (None, e))?;
@@ -544,6 +553,7 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     let mut previous: Vec<[f64; 2]> = Vec::new();
     let mut rows = Vec::with_capacity(steps);
     let mut snapshots = Snapshots::default();
+    let mut frames = Vec::new();
     let mut film_sum = vec![0.0; n];
     let mut asperity_sum = vec![0.0; n];
     let mut totals = Counts::default();
@@ -578,6 +588,7 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         asperity_sum.fill(0.0);
         drive.damage.clear_maps();
         snapshots.clear();
+        frames.clear();
         for k in 0..steps {
             let from = k as f64 * cycle.step_deg;
             let to = (k + 1) as f64 * cycle.step_deg;
@@ -601,6 +612,16 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
             totals.elastic_iterations += counts.elastic_iterations;
             let r = row(to, &report, counts.iterations, state.film.deflection);
             snapshots.observe(&r, cycle.void_map_crank_deg, &state.film, p_ref);
+            if keep_frames {
+                let f = &state.film;
+                frames.push(Frame {
+                    crank_deg: to,
+                    gap_m: f.gap.iter().map(|h| h * c).collect(),
+                    pressure_pa: f.pressure.iter().map(|p| p * p_ref).collect(),
+                    void_fraction: f.void_fraction.to_vec(),
+                    asperity_pressure_pa: f.asperity_pressure.to_vec(),
+                });
+            }
             rows.push(r);
             for (sum, p) in film_sum.iter_mut().zip(state.film.pressure.iter()) {
                 *sum += p * p_ref;
@@ -653,6 +674,7 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         maps,
         damage,
         snapshots,
+        frames,
         cycles_run,
         periodicity_error,
         periodic: periodicity_error <= cycle.periodicity_tolerance,

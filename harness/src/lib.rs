@@ -38,6 +38,7 @@ pub mod refine;
 pub mod report;
 pub mod setup;
 pub mod solve;
+pub mod vtk;
 
 pub use case::Case;
 pub use error::Error;

@@ -191,6 +191,10 @@ pub struct SteadyFields {
     pub pressure_pa: Vec<f64>,
     /// Void fraction per node.
     pub void_fraction: Vec<f64>,
+    /// Gap the film sees per node, m.
+    pub gap_m: Vec<f64>,
+    /// Asperity contact pressure per node, Pa.
+    pub asperity_pressure_pa: Vec<f64>,
 }
 
 /// Solves the steady case `case` on `grid` with its cavitation formulation
@@ -310,6 +314,8 @@ pub fn solve_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         z_m: (0..g.n_z()).map(|j| g.zeta(j) * bearing.radius()).collect(),
         pressure_pa: ws.pressure[..g.len()].iter().map(|p| p * p_ref).collect(),
         void_fraction: ws.void_fraction[..g.len()].to_vec(),
+        gap_m: ws.gap[..g.len()].iter().map(|h| h * c_op).collect(),
+        asperity_pressure_pa: ws.asperity_pressure[..g.len()].to_vec(),
     };
     Ok(Outcome {
         grid,

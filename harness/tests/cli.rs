@@ -22,6 +22,8 @@ mod reformation;
 mod runs;
 #[path = "cli/verification.rs"]
 mod verification;
+#[path = "cli/vtk.rs"]
+mod vtk;
 
 use core::sync::atomic::{AtomicUsize, Ordering};
 use std::path::{Path, PathBuf};
