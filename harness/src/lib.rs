@@ -36,6 +36,7 @@ pub mod error;
 pub mod plots;
 pub mod refine;
 pub mod report;
+pub mod run;
 pub mod setup;
 pub mod solve;
 pub mod vtk;

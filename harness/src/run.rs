@@ -1,0 +1,182 @@
+//! One run of a case (`bigend run`, and each point of `bigend sweep`): the
+//! solve, its tables and maps, the damage outputs, the ParaView fields and
+//! the plots, written into one folder.
+
+use std::path::{Path, PathBuf};
+
+use crate::case::{Case, CaseKind};
+use crate::cycle::run_cycle;
+use crate::cycle_report::{CycleSummary, write_pressure_maps, write_timeseries};
+use crate::damage::fretting::fretting_of;
+use crate::damage::{write_damage_maps, write_fretting};
+use crate::error::Error;
+use crate::plots::{write_cycle_plots, write_steady_plots};
+use crate::report::{Summary, write_json};
+use crate::solve::run_steady;
+use crate::vtk::{Frame, Surface, write_cycle_vtk, write_steady_vtk};
+
+/// The optional outputs of a run.
+#[derive(Debug, Clone, Copy)]
+pub struct Outputs {
+    /// Write the plots.
+    pub plots: bool,
+    /// Write the ParaView fields.
+    pub vtk: bool,
+}
+
+/// What a run wrote and printed.
+#[derive(Debug, Clone)]
+pub struct Ran {
+    /// The result table.
+    pub table: String,
+    /// Lines after the table (time spent on plots and fields).
+    pub notes: Vec<String>,
+    /// The files written.
+    pub paths: Vec<PathBuf>,
+    /// The content of `summary.json`.
+    pub summary: serde_json::Value,
+}
+
+/// `summary` as JSON.
+fn to_value<T: serde::Serialize>(dir: &Path, summary: &T) -> Result<serde_json::Value, Error> {
+    serde_json::to_value(summary).map_err(|e| Error::Write {
+        path: dir.join("summary.json"),
+        source: e.into(),
+    })
+}
+
+/// Runs `case` (read from `file`) and writes its outputs into `dir`.
+///
+/// # Errors
+/// Any [`Error`] of the solve or of writing.
+pub fn run_case(case: &Case, file: &Path, dir: &Path, outputs: Outputs) -> Result<Ran, Error> {
+    // The fretting history first: a bad file fails before the solve.
+    let fretting = fretting_of(case.damage.fretting.as_ref()).map_err(|source| Error::Solve {
+        file: file.to_path_buf(),
+        key: "damage.fretting_history".into(),
+        context: String::new(),
+        source,
+    })?;
+    let mut paths = Vec::new();
+    let mut plot_note = None;
+    let mut vtk_note = None;
+    let (table, summary) = match case.kind {
+        CaseKind::Steady => {
+            let outcome = run_steady(case, file, case.grid, "")?;
+            let mut summary = Summary::new(case, file, &outcome);
+            if let Some(f) = &fretting {
+                summary.damage.add_fretting(f);
+                paths.push(write_fretting(dir, f)?);
+            }
+            paths.push(write_json(dir, "summary.json", &summary)?);
+            if outputs.vtk {
+                let start = std::time::Instant::now();
+                paths.push(write_steady_vtk(
+                    dir,
+                    steady_surface(case, &outcome),
+                    &steady_frame(&outcome),
+                )?);
+                vtk_note = Some(start.elapsed());
+            }
+            if outputs.plots {
+                let start = std::time::Instant::now();
+                let figures = write_steady_plots(dir, case, &outcome)?;
+                plot_note = Some((figures.len(), start.elapsed()));
+                paths.extend(figures);
+            }
+            (summary.table(), to_value(dir, &summary)?)
+        }
+        CaseKind::Cycle => {
+            let outcome = run_cycle(case, file, case.grid, "", outputs.vtk)?;
+            let mut summary = CycleSummary::new(case, file, &outcome);
+            paths.push(write_timeseries(dir, &outcome.rows)?);
+            paths.push(write_pressure_maps(dir, &outcome)?);
+            if !outcome.damage.is_empty() {
+                paths.push(write_damage_maps(
+                    dir,
+                    &outcome.damage,
+                    outcome.maps.grid(),
+                )?);
+            }
+            if let Some(f) = &fretting {
+                summary.damage.add_fretting(f);
+                paths.push(write_fretting(dir, f)?);
+            }
+            paths.push(write_json(dir, "summary.json", &summary)?);
+            if outputs.vtk {
+                let start = std::time::Instant::now();
+                paths.extend(write_cycle_vtk_of(dir, case, &outcome)?);
+                vtk_note = Some(start.elapsed());
+            }
+            if outputs.plots {
+                let start = std::time::Instant::now();
+                let figures = write_cycle_plots(dir, case, &outcome)?;
+                plot_note = Some((figures.len(), start.elapsed()));
+                paths.extend(figures);
+            }
+            (summary.table(), to_value(dir, &summary)?)
+        }
+    };
+    let mut notes = Vec::new();
+    if let Some(time) = vtk_note {
+        notes.push(format!(
+            "  {:<34} {:.3} s",
+            "ParaView fields (after the solve)",
+            time.as_secs_f64()
+        ));
+    }
+    if let Some((n, time)) = plot_note {
+        notes.push(format!(
+            "  {:<34} {n} files in {:.3} s",
+            "plots (after the solve)",
+            time.as_secs_f64()
+        ));
+    }
+    Ok(Ran {
+        table,
+        notes,
+        paths,
+        summary,
+    })
+}
+
+/// The bearing surface of a steady outcome.
+fn steady_surface<'a>(case: &Case, outcome: &'a crate::solve::Outcome) -> Surface<'a> {
+    Surface {
+        theta_deg: &outcome.fields.theta_deg,
+        z_m: &outcome.fields.z_m,
+        radius: 0.5 * case.bearing.diameter,
+    }
+}
+
+/// The steady film as one VTK frame.
+fn steady_frame(outcome: &crate::solve::Outcome) -> Frame {
+    let f = &outcome.fields;
+    Frame {
+        crank_deg: 0.0,
+        gap_m: f.gap_m.clone(),
+        pressure_pa: f.pressure_pa.clone(),
+        void_fraction: f.void_fraction.clone(),
+        asperity_pressure_pa: f.asperity_pressure_pa.clone(),
+    }
+}
+
+/// Writes the frames and cycle averages of a cycle outcome.
+fn write_cycle_vtk_of(
+    dir: &Path,
+    case: &Case,
+    outcome: &crate::cycle::CycleOutcome,
+) -> Result<Vec<PathBuf>, Error> {
+    let m = &outcome.maps;
+    let surface = Surface {
+        theta_deg: &m.theta_deg,
+        z_m: &m.z_m,
+        radius: 0.5 * case.bearing.diameter,
+    };
+    let mut means: Vec<(&str, &[f64])> = vec![
+        ("mean_pressure_pa", &m.film),
+        ("mean_asperity_pressure_pa", &m.asperity),
+    ];
+    means.extend(outcome.damage.iter().map(|d| (d.name, &d.values[..])));
+    write_cycle_vtk(dir, surface, &outcome.frames, &means)
+}
