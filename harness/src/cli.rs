@@ -24,6 +24,36 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Run a case over the Cartesian product of case-key values, in
+    /// parallel, one folder per point, and write DIR/sweep.csv and its
+    /// plots; or join shards' sweep.csv (--merge).
+    Sweep {
+        /// The case file (TOML, see docs/cases.md); not with --merge.
+        #[arg(required_unless_present = "merge")]
+        case: Option<PathBuf>,
+        /// A case key and its values, `key=v1,v2,…` (dotted key path); repeat for more keys.
+        #[arg(
+            long = "set",
+            value_name = "KEY=VALUES",
+            required_unless_present = "merge"
+        )]
+        sets: Vec<String>,
+        /// Parallel runs.
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1024))]
+        jobs: u32,
+        /// Run only the i-th of n slices of the points (`i/n`, e.g. a Slurm array task).
+        #[arg(long, value_name = "I/N")]
+        shard: Option<String>,
+        /// Join the sweep.csv of these shard folders into DIR/sweep.csv instead.
+        #[arg(long, value_name = "DIR", num_args = 1.., conflicts_with_all = ["case", "sets", "shard"])]
+        merge: Vec<PathBuf>,
+        /// Output folder [default: out/NAME/sweep; with --merge, the current folder].
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Write no plots of the points' runs (the sweep's own plots are written).
+        #[arg(long)]
+        no_plots: bool,
+    },
     /// Run a case and write DIR/summary.json, the case kind's tables and maps, and plots.
     Run {
         /// The case file (TOML, see docs/cases.md).
@@ -118,7 +148,7 @@ impl Command {
             .into_iter()
             .filter_map(|(axis, list)| list.as_deref().map(|l| (axis, l)))
             .collect(),
-            Self::Run { .. } | Self::Refine { .. } => Vec::new(),
+            Self::Run { .. } | Self::Refine { .. } | Self::Sweep { .. } => Vec::new(),
         }
     }
 }
@@ -146,6 +176,24 @@ pub fn execute(cli: &Cli, stdout: &mut impl Write) -> Result<(), Error> {
                 plots: !*no_plots,
                 vtk: *vtk,
             },
+            stdout,
+        ),
+        Command::Sweep {
+            case,
+            sets,
+            jobs,
+            shard,
+            merge,
+            out,
+            no_plots,
+        } => sweep_cmd(
+            case.as_deref(),
+            sets,
+            *jobs,
+            shard.as_deref(),
+            merge,
+            out.as_deref(),
+            !*no_plots,
             stdout,
         ),
         Command::Refine {
@@ -189,6 +237,52 @@ fn run(
     for path in &ran.paths {
         writeln!(stdout, "wrote {}", path.display()).map_err(Error::Stdout)?;
     }
+    Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn sweep_cmd(
+    file: Option<&Path>,
+    sets: &[String],
+    jobs: u32,
+    shard: Option<&str>,
+    merge: &[PathBuf],
+    out: Option<&Path>,
+    plots: bool,
+    stdout: &mut impl Write,
+) -> Result<(), Error> {
+    let usage = |message: String| Error::Usage { message };
+    if !merge.is_empty() {
+        let path = crate::sweep::merge(merge, out.unwrap_or_else(|| Path::new(".")))?;
+        writeln!(stdout, "wrote {}", path.display()).map_err(Error::Stdout)?;
+        return Ok(());
+    }
+    let Some(file) = file else {
+        return Err(usage("give the case file, or --merge DIR…".into()));
+    };
+    let sets = sets
+        .iter()
+        .map(|s| crate::sweep::SetArg::parse(s))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(usage)?;
+    let shard = shard
+        .map(crate::sweep::Shard::parse)
+        .transpose()
+        .map_err(usage)?;
+    let case = Case::load(file)?;
+    let dir = out.map_or_else(|| output_dir(None, &case).join("sweep"), Path::to_path_buf);
+    let result = crate::sweep::sweep(file, &sets, shard, jobs as usize, &dir, plots)?;
+    for (number, label, wall) in &result.runs {
+        writeln!(stdout, "point {number:>3}: {label} ({wall:.3} s)").map_err(Error::Stdout)?;
+    }
+    writeln!(stdout, "wrote {}", result.csv.display()).map_err(Error::Stdout)?;
+    writeln!(
+        stdout,
+        "wrote {} plots in {}",
+        result.plots.len() / 2,
+        dir.join("plots").display()
+    )
+    .map_err(Error::Stdout)?;
     Ok(())
 }
 
@@ -310,7 +404,9 @@ mod tests {
                 assert_eq!((levels, factor), (4, 2));
                 assert_eq!(out.as_deref(), Some(Path::new("x")));
             }
-            Command::Run { .. } | Command::Compare { .. } => panic!("wrong subcommand"),
+            Command::Run { .. } | Command::Compare { .. } | Command::Sweep { .. } => {
+                panic!("wrong subcommand")
+            }
         }
         assert!(Cli::try_parse_from(["bigend", "refine", "c.toml", "--factor", "1"]).is_err());
     }

@@ -35,6 +35,20 @@ pub enum Error {
         /// What is wrong.
         message: String,
     },
+    /// A command-line value that does not parse.
+    #[error("{message}")]
+    Usage {
+        /// What is wrong.
+        message: String,
+    },
+    /// Sweep shards that cannot be merged.
+    #[error("{}: {message}", file.display())]
+    Merge {
+        /// The shard's `sweep.csv` (or the output folder).
+        file: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
     /// The command cannot run a case of this kind (`bigend refine` on a
     /// `cycle` case: refine its grid by hand and compare the runs).
     #[error("{}: case.kind: `bigend refine` runs steady cases only, not {} cases", file.display(), kind.name())]

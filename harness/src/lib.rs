@@ -39,6 +39,7 @@ pub mod report;
 pub mod run;
 pub mod setup;
 pub mod solve;
+pub mod sweep;
 pub mod vtk;
 
 pub use case::Case;

@@ -20,6 +20,8 @@ mod plots;
 mod reformation;
 #[path = "cli/runs.rs"]
 mod runs;
+#[path = "cli/sweep.rs"]
+mod sweep;
 #[path = "cli/verification.rs"]
 mod verification;
 #[path = "cli/vtk.rs"]

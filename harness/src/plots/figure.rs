@@ -89,3 +89,18 @@ pub(crate) fn padded_range(values: impl Iterator<Item = f64>, margin: f64) -> (f
     }
     (lo - margin * span, hi + margin * span)
 }
+
+/// A colour-bar tick with three significant digits: plain for moderate
+/// magnitudes, else scientific; 0 for rounding noise against the bar's
+/// largest magnitude `scale`.
+pub(crate) fn format_tick(v: f64, scale: f64) -> String {
+    let a = v.abs();
+    if a <= 1e-9 * scale {
+        "0".to_owned()
+    } else if (1e-2..1e5).contains(&a) {
+        let decimals = (2 - a.log10().floor() as i32).max(0) as usize;
+        format!("{v:.decimals$}")
+    } else {
+        format!("{v:.2e}")
+    }
+}

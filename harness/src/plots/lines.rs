@@ -4,7 +4,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::figure::{DrawResult, FAMILY, Figure, padded_range};
+use super::figure::{DrawResult, FAMILY, Figure, format_tick, padded_range};
 
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -118,12 +118,15 @@ impl Chart {
             .x_label_area_size(48)
             .y_label_area_size(78)
             .build_cartesian_2d(x0..x1, y0..y1)?;
+        let scale = y0.abs().max(y1.abs());
+        let y_format = |v: &f64| format_tick(*v, scale);
         let mut mesh = chart.configure_mesh();
         mesh.x_desc(&self.x_label)
             .y_desc(&self.y_label)
             .label_style((FAMILY, 15))
             .axis_desc_style((FAMILY, 17))
-            .light_line_style(RGBColor(235, 235, 235));
+            .light_line_style(RGBColor(235, 235, 235))
+            .y_label_formatter(&y_format);
         if let Some(step) = self.x_step {
             let labels = ((x1 - x0) / step).round() as usize + 1;
             mesh.x_labels(labels)

@@ -6,7 +6,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
 
-use super::figure::{DrawResult, FAMILY, Figure};
+use super::figure::{DrawResult, FAMILY, Figure, format_tick};
 
 /// A supply feature drawn on a map.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -217,21 +217,6 @@ impl MapFigure {
             )
         }))?;
         Ok(())
-    }
-}
-
-/// A colour-bar tick with three significant digits: plain for moderate
-/// magnitudes, else scientific; 0 for rounding noise against the bar's
-/// largest magnitude `scale`.
-fn format_tick(v: f64, scale: f64) -> String {
-    let a = v.abs();
-    if a <= 1e-9 * scale {
-        "0".to_owned()
-    } else if (1e-2..1e5).contains(&a) {
-        let decimals = (2 - a.log10().floor() as i32).max(0) as usize;
-        format!("{v:.decimals$}")
-    } else {
-        format!("{v:.2e}")
     }
 }
 

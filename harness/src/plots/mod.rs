@@ -350,3 +350,60 @@ pub fn write_steady_plots(
     written.extend(render(&profile, dir, "midplane_pressure")?);
     Ok(written)
 }
+
+/// Writes one plot per figure column of a sweep table (`header`, `rows`;
+/// column 0 the point, then `keys` swept keys) against the first swept key,
+/// when its values are numbers; into `dir`.
+///
+/// # Errors
+/// [`Error::Write`] naming the file.
+pub fn write_sweep_plots(
+    dir: &Path,
+    header: &[String],
+    rows: &[Vec<String>],
+    keys: usize,
+) -> Result<Vec<PathBuf>, Error> {
+    let Some(x_key) = header.get(1) else {
+        return Ok(Vec::new());
+    };
+    let xs: Option<Vec<f64>> = rows.iter().map(|r| r.get(1)?.parse().ok()).collect();
+    let Some(xs) = xs else {
+        return Ok(Vec::new());
+    };
+    crate::report::create_dir(dir)?;
+    let mut written = Vec::new();
+    for (c, name) in header.iter().enumerate().skip(1 + keys) {
+        let points: Vec<(f64, f64)> = rows
+            .iter()
+            .zip(&xs)
+            .filter_map(|(r, &x)| Some((x, r.get(c)?.parse::<f64>().ok()?)))
+            .collect();
+        if points.is_empty() {
+            continue;
+        }
+        let chart = Chart::new(&format!("{name} against {x_key}"), x_key, name).with(
+            name,
+            points,
+            Mark::Line,
+        );
+        let stem: String = name
+            .chars()
+            .map(|ch| {
+                if ch.is_ascii_alphanumeric() || ch == '_' {
+                    ch
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        written.extend(render(
+            &Stack {
+                charts: vec![chart],
+                size: (900, 560),
+            },
+            dir,
+            &stem,
+        )?);
+    }
+    Ok(written)
+}
