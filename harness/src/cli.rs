@@ -83,6 +83,17 @@ pub enum Command {
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
     },
+    /// Run the reference cases of a folder against their published or
+    /// closed-form values (its references.csv) and write DIR/verification.md;
+    /// exit non-zero if a check fails.
+    Verify {
+        /// The folder of reference cases.
+        #[arg(default_value = "fixtures/verification")]
+        dir: PathBuf,
+        /// Output folder [default: out/verification].
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+    },
     /// Run a case under every combination of the given formulations,
     /// schemes, asperity and flow-factor models and linear solvers, print the results side by
     /// side with their differences to the first run, and write
@@ -148,7 +159,9 @@ impl Command {
             .into_iter()
             .filter_map(|(axis, list)| list.as_deref().map(|l| (axis, l)))
             .collect(),
-            Self::Run { .. } | Self::Refine { .. } | Self::Sweep { .. } => Vec::new(),
+            Self::Run { .. } | Self::Refine { .. } | Self::Sweep { .. } | Self::Verify { .. } => {
+                Vec::new()
+            }
         }
     }
 }
@@ -178,6 +191,7 @@ pub fn execute(cli: &Cli, stdout: &mut impl Write) -> Result<(), Error> {
             },
             stdout,
         ),
+        Command::Verify { dir, out } => verify_cmd(dir, out.as_deref(), stdout),
         Command::Sweep {
             case,
             sets,
@@ -236,6 +250,25 @@ fn run(
     }
     for path in &ran.paths {
         writeln!(stdout, "wrote {}", path.display()).map_err(Error::Stdout)?;
+    }
+    Ok(())
+}
+
+fn verify_cmd(dir: &Path, out: Option<&Path>, stdout: &mut impl Write) -> Result<(), Error> {
+    let out = out.map_or_else(|| PathBuf::from("out/verification"), Path::to_path_buf);
+    let v = crate::verify::verify(dir, &out)?;
+    write!(stdout, "{}", crate::verify::markdown(&v.checks)).map_err(Error::Stdout)?;
+    writeln!(stdout, "wrote {}", v.report.display()).map_err(Error::Stdout)?;
+    for p in &v.plots {
+        writeln!(stdout, "wrote {}", p.display()).map_err(Error::Stdout)?;
+    }
+    let failed = v.checks.iter().filter(|c| !c.pass()).count();
+    if failed > 0 {
+        return Err(Error::VerificationFailed {
+            failed,
+            checks: v.checks.len(),
+            report: v.report,
+        });
     }
     Ok(())
 }
@@ -404,7 +437,10 @@ mod tests {
                 assert_eq!((levels, factor), (4, 2));
                 assert_eq!(out.as_deref(), Some(Path::new("x")));
             }
-            Command::Run { .. } | Command::Compare { .. } | Command::Sweep { .. } => {
+            Command::Run { .. }
+            | Command::Compare { .. }
+            | Command::Sweep { .. }
+            | Command::Verify { .. } => {
                 panic!("wrong subcommand")
             }
         }

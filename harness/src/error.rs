@@ -41,6 +41,16 @@ pub enum Error {
         /// What is wrong.
         message: String,
     },
+    /// `bigend verify` found failing checks.
+    #[error("{failed} of {checks} verification checks failed (see {})", report.display())]
+    VerificationFailed {
+        /// Failing checks.
+        failed: usize,
+        /// All checks.
+        checks: usize,
+        /// The report.
+        report: PathBuf,
+    },
     /// Sweep shards that cannot be merged.
     #[error("{}: {message}", file.display())]
     Merge {

@@ -40,6 +40,7 @@ pub mod run;
 pub mod setup;
 pub mod solve;
 pub mod sweep;
+pub mod verify;
 pub mod vtk;
 
 pub use case::Case;

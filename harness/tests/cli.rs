@@ -24,6 +24,8 @@ mod runs;
 mod sweep;
 #[path = "cli/verification.rs"]
 mod verification;
+#[path = "cli/verify.rs"]
+mod verify;
 #[path = "cli/vtk.rs"]
 mod vtk;
 

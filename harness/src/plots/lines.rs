@@ -147,7 +147,7 @@ impl Chart {
                     color.stroke_width(1),
                 ))?,
                 Mark::Dots => chart
-                    .draw_series(s.points.iter().map(|&p| Circle::new(p, 2, color.filled())))?,
+                    .draw_series(s.points.iter().map(|&p| Circle::new(p, 4, color.filled())))?,
             };
             drawn.label(&s.label).legend(move |(x, y)| {
                 PathElement::new([(x, y), (x + 20, y)], color.stroke_width(2))

@@ -407,3 +407,63 @@ pub fn write_sweep_plots(
     }
     Ok(written)
 }
+
+/// Writes, for each quantity of `checks` that several cases check, bigend
+/// and the reference against the eccentricity ratio into `dir`.
+///
+/// # Errors
+/// [`Error::Write`] naming the file.
+pub fn write_verification_plots(
+    dir: &Path,
+    checks: &[crate::verify::Check],
+) -> Result<Vec<PathBuf>, Error> {
+    // A family is the case name without its last `-` part (`rb-ld1-eps06`: `rb-ld1`).
+    let family = |c: &crate::verify::Check| {
+        c.case
+            .rsplit_once('-')
+            .map_or(c.case.clone(), |(f, _)| f.to_owned())
+    };
+    let mut groups: Vec<(String, &str)> = checks
+        .iter()
+        .map(|c| (family(c), c.quantity.as_str()))
+        .collect();
+    groups.sort_unstable();
+    groups.dedup();
+    let mut written = Vec::new();
+    for (fam, q) in groups {
+        let mut pairs: Vec<(f64, f64, Option<f64>)> = checks
+            .iter()
+            .filter(|c| c.quantity == q && family(c) == fam)
+            .filter_map(|c| Some((c.eccentricity_ratio?, c.reference, c.value)))
+            .collect();
+        if pairs.len() < 2 {
+            continue;
+        }
+        pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+        crate::report::create_dir(dir)?;
+        let chart = Chart::new(
+            &format!("verification: {q}, {fam} cases"),
+            "eccentricity ratio ε [–]",
+            q,
+        )
+        .with(
+            "bigend",
+            pairs.iter().filter_map(|p| Some((p.0, p.2?))).collect(),
+            Mark::Line,
+        )
+        .with(
+            "reference",
+            pairs.iter().map(|p| (p.0, p.1)).collect(),
+            Mark::Dots,
+        );
+        written.extend(render(
+            &Stack {
+                charts: vec![chart],
+                size: (900, 560),
+            },
+            dir,
+            &format!("verify_{fam}_{q}"),
+        )?);
+    }
+    Ok(written)
+}
