@@ -37,12 +37,56 @@ pub struct Ran {
     pub summary: serde_json::Value,
 }
 
-/// `summary` as JSON.
-fn to_value<T: serde::Serialize>(dir: &Path, summary: &T) -> Result<serde_json::Value, Error> {
-    serde_json::to_value(summary).map_err(|e| Error::Write {
+/// A solved case, kept for the outputs written after the solve.
+enum Solved {
+    Steady(Box<crate::solve::Outcome>),
+    Cycle(Box<crate::cycle::CycleOutcome>),
+}
+
+/// A run's `summary.json` content: steady or cycle.
+trait RunSummary: serde::Serialize {
+    /// Its damage figures.
+    fn damage_mut(&mut self) -> &mut crate::damage::DamageSummary;
+    /// Its result table.
+    fn table(&self) -> String;
+}
+
+impl RunSummary for Summary {
+    fn damage_mut(&mut self) -> &mut crate::damage::DamageSummary {
+        &mut self.damage
+    }
+    fn table(&self) -> String {
+        Summary::table(self)
+    }
+}
+
+impl RunSummary for CycleSummary {
+    fn damage_mut(&mut self) -> &mut crate::damage::DamageSummary {
+        &mut self.damage
+    }
+    fn table(&self) -> String {
+        CycleSummary::table(self)
+    }
+}
+
+/// Adds the fretting wear `fretting` to `summary` (writing `fretting.csv`),
+/// writes `summary.json`, and returns the table and the JSON.
+fn finish<S: RunSummary>(
+    dir: &Path,
+    mut summary: S,
+    fretting: Option<&crate::damage::fretting::Fretting>,
+    paths: &mut Vec<PathBuf>,
+) -> Result<(String, serde_json::Value), Error> {
+    if let Some(f) = fretting {
+        summary.damage_mut().add_fretting(f);
+        paths.push(write_fretting(dir, f)?);
+    }
+    paths.push(write_json(dir, "summary.json", &summary)?);
+    let value = serde_json::to_value(&summary).map_err(|e| Error::Write {
         path: dir.join("summary.json"),
         source: e.into(),
-    })
+    })?;
+    Ok((summary.table(), value))
 }
 
 /// Runs `case` (read from `file`) and writes its outputs into `dir`.
@@ -60,35 +104,16 @@ pub fn run_case(case: &Case, file: &Path, dir: &Path, outputs: Outputs) -> Resul
     let mut paths = Vec::new();
     let mut plot_note = None;
     let mut vtk_note = None;
-    let (table, summary) = match case.kind {
+    let (table, summary, solved) = match case.kind {
         CaseKind::Steady => {
             let outcome = run_steady(case, file, case.grid, "")?;
-            let mut summary = Summary::new(case, file, &outcome);
-            if let Some(f) = &fretting {
-                summary.damage.add_fretting(f);
-                paths.push(write_fretting(dir, f)?);
-            }
-            paths.push(write_json(dir, "summary.json", &summary)?);
-            if outputs.vtk {
-                let start = std::time::Instant::now();
-                paths.push(write_steady_vtk(
-                    dir,
-                    steady_surface(case, &outcome),
-                    &steady_frame(&outcome),
-                )?);
-                vtk_note = Some(start.elapsed());
-            }
-            if outputs.plots {
-                let start = std::time::Instant::now();
-                let figures = write_steady_plots(dir, case, &outcome)?;
-                plot_note = Some((figures.len(), start.elapsed()));
-                paths.extend(figures);
-            }
-            (summary.table(), to_value(dir, &summary)?)
+            let summary = Summary::new(case, file, &outcome);
+            let (table, value) = finish(dir, summary, fretting.as_ref(), &mut paths)?;
+            (table, value, Solved::Steady(Box::new(outcome)))
         }
         CaseKind::Cycle => {
             let outcome = run_cycle(case, file, case.grid, "", outputs.vtk)?;
-            let mut summary = CycleSummary::new(case, file, &outcome);
+            let summary = CycleSummary::new(case, file, &outcome);
             paths.push(write_timeseries(dir, &outcome.rows)?);
             paths.push(write_pressure_maps(dir, &outcome)?);
             if !outcome.damage.is_empty() {
@@ -98,25 +123,32 @@ pub fn run_case(case: &Case, file: &Path, dir: &Path, outputs: Outputs) -> Resul
                     outcome.maps.grid(),
                 )?);
             }
-            if let Some(f) = &fretting {
-                summary.damage.add_fretting(f);
-                paths.push(write_fretting(dir, f)?);
-            }
-            paths.push(write_json(dir, "summary.json", &summary)?);
-            if outputs.vtk {
-                let start = std::time::Instant::now();
-                paths.extend(write_cycle_vtk_of(dir, case, &outcome)?);
-                vtk_note = Some(start.elapsed());
-            }
-            if outputs.plots {
-                let start = std::time::Instant::now();
-                let figures = write_cycle_plots(dir, case, &outcome)?;
-                plot_note = Some((figures.len(), start.elapsed()));
-                paths.extend(figures);
-            }
-            (summary.table(), to_value(dir, &summary)?)
+            let (table, value) = finish(dir, summary, fretting.as_ref(), &mut paths)?;
+            (table, value, Solved::Cycle(Box::new(outcome)))
         }
     };
+    // After the solve: the ParaView fields and the plots, each timed.
+    if outputs.vtk {
+        let start = std::time::Instant::now();
+        match &solved {
+            Solved::Steady(o) => paths.push(write_steady_vtk(
+                dir,
+                steady_surface(case, o),
+                &steady_frame(o),
+            )?),
+            Solved::Cycle(o) => paths.extend(write_cycle_vtk_of(dir, case, o)?),
+        }
+        vtk_note = Some(start.elapsed());
+    }
+    if outputs.plots {
+        let start = std::time::Instant::now();
+        let figures = match &solved {
+            Solved::Steady(o) => write_steady_plots(dir, case, o)?,
+            Solved::Cycle(o) => write_cycle_plots(dir, case, o)?,
+        };
+        plot_note = Some((figures.len(), start.elapsed()));
+        paths.extend(figures);
+    }
     let mut notes = Vec::new();
     if let Some(time) = vtk_note {
         notes.push(format!(

@@ -135,13 +135,28 @@ pub fn run_fixture(name: &str) -> (Value, String) {
 /// files `files` (name, contents) beside it, checks that it succeeds, and
 /// returns the folder (outputs in `out/`) and its `summary.json`.
 pub fn run_text(label: &str, text: &str, files: &[(&str, &str)]) -> (TempDir, Value) {
+    run_text_with(label, text, files, &[])
+}
+
+/// [`run_text`] with the extra `bigend run` options `options`.
+pub fn run_text_with(
+    label: &str,
+    text: &str,
+    files: &[(&str, &str)],
+    options: &[&str],
+) -> (TempDir, Value) {
     let dir = TempDir::new(label);
-    let file = dir.write(&format!("{label}.toml"), text);
+    let file = dir
+        .write(&format!("{label}.toml"), text)
+        .display()
+        .to_string();
     for (name, body) in files {
         dir.write(name, body);
     }
     let out_dir = dir.path().join("out");
-    let out = bigend_to(&["run", &file.display().to_string()], &out_dir);
+    let mut args = vec!["run", file.as_str()];
+    args.extend_from_slice(options);
+    let out = bigend_to(&args, &out_dir);
     assert!(
         out.status.success(),
         "{}",

@@ -93,15 +93,8 @@ fn cycle_run_writes_readable_plots() {
 
 #[test]
 fn steady_run_writes_its_maps_and_profile() {
-    let dir = TempDir::new("steady-plots");
-    let file = dir.write("steady-plots.toml", super::BASE);
+    let (dir, _) = super::run_text("steady-plots", super::BASE, &[]);
     let out_dir = dir.path().join("out");
-    let out = bigend_to(&["run", &file.display().to_string()], &out_dir);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     for (stem, size) in [
         ("map_pressure", (1200, 520)),
         ("map_void_fraction", (1200, 520)),

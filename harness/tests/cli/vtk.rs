@@ -6,7 +6,7 @@
 
 use vtkio::model::{Attribute, DataSet, Piece, Vtk};
 
-use super::{TempDir, bigend_to};
+use super::run_text_with;
 
 const CYCLE: &str = include_str!("../data/cycle-case.toml");
 const PRESSURE: &str = include_str!("../data/cycle-pressure.csv");
@@ -35,20 +35,10 @@ fn read_array(path: &std::path::Path, name: &str) -> (Vec<f64>, [usize; 3]) {
 
 #[test]
 fn cycle_fields_read_back_equal_to_the_run() {
-    let dir = TempDir::new("vtk");
     let text = CYCLE.replacen("step_deg = 1.0", "step_deg = 4.0\nmax_cycles = 3", 1);
-    let file = dir.write("vtk.toml", &text);
-    dir.write("cycle-pressure.csv", PRESSURE);
+    let options = ["--vtk", "--no-plots"];
+    let (dir, _) = run_text_with("vtk", &text, &[("cycle-pressure.csv", PRESSURE)], &options);
     let out_dir = dir.path().join("out");
-    let out = bigend_to(
-        &["run", &file.display().to_string(), "--vtk", "--no-plots"],
-        &out_dir,
-    );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
     let (n_theta, n_z) = (48, 9);
     let (mean, dims) = read_array(&out_dir.join("cycle_mean.vts"), "mean_pressure_pa");
     assert_eq!(dims, [n_z, n_theta + 1, 1]);
@@ -75,21 +65,8 @@ fn cycle_fields_read_back_equal_to_the_run() {
 
 #[test]
 fn steady_fields_read_back() {
-    let dir = TempDir::new("vtk-steady");
-    let file = dir.write("vtk-steady.toml", super::BASE);
+    let (dir, summary) = run_text_with("vtk-steady", super::BASE, &[], &["--vtk", "--no-plots"]);
     let out_dir = dir.path().join("out");
-    let out = bigend_to(
-        &["run", &file.display().to_string(), "--vtk", "--no-plots"],
-        &out_dir,
-    );
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
-            .unwrap();
     let (p, dims) = read_array(&out_dir.join("fields.vts"), "pressure_pa");
     assert_eq!(dims, [40, 121, 1], "the 120 × 40 grid, closed");
     let peak = p.iter().copied().fold(f64::NEG_INFINITY, f64::max);
