@@ -45,6 +45,7 @@ use crate::case::{
 use crate::cycle::run_cycle;
 use crate::cycle_report::{CycleSummary, write_pressure_maps, write_timeseries};
 use crate::damage::write_damage_maps;
+use crate::plots::{write_cycle_plots, write_steady_plots};
 use crate::error::Error;
 use crate::report::{Summary, write_json};
 use crate::solve::run_steady;
@@ -588,6 +589,8 @@ fn run_summary(
     let value = match case.kind {
         CaseKind::Steady => {
             let outcome = run_steady(case, file, case.grid, context)?;
+            crate::report::create_dir(run_dir)?;
+            write_steady_plots(run_dir, case, &outcome)?;
             serde_json::to_value(Summary::new(case, file, &outcome))
         }
         CaseKind::Cycle => {
@@ -597,6 +600,7 @@ fn run_summary(
             if !outcome.damage.is_empty() {
                 write_damage_maps(run_dir, &outcome.damage, outcome.maps.grid())?;
             }
+            write_cycle_plots(run_dir, case, &outcome)?;
             serde_json::to_value(CycleSummary::new(case, file, &outcome))
         }
     };
