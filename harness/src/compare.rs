@@ -45,8 +45,8 @@ use crate::case::{
 use crate::cycle::run_cycle;
 use crate::cycle_report::{CycleSummary, write_pressure_maps, write_timeseries};
 use crate::damage::write_damage_maps;
-use crate::plots::{write_cycle_plots, write_steady_plots};
 use crate::error::Error;
+use crate::plots::{write_cycle_plots, write_steady_plots};
 use crate::report::{Summary, write_json};
 use crate::solve::run_steady;
 
