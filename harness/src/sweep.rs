@@ -232,38 +232,16 @@ pub fn sweep(
     });
     let results = results.into_iter().collect::<Result<Vec<_>, _>>()?;
     let keys: Vec<&str> = sets.iter().map(|s| s.key.as_str()).collect();
-    let mut rows = Vec::new();
-    let mut header: Option<Vec<String>> = None;
+    let mut points = Vec::with_capacity(results.len());
     for ((number, _, _, summary), p) in results.iter().zip(&mine) {
         let leaves = numeric_leaves(summary).map_err(|e| Error::Write {
             path: dir.join("sweep.csv"),
             source: e.into(),
         })?;
-        let leaves: Vec<(String, Option<f64>)> = leaves
-            .into_iter()
-            .filter(|(k, _)| k != "wall_time_s")
-            .collect();
-        let h: Vec<String> = core::iter::once("point".to_owned())
-            .chain(keys.iter().map(|k| (*k).to_owned()))
-            .chain(leaves.iter().map(|(k, _)| k.clone()))
-            .collect();
-        if header.as_ref().is_none_or(|old| old.len() < h.len()) {
-            header = Some(h);
-        }
-        let mut row = vec![number.to_string()];
-        row.extend(p.values.iter().map(|(_, v)| v.clone()));
-        row.extend(
-            leaves
-                .iter()
-                .map(|(_, v)| v.map_or(String::new(), |x| x.to_string())),
-        );
-        rows.push(row);
+        let values = p.values.iter().map(|(_, v)| v.clone()).collect();
+        points.push((*number, values, leaves));
     }
-    let header = header.unwrap_or_else(|| {
-        core::iter::once("point".to_owned())
-            .chain(keys.iter().map(|k| (*k).to_owned()))
-            .collect()
-    });
+    let (header, rows) = figure_table(&keys, points);
     crate::report::create_dir(dir)?;
     let csv = dir.join("sweep.csv");
     write_rows(&csv, &header, &rows)?;
@@ -273,6 +251,44 @@ pub fn sweep(
         plots,
         runs: results.into_iter().map(|(n, l, w, _)| (n, l, w)).collect(),
     })
+}
+
+/// The table of a sweep: per point its number, swept values and summary
+/// leaves. The figure columns are the union of the points' leaves (the wall
+/// time left out), in the order first seen, so that a figure one point lacks
+/// (a peak without contact) leaves its cell empty instead of shifting the row.
+fn figure_table(
+    keys: &[&str],
+    points: Vec<(usize, Vec<String>, Vec<(String, Option<f64>)>)>,
+) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut columns: Vec<String> = Vec::new();
+    for (_, _, leaves) in &points {
+        for (k, _) in leaves {
+            if k != "wall_time_s" && !columns.contains(k) {
+                columns.push(k.clone());
+            }
+        }
+    }
+    let header = core::iter::once("point".to_owned())
+        .chain(keys.iter().map(|k| (*k).to_owned()))
+        .chain(columns.iter().cloned())
+        .collect();
+    let rows = points
+        .into_iter()
+        .map(|(number, values, leaves)| {
+            let mut row = vec![number.to_string()];
+            row.extend(values);
+            row.extend(columns.iter().map(|c| {
+                leaves
+                    .iter()
+                    .find(|(k, _)| k == c)
+                    .and_then(|(_, v)| *v)
+                    .map_or(String::new(), |x| x.to_string())
+            }));
+            row
+        })
+        .collect();
+    (header, rows)
 }
 
 /// The label of a point: its key values.
@@ -374,5 +390,28 @@ mod tests {
         let t = with_key("[engine]\nspeed_rpm = 1.0\n", "engine.speed_rpm", "8500").unwrap();
         assert!(t.contains("speed_rpm = 8500"), "{t}");
         assert!(with_key("[engine]\nx = 1\n", "engine.x.y", "2").is_err());
+    }
+
+    #[test]
+    fn a_figure_one_point_lacks_leaves_an_empty_cell() {
+        let leaf = |k: &str, v: f64| (k.to_owned(), Some(v));
+        let (header, rows) = figure_table(
+            &["a"],
+            vec![
+                (
+                    1,
+                    vec!["1".into()],
+                    vec![leaf("x", 1.5), leaf("wall_time_s", 9.0), leaf("z", 3.0)],
+                ),
+                (
+                    2,
+                    vec!["2".into()],
+                    vec![leaf("x", 2.5), leaf("y", 7.0), leaf("z", 4.0)],
+                ),
+            ],
+        );
+        assert_eq!(header, ["point", "a", "x", "z", "y"]);
+        assert_eq!(rows[0], ["1", "1", "1.5", "3", ""]);
+        assert_eq!(rows[1], ["2", "2", "2.5", "4", "7"]);
     }
 }

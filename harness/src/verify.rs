@@ -132,8 +132,13 @@ fn read_references(dir: &Path) -> Result<Vec<Check>, Error> {
 /// Failed checks are not errors here: see [`Check::pass`].
 pub fn verify(dir: &Path, out: &Path) -> Result<Verification, Error> {
     let mut checks = read_references(dir)?;
-    let mut cases: Vec<String> = checks.iter().map(|c| c.case.clone()).collect();
-    cases.dedup();
+    // Each case once, in the order of its first check.
+    let mut cases: Vec<String> = Vec::new();
+    for c in &checks {
+        if !cases.contains(&c.case) {
+            cases.push(c.case.clone());
+        }
+    }
     for name in &cases {
         let file = dir.join(format!("{name}.toml"));
         let result = Case::load(&file).and_then(|case| {
