@@ -253,14 +253,15 @@ pub fn sweep(
     })
 }
 
+/// One point's row before formatting: its number, swept values as written,
+/// and the numeric leaves of its summary.
+type PointFigures = (usize, Vec<String>, Vec<(String, Option<f64>)>);
+
 /// The table of a sweep: per point its number, swept values and summary
 /// leaves. The figure columns are the union of the points' leaves (the wall
 /// time left out), in the order first seen, so that a figure one point lacks
 /// (a peak without contact) leaves its cell empty instead of shifting the row.
-fn figure_table(
-    keys: &[&str],
-    points: Vec<(usize, Vec<String>, Vec<(String, Option<f64>)>)>,
-) -> (Vec<String>, Vec<Vec<String>>) {
+fn figure_table(keys: &[&str], points: Vec<PointFigures>) -> (Vec<String>, Vec<Vec<String>>) {
     let mut columns: Vec<String> = Vec::new();
     for (_, _, leaves) in &points {
         for (k, _) in leaves {
