@@ -181,6 +181,16 @@ pub(crate) struct Stack {
     pub(crate) size: (u32, u32),
 }
 
+impl Stack {
+    /// A figure of one chart, `size` pixels.
+    pub(crate) fn single(chart: Chart, size: (u32, u32)) -> Self {
+        Self {
+            charts: vec![chart],
+            size,
+        }
+    }
+}
+
 impl Figure for Stack {
     fn size(&self) -> (u32, u32) {
         self.size

@@ -105,40 +105,36 @@ pub fn write_cycle_plots(
         size: (1000, 800),
     };
     written.extend(render(&moft, dir, "moft")?);
-    let pressures = Stack {
-        charts: vec![
-            Chart::new(&format!("{name}: peak pressures"), crank, "pressure [MPa]")
-                .with(
-                    "peak film pressure",
-                    series(&|r| r.max_pressure_pa * 1e-6),
-                    Mark::Line,
-                )
-                .with(
-                    "peak asperity pressure",
-                    series(&|r| r.max_asperity_pressure_pa * 1e-6),
-                    Mark::Line,
-                )
-                .over_crank_angle(),
-        ],
-        size: (1000, 600),
-    };
-    written.extend(render(&pressures, dir, "peak_pressures")?);
-    let friction = Stack {
-        charts: vec![
-            Chart::new(
-                &format!("{name}: friction power"),
-                crank,
-                "friction power [W]",
+    let pressures = Stack::single(
+        Chart::new(&format!("{name}: peak pressures"), crank, "pressure [MPa]")
+            .with(
+                "peak film pressure",
+                series(&|r| r.max_pressure_pa * 1e-6),
+                Mark::Line,
             )
             .with(
-                "friction power",
-                series(&|r| r.friction_power_w),
+                "peak asperity pressure",
+                series(&|r| r.max_asperity_pressure_pa * 1e-6),
                 Mark::Line,
             )
             .over_crank_angle(),
-        ],
-        size: (1000, 600),
-    };
+        (1000, 600),
+    );
+    written.extend(render(&pressures, dir, "peak_pressures")?);
+    let friction = Stack::single(
+        Chart::new(
+            &format!("{name}: friction power"),
+            crank,
+            "friction power [W]",
+        )
+        .with(
+            "friction power",
+            series(&|r| r.friction_power_w),
+            Mark::Line,
+        )
+        .over_crank_angle(),
+        (1000, 600),
+    );
     written.extend(render(&friction, dir, "friction_power")?);
     let every_90 = |point: &dyn Fn(&crate::cycle::CycleRow) -> (f64, f64)| {
         rows.iter()
@@ -166,10 +162,7 @@ pub fn write_cycle_plots(
     polar.x_range = Some((-w_max.max(1e-9), w_max.max(1e-9)));
     polar.y_range = polar.x_range;
     written.extend(render(
-        &Stack {
-            charts: vec![polar],
-            size: (800, 800),
-        },
+        &Stack::single(polar, (800, 800)),
         dir,
         "load_polar",
     )?);
@@ -200,14 +193,7 @@ pub fn write_cycle_plots(
     orbit.markers = every_90(&orbit_point);
     orbit.x_range = Some((-e_max, e_max));
     orbit.y_range = orbit.x_range;
-    written.extend(render(
-        &Stack {
-            charts: vec![orbit],
-            size: (800, 800),
-        },
-        dir,
-        "orbit",
-    )?);
+    written.extend(render(&Stack::single(orbit, (800, 800)), dir, "orbit")?);
     let grid = (&outcome.maps.theta_deg[..], &outcome.maps.z_m[..]);
     let mean = map(
         case,
@@ -396,14 +382,7 @@ pub fn write_sweep_plots(
                 }
             })
             .collect();
-        written.extend(render(
-            &Stack {
-                charts: vec![chart],
-                size: (900, 560),
-            },
-            dir,
-            &stem,
-        )?);
+        written.extend(render(&Stack::single(chart, (900, 560)), dir, &stem)?);
     }
     Ok(written)
 }
@@ -457,10 +436,7 @@ pub fn write_verification_plots(
             Mark::Dots,
         );
         written.extend(render(
-            &Stack {
-                charts: vec![chart],
-                size: (900, 560),
-            },
+            &Stack::single(chart, (900, 560)),
             dir,
             &format!("verify_{fam}_{q}"),
         )?);
