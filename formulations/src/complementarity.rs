@@ -13,6 +13,27 @@
 //! `P_k = r_k = 0`, where `φ_FB` has a kink, the element
 //! `(1 − 1/√2, 1 − 1/√2)` of its generalised Jacobian is used.
 //!
+//! **Pair function** ([`PairFunction`], `solver.pair_function`). The
+//! default writes the pair conditions first with the natural residual
+//! `Φ_k = min(P_k, r_k)`, which is piecewise linear: with the gap fixed the
+//! mass balance is linear in `(P, r)`, so a Newton step is exact once it has
+//! guessed which nodes are pressurised (the primal–dual active-set method,
+//! Hintermüller, Ito & Kunisch 2002), where Fischer–Burmeister steps land
+//! off the axes (`φ_FB` curves sharply where `P_k` and `r_k` are both
+//! small) and converge only linearly while the cavitation boundary moves.
+//! This pays where the guess is nearly right: a warm start
+//! ([`BorderedFilm::warm`], an engine-cycle step from the last converged
+//! one). On the cycle of `hp-steel-12500` (rigid, exact solves) a step took
+//! 4.7 Newton iterations instead of 8.3. From a cold start (a flooded film)
+//! the first min step takes every node as pressurised and overshoots, and
+//! the minimum's merit is not differentiable, so the line search stalls; a
+//! cold solve therefore runs Fischer–Burmeister throughout. On a warm start
+//! a min step that the line search cuts to `2^-MIN_STEP_HALVINGS`, or more
+//! than `MIN_ITERATIONS` of them, restarts the solve from its initial guess
+//! with Fischer–Burmeister (restarting from the min iterate instead failed
+//! on the heavy-contact fixture). Both functions have the same zeros: the
+//! converged film is the same discrete solution.
+//!
 //! **Local elimination.** `Φ_k` involves only node `k`:
 //! `a_k δP_k + b_k δr_k = −Φ_k` with `a_k = 1 − P_k/ρ_k`, `b_k = 1 − r_k/ρ_k`,
 //! `ρ_k = √(P_k² + r_k²)`. Since `(1 − a)² + (1 − b)² = 1`, the larger of
@@ -85,9 +106,10 @@
 use bigend_kernel::Real;
 use bigend_kernel::coupled::{BorderedFilm, CoupledReport, solve_outer, solve2, wall_cap};
 use bigend_kernel::error::{InputField, KernelError, Solver};
+pub use bigend_kernel::film::PairFunction;
 use bigend_kernel::film::{
-    FilmFields, FilmProblem, FilmReport, LoadBalance, apply_dirichlet, fischer_burmeister,
-    for_each_face, node_residual, prepare_fields, residual_norms,
+    FilmFields, FilmProblem, FilmReport, LoadBalance, apply_dirichlet, for_each_face,
+    node_residual, prepare_fields, residual_norms,
 };
 use bigend_kernel::grid::Grid;
 use bigend_kernel::krylov::{dot, gmres, gmres_memory, norm};
@@ -98,34 +120,58 @@ use bigend_kernel::supply::NodeCondition;
 
 use crate::linear::{BlockCyclic, Factorization, LinearSolver, Refresh, Stencil};
 
-/// Mass-conserving JFO film with Fischer–Burmeister complementarity, Newton
+/// Mass-conserving JFO film with complementarity pair conditions, Newton
 /// with backtracking (see the module docs), on the linear solver `L` of
 /// the reduced Newton system ([`crate::linear`]).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Complementarity<L = BlockCyclic> {
     linear: L,
+    pair: PairFunction,
 }
 
 impl Complementarity<BlockCyclic> {
-    /// On the dense block-cyclic LU (available without `alloc`).
+    /// On the dense block-cyclic LU (available without `alloc`), with
+    /// min steps first ([`PairFunction::Minimum`]).
     #[must_use]
     pub const fn new() -> Self {
-        Self {
-            linear: BlockCyclic,
-        }
+        Self::with_linear(BlockCyclic)
+    }
+}
+
+impl Default for Complementarity<BlockCyclic> {
+    fn default() -> Self {
+        Self::new()
     }
 }
 
 impl<L> Complementarity<L> {
-    /// On the linear solver `linear`.
+    /// On the linear solver `linear`, with min steps first
+    /// ([`PairFunction::Minimum`]).
     #[must_use]
     pub const fn with_linear(linear: L) -> Self {
-        Self { linear }
+        Self {
+            linear,
+            pair: PairFunction::Minimum,
+        }
+    }
+
+    /// The same with pair function `pair`: [`PairFunction::Minimum`] (min
+    /// steps, then Fischer–Burmeister if they stall) or
+    /// [`PairFunction::FischerBurmeister`] throughout (module docs).
+    #[must_use]
+    pub const fn with_pair(mut self, pair: PairFunction) -> Self {
+        self.pair = pair;
+        self
     }
 
     /// The linear solver.
     pub const fn linear(&self) -> &L {
         &self.linear
+    }
+
+    /// The pair function its Newton iteration starts with.
+    pub const fn pair(&self) -> PairFunction {
+        self.pair
     }
 }
 
@@ -146,6 +192,14 @@ const STALL_HALVINGS: u32 = 12;
 
 /// Line-search halvings after which a step is taken regardless.
 const MAX_STEP_HALVINGS: u32 = 30;
+
+/// Line-search halvings after which a min step is dropped and the solve
+/// goes on with Fischer–Burmeister from the same iterate (module docs).
+const MIN_STEP_HALVINGS: u32 = 4;
+
+/// Newton iterations with min steps after which the solve goes on with
+/// Fischer–Burmeister (a warm engine-cycle step needs 3–5).
+const MIN_ITERATIONS: u32 = 12;
 
 /// Largest relative residual (in the merit's weighted norm) of the linear
 /// solve of a Newton step; the forcing term is `min(ETA_MAX, ‖F‖)`.
@@ -188,7 +242,9 @@ fn film_memory<T: Real, L: LinearSolver<T>>(linear: &L, grid: &Grid<T>, bordered
     let n = grid.len();
     let border = if bordered { 6 * n } else { 0 };
     let unknowns = n + 2;
-    MemReq::reals(11 * n + border + unknowns * 2)
+    // 13 per node: the reduced Jacobian, weights, elimination, trials, and
+    // the start kept for a restart with Fischer–Burmeister.
+    MemReq::reals(13 * n + border + unknowns * 2)
         .and(MemReq::flags(2 * n))
         .and(linear.memory(grid))
         .and(gmres_memory(unknowns, L::KRYLOV_MAX))
@@ -265,8 +321,10 @@ impl<T: Real> BorderedFilm<T> for Unbordered<'_, T> {
     fn load_magnitude(&self) -> T {
         T::one()
     }
-    fn load_row(&self, _k: usize) -> [T; 2] {
-        [T::zero(); 2]
+    fn load_rows(&self, rows: [&mut [T]; 2]) {
+        for row in rows {
+            row.fill(T::zero());
+        }
     }
     fn jacobian(
         &mut self,
@@ -288,9 +346,16 @@ struct Merit<T> {
 }
 
 /// The merit at `(p, r)` and the border's current position (`weight`
-/// scales the load residual; 0 for an unbordered solve).
-fn merit<T: Real, B: BorderedFilm<T>>(border: &B, p: &[T], r: &[T], weight: T) -> Merit<T> {
-    let norms = residual_norms(&border.problem(), p, r);
+/// scales the load residual; 0 for an unbordered solve), with the pair
+/// conditions written by `pair`.
+fn merit<T: Real, B: BorderedFilm<T>>(
+    border: &B,
+    p: &[T],
+    r: &[T],
+    weight: T,
+    pair: PairFunction,
+) -> Merit<T> {
+    let norms = residual_norms(&border.problem(), p, r, pair);
     let f = border.residual(p);
     let load = (f[0] * f[0] + f[1] * f[1]).sqrt();
     let wf = weight * load;
@@ -299,19 +364,6 @@ fn merit<T: Real, B: BorderedFilm<T>>(border: &B, p: &[T], r: &[T], weight: T) -
         mass: norms.mass,
         comp: norms.complementarity,
         load,
-    }
-}
-
-/// Partial derivatives `(∂φ_FB/∂a, ∂φ_FB/∂b)` (an element of the generalised
-/// Jacobian at the kink).
-#[inline]
-fn fb_gradient<T: Real>(a: T, b: T) -> (T, T) {
-    let rho = (a * a + b * b).sqrt();
-    if rho > T::zero() {
-        (T::one() - a / rho, T::one() - b / rho)
-    } else {
-        let g = T::one() - cst::<T>(core::f64::consts::FRAC_1_SQRT_2);
-        (g, g)
     }
 }
 
@@ -331,8 +383,15 @@ fn fill_row_weights<T: Real>(problem: &FilmProblem<'_, T>, weight: &mut [T]) {
     }
 }
 
-/// Assembles the reduced Newton system `A u = b` at `(p, r)` into `buf`.
-fn assemble<T: Real>(problem: &FilmProblem<'_, T>, p: &[T], r: &[T], buf: &mut Buffers<'_, T>) {
+/// Assembles the reduced Newton system `A u = b` at `(p, r)` into `buf`,
+/// with the pair conditions written by `pair`.
+fn assemble<T: Real>(
+    problem: &FilmProblem<'_, T>,
+    p: &[T],
+    r: &[T],
+    pair: PairFunction,
+    buf: &mut Buffers<'_, T>,
+) {
     let grid = problem.grid;
     let (nt, nz) = (grid.n_theta(), grid.n_z());
     for a in [
@@ -354,8 +413,8 @@ fn assemble<T: Real>(problem: &FilmProblem<'_, T>, p: &[T], r: &[T], buf: &mut B
                 buf.elliptic[k] = 0;
                 continue;
             }
-            let phi = fischer_burmeister(p[k], r[k]);
-            let (a, b) = fb_gradient(p[k], r[k]);
+            let phi = pair.value(p[k], r[k]);
+            let (a, b) = pair.gradient(p[k], r[k]);
             if b.abs() >= a.abs() {
                 // Primary δP, δr = (−Φ − a δP)/b.
                 buf.primary_is_void[k] = 0;
@@ -444,6 +503,7 @@ impl<T: Real, L: LinearSolver<T>> CavitationModel<T> for Complementarity<L> {
     ) -> Result<FilmReport<T>, KernelError> {
         match newton(
             &self.linear,
+            self.pair,
             &mut Unbordered(*problem),
             false,
             fields,
@@ -475,7 +535,14 @@ impl<T: Real, L: LinearSolver<T>> CavitationModel<T> for Complementarity<L> {
             return solve_outer(self, border, fields, memory);
         }
         let start = border.border();
-        match newton(&self.linear, border, true, fields, memory.reborrow())? {
+        match newton(
+            &self.linear,
+            self.pair,
+            border,
+            true,
+            fields,
+            memory.reborrow(),
+        )? {
             Newton::Converged(report) => Ok(report),
             Newton::Stalled {
                 iterations,
@@ -541,9 +608,11 @@ fn add_columns<T: Real>(y: &mut [T], a: [&[T]; 2], c: [T; 2]) {
     }
 }
 
-/// Newton on the film, bordered by the load balance when `bordered` (module docs).
+/// Newton on the film, bordered by the load balance when `bordered`, its
+/// pair conditions written by `pair` (module docs).
 fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
     linear: &L,
+    mut pair: PairFunction,
     border: &mut B,
     bordered: bool,
     fields: &mut FilmFields<'_, T>,
@@ -553,6 +622,10 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
         let problem = border.problem();
         (problem.grid.len(), problem.settings, *problem.grid)
     };
+    if !border.warm() {
+        // Min steps from a cold start overshoot (module docs).
+        pair = PairFunction::FischerBurmeister;
+    }
     let need = film_memory(linear, &grid, bordered);
     let (p, r) = prepare_fields(&border.problem(), fields, &mem, need)?;
     apply_dirichlet(&border.problem(), p, r);
@@ -566,6 +639,13 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
     };
     let system_rhs = mem.take_reals(n + 2)?;
     let step = mem.take_reals(n + 2)?;
+    // The start, for the restart with Fischer–Burmeister when min steps
+    // give up (module docs).
+    let start_p = mem.take_reals(n)?;
+    let start_r = mem.take_reals(n)?;
+    start_p.copy_from_slice(p);
+    start_r.copy_from_slice(r);
+    let start_x = border.border();
     let tol = settings.tolerance;
     let tol_load = border.tolerance();
     // The load residual relative to the load: O(1) at the start like the
@@ -574,11 +654,6 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
     // with the node count, does not veto the journal's moves on fine grids.
     let nodes: T = cst(n as f64);
     let load_weight = nodes.sqrt() / border.load_magnitude().max(tol_load);
-    // A cold start: the border joins once the film at the start position
-    // has settled. A warm start (the last converged step): coupled at once.
-    let mut coupled = bordered && border.warm();
-    let mut weight = if coupled { load_weight } else { T::zero() };
-    let mut now = merit(border, p, r, weight);
     let mut iterations = 0u32;
     let mut factorizations = 0u32;
     let mut krylov_iterations = 0u32;
@@ -587,216 +662,277 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
     let converged = |m: &Merit<T>, coupled: bool| {
         m.mass <= tol && m.comp <= tol && (!bordered || (coupled && m.load <= tol_load))
     };
-    while !converged(&now, coupled) {
-        if iterations >= settings.max_iterations {
-            let film_done = now.mass <= tol && now.comp <= tol;
-            return Err(KernelError::NotConverged {
-                solver: if film_done {
-                    Solver::LoadBalance
-                } else {
-                    Solver::Film
-                },
-                iterations,
-                residual: to_f64(if film_done {
-                    now.load / border.load_magnitude()
-                } else {
-                    now.mass.max(now.comp)
-                }),
-            });
+    // Iterations before this pass (the min pass, then Fischer–Burmeister).
+    let mut pass_start = 0u32;
+    let mut gave_up = false;
+    let mut coupled;
+    let mut weight;
+    let mut now;
+    loop {
+        // A cold start: the border joins once the film at the start position
+        // has settled. A warm start (the last converged step): coupled at once.
+        coupled = bordered && border.warm();
+        weight = if coupled { load_weight } else { T::zero() };
+        now = merit(border, p, r, weight, pair);
+        // An error of a min step's linear algebra (a singular Jacobian or
+        // Schur complement) gives the min steps up too; the restart with
+        // Fischer–Burmeister meets the same error if it is not theirs.
+        macro_rules! attempt {
+            ($label:lifetime, $e:expr) => {
+                match $e {
+                    Ok(v) => v,
+                    Err(e)
+                        if pair == PairFunction::Minimum
+                            && !matches!(e, KernelError::BufferTooSmall { .. }) =>
+                    {
+                        gave_up = true;
+                        break $label;
+                    }
+                    Err(e) => return Err(e),
+                }
+            };
         }
-        if bordered && !coupled && now.mass.max(now.comp) <= cst::<T>(COUPLING_THRESHOLD) {
-            coupled = true;
-            weight = load_weight;
-            now = merit(border, p, r, weight);
-            if converged(&now, coupled) {
+        'iterate: while !converged(&now, coupled) {
+            if iterations >= settings.max_iterations {
+                let film_done = now.mass <= tol && now.comp <= tol;
+                return Err(KernelError::NotConverged {
+                    solver: if film_done {
+                        Solver::LoadBalance
+                    } else {
+                        Solver::Film
+                    },
+                    iterations,
+                    residual: to_f64(if film_done {
+                        now.load / border.load_magnitude()
+                    } else {
+                        now.mass.max(now.comp)
+                    }),
+                });
+            }
+            if bordered && !coupled && now.mass.max(now.comp) <= cst::<T>(COUPLING_THRESHOLD) {
+                coupled = true;
+                weight = load_weight;
+                now = merit(border, p, r, weight, pair);
+                if converged(&now, coupled) {
+                    break;
+                }
+            }
+            if pair == PairFunction::Minimum && iterations - pass_start >= MIN_ITERATIONS {
+                gave_up = true;
                 break;
             }
-        }
-        iterations += 1;
-        let problem = border.problem();
-        assemble(&problem, p, r, &mut buf);
-        system_rhs[..n].copy_from_slice(buf.rhs);
-        system_rhs[n..].fill(T::zero());
-        // The border rows and columns of this iterate.
-        let mut schur_e = [[T::one(), T::zero()], [T::zero(), T::one()]];
-        let active = bb.as_mut().filter(|_| coupled);
-        if let Some(bb) = active {
-            let [c0, c1] = &mut bb.columns;
-            schur_e = match border.jacobian(p, r, [&mut **c0, &mut **c1]) {
-                Ok(e) => e,
-                // The position's difference quotient reaches the wall: the
-                // linearisation is unavailable here, as after a stall.
-                Err(e) if at_wall(&e) => {
+            iterations += 1;
+            let problem = border.problem();
+            assemble(&problem, p, r, pair, &mut buf);
+            system_rhs[..n].copy_from_slice(buf.rhs);
+            system_rhs[n..].fill(T::zero());
+            // The border rows and columns of this iterate.
+            let mut schur_e = [[T::one(), T::zero()], [T::zero(), T::one()]];
+            let active = bb.as_mut().filter(|_| coupled);
+            if let Some(bb) = active {
+                let [c0, c1] = &mut bb.columns;
+                schur_e = match border.jacobian(p, r, [&mut **c0, &mut **c1]) {
+                    Ok(e) => e,
+                    // The position's difference quotient reaches the wall: the
+                    // linearisation is unavailable here, as after a stall.
+                    Err(e) if at_wall(&e) => {
+                        if pair == PairFunction::Minimum {
+                            gave_up = true;
+                            break;
+                        }
+                        return Ok(Newton::Stalled {
+                            iterations,
+                            factorizations,
+                            krylov_iterations,
+                        });
+                    }
+                    Err(e) => attempt!('iterate, Err(e)),
+                };
+                // Load rows through the elimination: δP_k = a_k + b_k u_k.
+                let f = border.residual(p);
+                let mut rhs = [-f[0], -f[1]];
+                {
+                    let [g0, g1] = &mut bb.rows;
+                    border.load_rows([&mut **g0, &mut **g1]);
+                }
+                for k in 0..n {
+                    let (a, b) = if buf.primary_is_void[k] != 0 {
+                        (buf.offset[k], buf.slope[k])
+                    } else {
+                        (T::zero(), T::one())
+                    };
+                    for (row, rhs) in bb.rows.iter_mut().zip(&mut rhs) {
+                        let g = row[k];
+                        row[k] = g * b;
+                        *rhs -= g * a;
+                    }
+                }
+                system_rhs[n..].copy_from_slice(&rhs);
+            }
+            let dim = if coupled { n + 2 } else { n };
+            // Merit weights: rows scaled as in ψ (the preconditioner undoes them).
+            let row_weight = |w: &[T], k: usize| if k < n { w[k] } else { weight };
+            for (k, v) in system_rhs[..dim].iter_mut().enumerate() {
+                *v *= row_weight(buf.weight, k);
+            }
+            // Inexact Newton: the linearised residual, which is the weighted
+            // residual of the reduced system (the pair rows are eliminated
+            // exactly), at most η ‖F‖ with η = min(ETA_MAX, ‖F‖) in the merit's
+            // norm ‖F‖ = √(2ψ); GMRES measures it relative to ‖b‖.
+            let merit_norm = (now.psi + now.psi).sqrt();
+            let b_norm = norm(&system_rhs[..dim]);
+            let forcing = if b_norm > T::zero() {
+                cst::<T>(ETA_MAX).min(merit_norm) * merit_norm / b_norm
+            } else {
+                T::one()
+            };
+            let stencil = buf.stencil(&grid);
+            if L::REFRESH != Refresh::WhileKrylovConverges {
+                factored = false;
+            }
+            let mut fresh = false;
+            loop {
+                if !factored {
+                    attempt!('iterate, lu.factor(&stencil));
+                    factorizations += 1;
+                    factored = true;
+                    fresh = true;
+                }
+                // The preconditioner's border: X = J_f⁻¹ B and S = E − G X.
+                let mut pre_border = None;
+                if let Some(bb) = bb.as_mut().filter(|_| coupled) {
+                    let mut schur = schur_e;
+                    for c in 0..2 {
+                        bb.solved[c].copy_from_slice(bb.columns[c]);
+                        attempt!('iterate, lu.solve(bb.solved[c]));
+                    }
+                    for (q, row) in schur.iter_mut().enumerate() {
+                        for (c, s) in row.iter_mut().enumerate() {
+                            *s -= dot(bb.rows[q], bb.solved[c]);
+                        }
+                    }
+                    pre_border = Some(schur);
+                }
+                let pre = bb.as_ref().zip(pre_border);
+                let weights = &*buf.weight;
+                let mut precondition = |v: &mut [T]| -> Result<(), KernelError> {
+                    for (k, vk) in v.iter_mut().enumerate() {
+                        *vk /= row_weight(weights, k);
+                    }
+                    bordered_solve(&mut lu, pre, v)
+                };
+                if fresh && L::REFRESH != Refresh::Preconditioner {
+                    // An exact factorisation of this Jacobian: solve directly.
+                    step[..dim].copy_from_slice(&system_rhs[..dim]);
+                    attempt!('iterate, precondition(&mut step[..dim]));
+                    break;
+                }
+                let apply = |v: &[T], y: &mut [T]| -> Result<(), KernelError> {
+                    let (vu, vx) = v.split_at(n);
+                    stencil.apply(vu, &mut y[..n]);
+                    if let Some((bb, _)) = pre {
+                        add_columns(
+                            &mut y[..n],
+                            [&*bb.columns[0], &*bb.columns[1]],
+                            [vx[0], vx[1]],
+                        );
+                        for (q, e) in schur_e.iter().enumerate() {
+                            y[n + q] = dot(bb.rows[q], vu) + e[0] * vx[0] + e[1] * vx[1];
+                        }
+                    }
+                    for (k, yk) in y.iter_mut().enumerate() {
+                        *yk *= row_weight(weights, k);
+                    }
+                    Ok(())
+                };
+                let report = attempt!('iterate, gmres(
+                    &system_rhs[..dim],
+                    &mut step[..dim],
+                    forcing,
+                    L::KRYLOV_MAX,
+                    &mut mem.reborrow(),
+                    apply,
+                    precondition,
+                ));
+                krylov_iterations += report.iterations;
+                if report.converged || fresh {
+                    break;
+                }
+                // The earlier factorisation no longer preconditions well enough.
+                factored = false;
+            }
+            let dx = if coupled {
+                [step[n], step[n + 1]]
+            } else {
+                [T::zero(); 2]
+            };
+            // Recover (δP, δr) in place: rhs ← δP, offset ← δr.
+            for (k, &u) in step[..n].iter().enumerate() {
+                let other = buf.offset[k] + buf.slope[k] * u;
+                if buf.primary_is_void[k] != 0 {
+                    buf.rhs[k] = other;
+                    buf.offset[k] = u;
+                } else {
+                    buf.rhs[k] = u;
+                    buf.offset[k] = other;
+                }
+            }
+            let x = border.border();
+            let mut lambda = if coupled {
+                wall_cap(x, dx, border.room())
+            } else {
+                T::one()
+            };
+            let mut halvings = 0;
+            loop {
+                if pair == PairFunction::Minimum && halvings >= MIN_STEP_HALVINGS {
+                    gave_up = true;
+                    break;
+                }
+                let trial_x = [x[0] + lambda * dx[0], x[1] + lambda * dx[1]];
+                let moved = !coupled || border.set_border(trial_x).is_ok();
+                if moved {
+                    for k in 0..n {
+                        buf.trial_p[k] = p[k] + lambda * buf.rhs[k];
+                        buf.trial_r[k] = r[k] + lambda * buf.offset[k];
+                    }
+                    let trial = merit(border, buf.trial_p, buf.trial_r, weight, pair);
+                    let armijo = trial.psi <= (T::one() - cst::<T>(2e-4) * lambda) * now.psi;
+                    if (armijo && trial.psi.is_finite()) || halvings >= MAX_STEP_HALVINGS {
+                        p.copy_from_slice(buf.trial_p);
+                        r.copy_from_slice(buf.trial_r);
+                        now = trial;
+                        break;
+                    }
+                }
+                if coupled && halvings >= STALL_HALVINGS {
+                    // The linearised load map is too far off here: back to the
+                    // last accepted point, and let the caller fall back.
+                    border.set_border(x)?;
                     return Ok(Newton::Stalled {
                         iterations,
                         factorizations,
                         krylov_iterations,
                     });
                 }
-                Err(e) => return Err(e),
-            };
-            // Load rows through the elimination: δP_k = a_k + b_k u_k.
-            let f = border.residual(p);
-            let mut rhs = [-f[0], -f[1]];
-            for k in 0..n {
-                let row = border.load_row(k);
-                let (a, b) = if buf.primary_is_void[k] != 0 {
-                    (buf.offset[k], buf.slope[k])
-                } else {
-                    (T::zero(), T::one())
-                };
-                for q in 0..2 {
-                    bb.rows[q][k] = row[q] * b;
-                    rhs[q] -= row[q] * a;
-                }
+                lambda *= cst(0.5);
+                halvings += 1;
             }
-            system_rhs[n..].copy_from_slice(&rhs);
-        }
-        let dim = if coupled { n + 2 } else { n };
-        // Merit weights: rows scaled as in ψ (the preconditioner undoes them).
-        let row_weight = |w: &[T], k: usize| if k < n { w[k] } else { weight };
-        for (k, v) in system_rhs[..dim].iter_mut().enumerate() {
-            *v *= row_weight(buf.weight, k);
-        }
-        // Inexact Newton: the linearised residual, which is the weighted
-        // residual of the reduced system (the pair rows are eliminated
-        // exactly), at most η ‖F‖ with η = min(ETA_MAX, ‖F‖) in the merit's
-        // norm ‖F‖ = √(2ψ); GMRES measures it relative to ‖b‖.
-        let merit_norm = (now.psi + now.psi).sqrt();
-        let b_norm = norm(&system_rhs[..dim]);
-        let forcing = if b_norm > T::zero() {
-            cst::<T>(ETA_MAX).min(merit_norm) * merit_norm / b_norm
-        } else {
-            T::one()
-        };
-        let stencil = buf.stencil(&grid);
-        if L::REFRESH != Refresh::WhileKrylovConverges {
-            factored = false;
-        }
-        let mut fresh = false;
-        loop {
-            if !factored {
-                lu.factor(&stencil)?;
-                factorizations += 1;
-                factored = true;
-                fresh = true;
-            }
-            // The preconditioner's border: X = J_f⁻¹ B and S = E − G X.
-            let mut pre_border = None;
-            if let Some(bb) = bb.as_mut().filter(|_| coupled) {
-                let mut schur = schur_e;
-                for c in 0..2 {
-                    bb.solved[c].copy_from_slice(bb.columns[c]);
-                    lu.solve(bb.solved[c])?;
-                }
-                for (q, row) in schur.iter_mut().enumerate() {
-                    for (c, s) in row.iter_mut().enumerate() {
-                        *s -= dot(bb.rows[q], bb.solved[c]);
-                    }
-                }
-                pre_border = Some(schur);
-            }
-            let pre = bb.as_ref().zip(pre_border);
-            let weights = &*buf.weight;
-            let mut precondition = |v: &mut [T]| -> Result<(), KernelError> {
-                for (k, vk) in v.iter_mut().enumerate() {
-                    *vk /= row_weight(weights, k);
-                }
-                bordered_solve(&mut lu, pre, v)
-            };
-            if fresh && L::REFRESH != Refresh::Preconditioner {
-                // An exact factorisation of this Jacobian: solve directly.
-                step[..dim].copy_from_slice(&system_rhs[..dim]);
-                precondition(&mut step[..dim])?;
+            if gave_up {
                 break;
             }
-            let apply = |v: &[T], y: &mut [T]| -> Result<(), KernelError> {
-                let (vu, vx) = v.split_at(n);
-                stencil.apply(vu, &mut y[..n]);
-                if let Some((bb, _)) = pre {
-                    add_columns(
-                        &mut y[..n],
-                        [&*bb.columns[0], &*bb.columns[1]],
-                        [vx[0], vx[1]],
-                    );
-                    for (q, e) in schur_e.iter().enumerate() {
-                        y[n + q] = dot(bb.rows[q], vu) + e[0] * vx[0] + e[1] * vx[1];
-                    }
-                }
-                for (k, yk) in y.iter_mut().enumerate() {
-                    *yk *= row_weight(weights, k);
-                }
-                Ok(())
-            };
-            let report = gmres(
-                &system_rhs[..dim],
-                &mut step[..dim],
-                forcing,
-                L::KRYLOV_MAX,
-                &mut mem.reborrow(),
-                apply,
-                precondition,
-            )?;
-            krylov_iterations += report.iterations;
-            if report.converged || fresh {
-                break;
-            }
-            // The earlier factorisation no longer preconditions well enough.
-            factored = false;
         }
-        let dx = if coupled {
-            [step[n], step[n + 1]]
-        } else {
-            [T::zero(); 2]
-        };
-        // Recover (δP, δr) in place: rhs ← δP, offset ← δr.
-        for (k, &u) in step[..n].iter().enumerate() {
-            let other = buf.offset[k] + buf.slope[k] * u;
-            if buf.primary_is_void[k] != 0 {
-                buf.rhs[k] = other;
-                buf.offset[k] = u;
-            } else {
-                buf.rhs[k] = u;
-                buf.offset[k] = other;
-            }
+        if !gave_up {
+            break;
         }
-        let x = border.border();
-        let mut lambda = if coupled {
-            wall_cap(x, dx, border.room())
-        } else {
-            T::one()
-        };
-        let mut halvings = 0;
-        loop {
-            let trial_x = [x[0] + lambda * dx[0], x[1] + lambda * dx[1]];
-            let moved = !coupled || border.set_border(trial_x).is_ok();
-            if moved {
-                for k in 0..n {
-                    buf.trial_p[k] = p[k] + lambda * buf.rhs[k];
-                    buf.trial_r[k] = r[k] + lambda * buf.offset[k];
-                }
-                let trial = merit(border, buf.trial_p, buf.trial_r, weight);
-                let armijo = trial.psi <= (T::one() - cst::<T>(2e-4) * lambda) * now.psi;
-                if (armijo && trial.psi.is_finite()) || halvings >= MAX_STEP_HALVINGS {
-                    p.copy_from_slice(buf.trial_p);
-                    r.copy_from_slice(buf.trial_r);
-                    now = trial;
-                    break;
-                }
-            }
-            if coupled && halvings >= STALL_HALVINGS {
-                // The linearised load map is too far off here: back to the
-                // last accepted point, and let the caller fall back.
-                border.set_border(x)?;
-                return Ok(Newton::Stalled {
-                    iterations,
-                    factorizations,
-                    krylov_iterations,
-                });
-            }
-            lambda *= cst(0.5);
-            halvings += 1;
-        }
+        // Min steps gave up: the same solve from its start with Fischer–Burmeister.
+        p.copy_from_slice(start_p);
+        r.copy_from_slice(start_r);
+        border.set_border(start_x)?;
+        pair = PairFunction::FischerBurmeister;
+        factored = false;
+        pass_start = iterations;
+        gave_up = false;
     }
     let film = FilmReport {
         iterations,

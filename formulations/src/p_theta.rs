@@ -241,8 +241,8 @@
 use bigend_kernel::Real;
 use bigend_kernel::error::{InputField, KernelError, Solver};
 use bigend_kernel::film::{
-    FilmFields, FilmProblem, FilmReport, apply_dirichlet, for_each_face, prepare_fields,
-    residual_norms,
+    FilmFields, FilmProblem, FilmReport, PairFunction, apply_dirichlet, for_each_face,
+    prepare_fields, residual_norms,
 };
 use bigend_kernel::grid::{AxialBoundary, Grid};
 use bigend_kernel::memory::{MemReq, Memory};
@@ -1260,7 +1260,7 @@ impl<T: Real> CavitationModel<T> for PTheta {
         };
         let (mut cycles, mut last_mass) = (0u32, None);
         loop {
-            let norms = residual_norms(problem, p, r);
+            let norms = residual_norms(problem, p, r, PairFunction::FischerBurmeister);
             let (mass, comp) = (norms.mass, norms.complementarity);
             if mass <= tol && comp <= tol {
                 return Ok(FilmReport {
@@ -1320,7 +1320,7 @@ impl<T: Real> CavitationModel<T> for PTheta {
 mod tests {
     use super::*;
     use crate::Complementarity;
-    use bigend_kernel::film::{SolverSettings, TimeTerm, residual_norms};
+    use bigend_kernel::film::{PairFunction, SolverSettings, TimeTerm, residual_norms};
     use bigend_kernel::supply::{SupplyRegion, SupplyShape};
 
     const NT: usize = 24;
@@ -1428,7 +1428,7 @@ mod tests {
         let (p, r, _) = solve(&PTheta::default(), &problem).unwrap();
         let (pc, rc, _) = solve(&Complementarity::new(), &problem).unwrap();
         assert!(r.iter().any(|v| *v > 0.05), "a cavity opens");
-        let norms = residual_norms(&problem, &p, &r);
+        let norms = residual_norms(&problem, &p, &r, PairFunction::FischerBurmeister);
         let (mass, comp) = (norms.mass, norms.complementarity);
         assert!(mass <= 1e-10 && comp <= 1e-10);
         for k in 0..N {

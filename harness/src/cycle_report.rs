@@ -14,7 +14,7 @@ use crate::cycle::{CycleOutcome, CycleRow};
 use crate::damage::DamageSummary;
 use crate::error::Error;
 use crate::report::create_dir;
-use crate::report::linear_note;
+use crate::report::{linear_note, pair_function_of};
 
 /// The content of `summary.json` for one cycle run (SI units unless the key
 /// says otherwise; crank angles in degrees of the 720° cycle).
@@ -31,6 +31,9 @@ pub struct CycleSummary {
     /// Linear solver of the complementarity Newton (`solver.linear` resolved
     /// for the grid; `"none"` for p-θ).
     pub linear_solver: &'static str,
+    /// Pair function of the complementarity Newton (`solver.pair_function`;
+    /// `"none"` for p-θ).
+    pub pair_function: &'static str,
     /// Asperity contact model.
     pub asperity: &'static str,
     /// Average-flow model.
@@ -125,6 +128,7 @@ impl CycleSummary {
             kind: case.kind.name(),
             cavitation: outcome.cavitation.name(),
             linear_solver: outcome.linear.map_or("none", Linear::name),
+            pair_function: pair_function_of(case, outcome.linear),
             asperity: outcome.asperity.name(),
             flow_factors: outcome.flow_factors.name(),
             couette: couette_name(case.solver.couette),

@@ -6,7 +6,9 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::case::{Asperity, Case, FlowFactorModel, Linear, SteadyTarget, couette_name};
+use crate::case::{
+    Asperity, Case, FlowFactorModel, Linear, SteadyTarget, couette_name, pair_function_name,
+};
 use crate::damage::DamageSummary;
 use crate::error::Error;
 use crate::solve::Outcome;
@@ -46,6 +48,9 @@ pub struct Summary {
     /// Linear solver of the complementarity Newton (`solver.linear` resolved
     /// for the grid; `"none"` for p-θ).
     pub linear_solver: &'static str,
+    /// Pair function of the complementarity Newton (`solver.pair_function`;
+    /// `"none"` for p-θ).
+    pub pair_function: &'static str,
     /// Asperity contact model (`model.asperity`).
     pub asperity: &'static str,
     /// Average-flow model (`model.flow_factors`).
@@ -185,6 +190,7 @@ impl Summary {
             },
             cavitation: outcome.cavitation.name(),
             linear_solver: outcome.linear.map_or("none", Linear::name),
+            pair_function: pair_function_of(case, outcome.linear),
             asperity: outcome.asperity.name(),
             flow_factors: outcome.flow_factors.name(),
             couette: couette_name(case.solver.couette),
@@ -363,6 +369,12 @@ impl Summary {
             self.prescribed
         )
     }
+}
+
+/// The `pair_function` of a summary: `solver.pair_function` of `case` for a
+/// complementarity run (one with a linear solver), `"none"` for p-θ.
+pub fn pair_function_of(case: &Case, linear: Option<Linear>) -> &'static str {
+    linear.map_or("none", |_| pair_function_name(case.solver.pair_function))
 }
 
 /// ` (multigrid)` after the formulation in a headline, nothing for the

@@ -51,11 +51,14 @@ pub fn linear_solver(case: &Case, grid: GridSize) -> Option<Linear> {
 /// complementarity the linear solver [`linear_solver`] picks: the first
 /// level of the dispatch (the asperity model is the second).
 pub fn with_cavitation<J: CavitationJob>(case: &Case, grid: GridSize, job: J) -> J::Output {
+    let pair = case.solver.pair_function;
     match linear_solver(case, grid) {
         None => job.run(PTheta::default()),
-        Some(Linear::Auto | Linear::BlockCyclic) => job.run(Complementarity::new()),
-        Some(Linear::Multigrid) => job.run(Complementarity::with_linear(Multigrid)),
-        Some(Linear::SparseLu) => job.run(Complementarity::with_linear(SparseLu::default())),
+        Some(Linear::Auto | Linear::BlockCyclic) => job.run(Complementarity::new().with_pair(pair)),
+        Some(Linear::Multigrid) => job.run(Complementarity::with_linear(Multigrid).with_pair(pair)),
+        Some(Linear::SparseLu) => {
+            job.run(Complementarity::with_linear(SparseLu::default()).with_pair(pair))
+        }
     }
 }
 

@@ -93,8 +93,8 @@ pub trait BorderedFilm<T: Real> {
     /// relative residuals), at least [`BorderedFilm::tolerance`].
     fn load_magnitude(&self) -> T;
 
-    /// `∂F/∂P_k` of node `k`.
-    fn load_row(&self, k: usize) -> [T; 2];
+    /// Fills `rows[c][k] = ∂F_c/∂P_k` for every node `k`.
+    fn load_rows(&self, rows: [&mut [T]; 2]);
 
     /// Fills `columns[c][k] = ∂R_k/∂x_c` at the fields `p`, `r` (0 at
     /// Dirichlet nodes) and returns `∂F/∂x` (`[row][column]`).

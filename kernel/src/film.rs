@@ -370,7 +370,9 @@ pub struct FilmReport<T> {
     /// Largest local mass imbalance `max_k |R_k| / (12 A_k)`, a rate of change of
     /// `H` in units of `ω_ref`.
     pub mass_residual: T,
-    /// Largest violation of the pair condition, `max_k |φ_FB(P_k, r_k)|`.
+    /// Largest violation of the pair condition, `max_k |φ(P_k, r_k)|` of the
+    /// [`PairFunction`] the solve converged with (Fischer–Burmeister for
+    /// relaxation models).
     pub complementarity_residual: T,
 }
 
@@ -540,6 +542,57 @@ pub fn fischer_burmeister<T: Real>(a: T, b: T) -> T {
     a + b - (a * a + b * b).sqrt()
 }
 
+/// A function `φ(P, r)` whose zeros are exactly the pair conditions
+/// `P ≥ 0, r ≥ 0, P r = 0` (an NCP function). Both have the same zero set,
+/// so a converged film is the same discrete solution under either; they
+/// differ in how Newton's method sees them.
+///
+/// `(2 − √2) |min(a, b)| ≤ |φ_FB(a, b)| ≤ (2 + √2) |min(a, b)|` (Tseng
+/// 1996), so a tolerance on either bounds the other within a factor 3.5.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PairFunction {
+    /// [`fischer_burmeister`]: smooth except at the origin, so the merit
+    /// `½‖F‖²` is continuously differentiable (seed 000's choice).
+    #[default]
+    FischerBurmeister,
+    /// The natural residual `φ_min(a, b) = min(a, b)`: piecewise linear, so
+    /// a Newton step is exact on each piece (the primal–dual active-set
+    /// method, Hintermüller, Ito & Kunisch 2002).
+    Minimum,
+}
+
+impl PairFunction {
+    /// `φ(a, b)`.
+    #[inline]
+    pub fn value<T: Real>(self, a: T, b: T) -> T {
+        match self {
+            Self::FischerBurmeister => fischer_burmeister(a, b),
+            Self::Minimum => a.min(b),
+        }
+    }
+
+    /// `(∂φ/∂a, ∂φ/∂b)`, an element of the generalised Jacobian where `φ`
+    /// has a kink: `(1 − 1/√2, 1 − 1/√2)` at the origin for
+    /// Fischer–Burmeister, `(0, 1)` on the tie `a = b` for the minimum (a
+    /// node with `P = r` is taken as pressurised, `r → 0`).
+    #[inline]
+    pub fn gradient<T: Real>(self, a: T, b: T) -> (T, T) {
+        match self {
+            Self::FischerBurmeister => {
+                let rho = (a * a + b * b).sqrt();
+                if rho > T::zero() {
+                    (T::one() - a / rho, T::one() - b / rho)
+                } else {
+                    let g = T::one() - cst::<T>(core::f64::consts::FRAC_1_SQRT_2);
+                    (g, g)
+                }
+            }
+            Self::Minimum if a < b => (T::one(), T::zero()),
+            Self::Minimum => (T::zero(), T::one()),
+        }
+    }
+}
+
 /// Residual `R_k` of free node `(i, j)` for fields `p`, `r` (Dirichlet nodes
 /// must already hold their values, with `r = 0`).
 #[inline]
@@ -581,14 +634,20 @@ pub fn apply_dirichlet<T: Real>(problem: &FilmProblem<'_, T>, p: &mut [T], r: &m
 pub struct ResidualNorms<T> {
     /// `max_k |R_k| / (12 A_k)`, the scaled mass residual.
     pub mass: T,
-    /// `max_k |φ_FB(P_k, r_k)|`, the complementarity residual.
+    /// `max_k |φ(P_k, r_k)|`, the complementarity residual.
     pub complementarity: T,
-    /// `Σ_k [(R_k/(12 A_k))² + φ_FB(P_k, r_k)²]`, the least-squares merit (×2).
+    /// `Σ_k [(R_k/(12 A_k))² + φ(P_k, r_k)²]`, the least-squares merit (×2).
     pub sum_of_squares: T,
 }
 
-/// The residual measures of film state `p`, `r` (Dirichlet nodes must hold their values).
-pub fn residual_norms<T: Real>(problem: &FilmProblem<'_, T>, p: &[T], r: &[T]) -> ResidualNorms<T> {
+/// The residual measures of film state `p`, `r` (Dirichlet nodes must hold
+/// their values), with the pair conditions measured by `pair`.
+pub fn residual_norms<T: Real>(
+    problem: &FilmProblem<'_, T>,
+    p: &[T],
+    r: &[T],
+    pair: PairFunction,
+) -> ResidualNorms<T> {
     let grid = problem.grid;
     let twelve: T = cst(12.0);
     let mut norms = ResidualNorms {
@@ -603,7 +662,7 @@ pub fn residual_norms<T: Real>(problem: &FilmProblem<'_, T>, p: &[T], r: &[T]) -
             }
             let k = grid.index(i, j);
             let m = node_residual(problem, p, r, i, j) / (twelve * grid.area(j));
-            let c = fischer_burmeister(p[k], r[k]);
+            let c = pair.value(p[k], r[k]);
             norms.mass = norms.mass.max(m.abs());
             norms.complementarity = norms.complementarity.max(c.abs());
             norms.sum_of_squares += m * m + c * c;

@@ -19,6 +19,7 @@ mod mass_balance;
 mod no_alloc;
 mod ocvirk;
 mod oscillating_squeeze;
+mod pair_functions;
 mod raimondi_boyd;
 mod single_precision;
 mod snapshots;

@@ -104,7 +104,7 @@
 
 use bigend_formulations::{Complementarity, PTheta};
 use bigend_kernel::film::{
-    FilmFields, FilmProblem, SolverSettings, TimeTerm, liquid_content, residual_norms,
+    FilmFields, FilmProblem, PairFunction, SolverSettings, TimeTerm, liquid_content, residual_norms,
 };
 use bigend_kernel::grid::{AxialBoundary, Grid};
 use bigend_kernel::models::CavitationModel;
@@ -411,7 +411,7 @@ fn run<C: CavitationModel<f64>>(model: C, exact: &Exact, nt: usize, steps: usize
                 memory.borrow(),
             )
             .unwrap_or_else(|e| panic!("{}: step {step}: {e}", C::NAME));
-        let norms = residual_norms(&problem, &p, &r);
+        let norms = residual_norms(&problem, &p, &r, PairFunction::FischerBurmeister);
         let (mass, comp) = (norms.mass, norms.complementarity);
         assert!(mass <= 1e-10 && comp <= 1e-10, "converged step");
         iterations.0 = iterations.0.max(report.iterations);

@@ -3,7 +3,8 @@
 
 use core::fmt;
 
-use bigend_kernel::film::CouetteScheme;
+use bigend_formulations::Complementarity;
+use bigend_kernel::film::{CouetteScheme, PairFunction};
 use bigend_kernel::grid::AxialBoundary;
 
 use super::plugins::Linear;
@@ -127,6 +128,9 @@ pub struct SolverInput {
     pub couette: CouetteScheme,
     /// Linear solver of the complementarity Newton (`solver.linear`).
     pub linear: Linear,
+    /// Pair function the complementarity Newton starts with
+    /// (`solver.pair_function`).
+    pub pair_function: PairFunction,
 }
 
 impl Default for SolverInput {
@@ -139,6 +143,7 @@ impl Default for SolverInput {
             elastic_tolerance: k.elastic_tolerance,
             couette: k.couette,
             linear: Linear::default(),
+            pair_function: Complementarity::new().pair(),
         }
     }
 }

@@ -51,8 +51,9 @@ pub(crate) use issue::two_digit_exponent;
 pub use issue::{CaseIssue, fmt_number};
 pub use plugins::{
     AUTO_MULTIGRID_NODES, Asperity, CAVITATED_SHEAR_CHOICES, COUETTE_SCHEMES, Cavitation,
-    F52_CHOICES, FlowFactorModel, Linear, Plugin, ROUGH_SURFACE_CHOICES, RoughSurfaces,
-    SURFACE_KEYS, couette_name, parse_couette,
+    F52_CHOICES, FlowFactorModel, Linear, PAIR_FUNCTIONS, Plugin, ROUGH_SURFACE_CHOICES,
+    RoughSurfaces, SURFACE_KEYS, couette_name, pair_function_name, parse_couette,
+    parse_pair_function,
 };
 pub use surface::{FlowFactorInput, GreenwoodTrippInput, LinearInput, SurfaceInput};
 

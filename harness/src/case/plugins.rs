@@ -1,6 +1,7 @@
 //! The named choices of a case file: the plug-in enums (cavitation
 //! formulation, asperity model, flow-factor model), [`Plugin`] and
-//! [`SURFACE_KEYS`], the choice tables of `[surface]` and the Couette schemes.
+//! [`SURFACE_KEYS`], the choice tables of `[surface]`, the Couette schemes
+//! and the pair functions.
 
 use bigend_formulations::greenwood_tripp::{F52, GreenwoodTripp};
 use bigend_formulations::linear::sparse_lu::SparseLu;
@@ -9,7 +10,7 @@ use bigend_formulations::multigrid::Multigrid;
 use bigend_formulations::{Complementarity, LinearContact, PTheta};
 use bigend_kernel::KernelError;
 use bigend_kernel::bearing::CavitatedShear;
-use bigend_kernel::film::CouetteScheme;
+use bigend_kernel::film::{CouetteScheme, PairFunction};
 use bigend_kernel::flow_factors::{FlowFactors, GammaRule, RoughSurface};
 use bigend_kernel::models::{AsperityModel, CavitationModel, NoContact};
 
@@ -19,7 +20,7 @@ use bigend_kernel::models::{AsperityModel, CavitationModel, NoContact};
 /// [`Cavitation::name`], and one arm in [`crate::solve::solve_steady`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Cavitation {
-    /// Fischer–Burmeister complementarity with Newton's method
+    /// Complementarity pair conditions with Newton's method
     /// ([`bigend_formulations::Complementarity`]).
     Complementarity,
     /// Elrod–Adams p-θ with node switching, multigrid cycles
@@ -122,6 +123,26 @@ impl Linear {
     pub fn parse(name: &str) -> Result<Self, String> {
         parse_named(&Self::ALL, Self::name, "linear solver", name)
     }
+}
+
+/// The pair functions of the complementarity Newton (`solver.pair_function`).
+pub const PAIR_FUNCTIONS: [PairFunction; 2] =
+    [PairFunction::Minimum, PairFunction::FischerBurmeister];
+
+/// The name of `pair` in case files: `"min"` or `"fischer-burmeister"`.
+pub fn pair_function_name(pair: PairFunction) -> &'static str {
+    match pair {
+        PairFunction::Minimum => "min",
+        PairFunction::FischerBurmeister => "fischer-burmeister",
+    }
+}
+
+/// The pair function called `name`, or the one-line message for an unknown name.
+///
+/// # Errors
+/// `unknown pair function "foo" (known: min, fischer-burmeister)`.
+pub fn parse_pair_function(name: &str) -> Result<PairFunction, String> {
+    parse_named(&PAIR_FUNCTIONS, pair_function_name, "pair function", name)
 }
 
 /// The asperity contact model (`model.asperity`).

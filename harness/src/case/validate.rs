@@ -18,7 +18,9 @@ use super::input::{
     SteadyInput, SteadyTarget, SupplyInput, SupplyKind, Thermal,
 };
 use super::issue::{CaseIssue, fmt_number};
-use super::plugins::{Asperity, Cavitation, FlowFactorModel, Linear, Plugin, parse_couette};
+use super::plugins::{
+    Asperity, Cavitation, FlowFactorModel, Linear, Plugin, parse_couette, parse_pair_function,
+};
 use super::raw::{RawBearing, RawCase, RawSteady, RawSupply};
 use super::surface::validate_surface;
 
@@ -125,6 +127,10 @@ pub(super) fn validate(raw: RawCase, also: &[Plugin], dir: &Path) -> Result<Case
         if let Some(name) = s.linear {
             solver.linear =
                 Linear::parse(&name).map_err(|message| CaseIssue::new("solver.linear", message))?;
+        }
+        if let Some(name) = s.pair_function {
+            solver.pair_function = parse_pair_function(&name)
+                .map_err(|message| CaseIssue::new("solver.pair_function", message))?;
         }
         if let Some(m) = s.max_iterations {
             solver.max_iterations = u32::try_from(m).ok().filter(|&m| m >= 1).ok_or_else(|| {

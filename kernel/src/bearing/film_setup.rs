@@ -354,11 +354,17 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
         norm2(self.target).max(self.tolerance)
     }
 
-    fn load_row(&self, k: usize) -> [T; 2] {
+    fn load_rows(&self, rows: [&mut [T]; 2]) {
         let g = self.ctx.law.grid;
-        let (s, c) = g.theta(k / g.n_z()).sin_cos();
-        let a = g.area(k % g.n_z());
-        [a * c, a * s]
+        let [gx, gy] = rows;
+        for i in 0..g.n_theta() {
+            let (s, c) = g.theta(i).sin_cos();
+            for j in 0..g.n_z() {
+                let (k, a) = (g.index(i, j), g.area(j));
+                gx[k] = a * c;
+                gy[k] = a * s;
+            }
+        }
     }
 
     fn jacobian(

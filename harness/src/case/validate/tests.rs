@@ -1,4 +1,4 @@
-use bigend_kernel::film::CouetteScheme;
+use bigend_kernel::film::{CouetteScheme, PairFunction};
 use bigend_kernel::grid::AxialBoundary;
 use bigend_kernel::supply::MAX_SUPPLIES;
 
@@ -70,6 +70,7 @@ max_iterations = 50
 load_tolerance = 1e-8
 couette = "upwind"
 linear = "multigrid"
+pair_function = "fischer-burmeister"
 [steady]
 speed_rpm = -2000
 load_n = [0.0, 1500]
@@ -101,6 +102,7 @@ angle_deg = 270
             elastic_tolerance: 1e-8,
             couette: CouetteScheme::Upwind,
             linear: Linear::Multigrid,
+            pair_function: PairFunction::FischerBurmeister,
         }
     );
     assert_eq!(
@@ -181,6 +183,11 @@ fn value_errors_name_the_key() {
             with("[model]", "[solver]\ncouette = \"central\"\n[model]"),
             "solver.couette",
             "unknown scheme \"central\" (known: centred, upwind)",
+        ),
+        (
+            with("[model]", "[solver]\npair_function = \"fb\"\n[model]"),
+            "solver.pair_function",
+            "unknown pair function \"fb\" (known: min, fischer-burmeister)",
         ),
         (
             with("kind = \"steady\"", "kind = \"transient\""),
