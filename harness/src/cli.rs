@@ -243,7 +243,7 @@ fn run(
 ) -> Result<(), Error> {
     let case = Case::load(file)?;
     let dir = output_dir(out, &case);
-    let ran = run_case(&case, file, &dir, outputs)?;
+    let ran = run_case(&case, file, &dir, outputs, "")?;
     write!(stdout, "{}", ran.table).map_err(Error::Stdout)?;
     for note in &ran.notes {
         writeln!(stdout, "{note}").map_err(Error::Stdout)?;
@@ -251,7 +251,7 @@ fn run(
     for path in &ran.paths {
         writeln!(stdout, "wrote {}", path.display()).map_err(Error::Stdout)?;
     }
-    Ok(())
+    ran.stopped.map_or(Ok(()), Err)
 }
 
 fn verify_cmd(dir: &Path, out: Option<&Path>, stdout: &mut impl Write) -> Result<(), Error> {

@@ -39,16 +39,11 @@ use serde::de::{DeserializeSeed, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::ser::{SerializeMap, Serializer};
 
 use crate::case::{
-    Asperity, COUETTE_SCHEMES, Case, CaseKind, Cavitation, ElasticInput, FlowFactorModel, Linear,
-    Plugin, couette_name, parse_couette, two_digit_exponent,
+    Asperity, COUETTE_SCHEMES, Case, Cavitation, ElasticInput, FlowFactorModel, Linear, Plugin,
+    couette_name, parse_couette, two_digit_exponent,
 };
-use crate::cycle::run_cycle;
-use crate::cycle_report::{CycleSummary, write_pressure_maps, write_timeseries};
-use crate::damage::write_damage_maps;
 use crate::error::Error;
-use crate::plots::{write_cycle_plots, write_steady_plots};
-use crate::report::{Summary, write_json};
-use crate::solve::run_steady;
+use crate::run::{Outputs, run_case};
 
 /// A case setting that `bigend compare` can vary.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -578,44 +573,13 @@ pub struct Comparison {
     pub wall_time_s: f64,
 }
 
-/// Runs `case` (steady or cycle) and returns its `summary.json` content; a
-/// cycle run also writes its time series and maps to `run_dir`.
-fn run_summary(
-    case: &Case,
-    file: &Path,
-    context: &str,
-    run_dir: &Path,
-) -> Result<serde_json::Value, Error> {
-    let value = match case.kind {
-        CaseKind::Steady => {
-            let outcome = run_steady(case, file, case.grid, context)?;
-            crate::report::create_dir(run_dir)?;
-            write_steady_plots(run_dir, case, &outcome)?;
-            serde_json::to_value(Summary::new(case, file, &outcome))
-        }
-        CaseKind::Cycle => {
-            let outcome = run_cycle(case, file, case.grid, context, false)?;
-            write_timeseries(run_dir, &outcome.rows)?;
-            write_pressure_maps(run_dir, &outcome)?;
-            if !outcome.damage.is_empty() {
-                write_damage_maps(run_dir, &outcome.damage, outcome.maps.grid())?;
-            }
-            write_cycle_plots(run_dir, case, &outcome)?;
-            serde_json::to_value(CycleSummary::new(case, file, &outcome))
-        }
-    };
-    value.map_err(|e| Error::Write {
-        path: run_dir.join("summary.json"),
-        source: e.into(),
-    })
-}
-
 /// Runs every variant of `case` (read from `file`) along `axes`, writing
 /// each run's `DIR/<label>/summary.json`; `progress` is called after each run.
 ///
 /// # Errors
-/// The errors of [`run_steady`] (with the run label in the message) and
-/// [`Error::Write`].
+/// The errors of [`run_case`] (with the run label in the message; a cycle
+/// run that stops early stops the comparison, its partial outputs written)
+/// and [`Error::Write`].
 pub fn compare(
     case: &Case,
     file: &Path,
@@ -629,8 +593,16 @@ pub fn compare(
     for variant in variants(case, axes) {
         let context = format!(" (compare run {})", variant.label);
         let run_dir = dir.join(&variant.label);
-        let summary = run_summary(&variant.case, file, &context, &run_dir)?;
-        write_json(&run_dir, "summary.json", &summary)?;
+        // The run's own outputs, as `bigend run` writes them (with its plots).
+        let outputs = Outputs {
+            plots: true,
+            vtk: false,
+        };
+        let ran = run_case(&variant.case, file, &run_dir, outputs, &context)?;
+        if let Some(stopped) = ran.stopped {
+            return Err(stopped);
+        }
+        let summary = ran.summary;
         let all = numeric_leaves(&summary).map_err(|e| Error::Write {
             path: run_dir.join("summary.json"),
             source: e.into(),
@@ -1148,6 +1120,7 @@ mod tests {
             elastic_modes: 0,
             total_elastic_iterations: 0,
             wall_time: core::time::Duration::ZERO,
+            ending: crate::cycle::Ending::Complete,
         };
         let cycle_summary =
             crate::cycle_report::CycleSummary::new(&case, Path::new("c.toml"), &cycle);

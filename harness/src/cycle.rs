@@ -44,7 +44,8 @@ use crate::case::{
 
 use crate::error::Error;
 use crate::setup::{self, CavitationJob, Contact};
-use crate::solve::{SolveError, check_memory};
+use crate::solve::{SolveError, check_memory, elastic_memory};
+use bigend_kernel::memory::MemReq;
 
 /// One row of `timeseries.csv`: the state at the end of one crank-angle step.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -225,21 +226,72 @@ pub struct CycleOutcome {
     pub total_elastic_iterations: u64,
     /// Wall time of setup and all cycles.
     pub wall_time: Duration,
+    /// How the run ended; the last cycle is complete only for [`Ending::Complete`].
+    pub ending: Ending,
 }
 
-/// Where a cycle run failed.
+/// Where a cycle run failed: a step that still failed after its halvings.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct StepFailure {
-    crank_deg: f64,
-    cycle: u32,
-    error: KernelError,
+pub struct StepFailure {
+    /// Crank angle at the end of the failed step, degrees.
+    pub crank_deg: f64,
+    /// The cycle it belongs to (1-based, counted over all stages).
+    pub cycle: u32,
+    /// The solver's error of the last attempt.
+    pub error: KernelError,
+}
+
+/// How a cycle run ended. A run that did not complete keeps the steps of
+/// its last cycle up to the last committed one: the time series, maps and
+/// summary describe them, marked by [`CycleSummary::status`](crate::cycle_report::CycleSummary::status).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Ending {
+    /// It ran its cycles: periodic, or `cycle.max_cycles` reached.
+    Complete,
+    /// A step failed after its halvings.
+    Failed(StepFailure),
+    /// Stopped on request ([`crate::interrupt`]) after the step ending at
+    /// `crank_deg` of cycle `cycle`.
+    Interrupted {
+        /// Crank angle at the end of the last committed step, degrees.
+        crank_deg: f64,
+        /// The cycle it belongs to.
+        cycle: u32,
+    },
+}
+
+impl CycleOutcome {
+    /// The error to report for a run that did not complete (`None` when it
+    /// did), naming the case file `file`; `context` as in [`run_cycle`].
+    pub fn stop_error(&self, file: &Path, context: &str) -> Option<Error> {
+        match self.ending {
+            Ending::Complete => None,
+            Ending::Failed(f) => Some(Error::Solve {
+                file: file.to_path_buf(),
+                key: "cycle".into(),
+                context: format!(
+                    " at crank angle {:.3}° (cycle {}){context}",
+                    f.crank_deg, f.cycle
+                ),
+                source: SolveError::Kernel(f.error),
+            }),
+            Ending::Interrupted { crank_deg, cycle } => Some(Error::Interrupted {
+                file: file.to_path_buf(),
+                crank_deg,
+                cycle,
+                context: context.to_owned(),
+            }),
+        }
+    }
 }
 
 /// Solves the cycle case `case` on `grid` with its formulations (one match
-/// level per plug-in axis, as [`crate::solve`]).
+/// level per plug-in axis, as [`crate::solve`]). A step that fails, or a
+/// stop request, ends the run with the steps so far: see
+/// [`CycleOutcome::ending`] and [`CycleOutcome::stop_error`].
 ///
 /// # Errors
-/// [`Error::Solve`] naming the case key, and the crank angle where a step failed.
+/// [`Error::Solve`] naming the case key, for a case that cannot start.
 pub fn run_cycle(
     case: &Case,
     file: &Path,
@@ -274,14 +326,8 @@ pub fn run_cycle(
         contact,
         frames,
     };
-    let outcome = setup::with_cavitation(case, grid, job);
-    outcome.map_err(|(failure, source)| match failure {
-        Some(f) => fail(
-            "cycle".into(),
-            format!(" at crank angle {:.3}° (cycle {})", f.crank_deg, f.cycle),
-            SolveError::Kernel(f.error),
-        ),
-        None => fail(
+    setup::with_cavitation(case, grid, job).map_err(|source| {
+        fail(
             match &source {
                 SolveError::Kernel(k) => setup::kernel_key(k, case),
                 SolveError::TooLarge { .. } => "grid".into(),
@@ -290,11 +336,11 @@ pub fn run_cycle(
             },
             String::new(),
             source,
-        ),
+        )
     })
 }
 
-type RunResult = Result<CycleOutcome, (Option<StepFailure>, SolveError)>;
+type RunResult = Result<CycleOutcome, SolveError>;
 
 /// A cycle run waiting for its cavitation model.
 struct CycleJob<'c> {
@@ -503,19 +549,28 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     keep_frames: bool,
 ) -> RunResult {
     let start = Instant::now();
-    let bearing = setup::build_bearing(case, grid, cavitation, asperity).map_err(|e| (None, e))?;
+    let bearing = setup::build_bearing(case, grid, cavitation, asperity)?;
     let n = bearing.grid().len();
-    let data = elastic::build(case, bearing.grid(), bearing.radius()).map_err(|e| (None, e))?;
+    let steps = cycle.steps_per_cycle;
+    // Beyond the solver: the dense compliance, and with `--vtk` four fields
+    // of every step of a cycle.
+    let frame_bytes = if keep_frames {
+        4 * 8 * steps as u128 * n as u128
+    } else {
+        0
+    };
+    let extra_bytes = elastic_memory(case, n) + frame_bytes;
+    check_memory(case, grid, n, MemReq::default(), extra_bytes)?;
+    let data = elastic::build(case, bearing.grid(), bearing.radius())?;
     let mut offset = vec![0.0; n];
     let worn = cycle.wear_update.map(|_| vec![0.0; n]);
     let start_offset = gap_offset(&data, worn.as_deref(), 0.0, &mut offset).map(<[f64]>::to_vec);
     let need = Stepper::memory_with(&bearing, &data.elastic(start_offset.as_deref()));
-    check_memory(grid, n, need).map_err(|e| (None, e))?;
+    check_memory(case, grid, n, need, extra_bytes)?;
     let mut ws = Workspace::with_memory(n, need);
     let (film, memory) = ws.split();
     let omega = cycle.omega();
-    let kernel = |e: KernelError| (None, SolveError::Kernel(e));
-    let mut stepper = Stepper::new(&bearing, cycle.integrator, omega, memory).map_err(kernel)?;
+    let mut stepper = Stepper::new(&bearing, cycle.integrator, omega, memory)?;
     let mut state = StepState {
         film,
         displacement: [0.0, 0.0],
@@ -533,16 +588,13 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         damage: DamageRun::new(&case.damage, n),
     };
     drive.place_supplies(0.0);
-    stepper
-        .start(
-            &bearing,
-            &drive.supplies,
-            &data.elastic(start_offset.as_deref()),
-            &mut state,
-            &mut drive.damage,
-        )
-        .map_err(kernel)?;
-    let steps = cycle.steps_per_cycle;
+    stepper.start(
+        &bearing,
+        &drive.supplies,
+        &data.elastic(start_offset.as_deref()),
+        &mut state,
+        &mut drive.damage,
+    )?;
     let c = bearing.clearance();
     let p_ref = bearing.pressure_scale(&bigend_kernel::bearing::OperatingPoint {
         journal_speed: omega,
@@ -559,7 +611,8 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     let mut totals = Counts::default();
     let (mut cycles_run, mut periodicity_error) = (0u32, f64::INFINITY);
     let (mut stage_cycles, mut updates_done) = (0u32, 0u32);
-    loop {
+    let mut ending = Ending::Complete;
+    'cycles: loop {
         if stage_cycles == cycle.max_cycles || periodicity_error <= cycle.periodicity_tolerance {
             // The stage is over: feed its wear into the bore, or stop.
             match (cycle.wear_update, drive.worn.as_mut()) {
@@ -574,7 +627,7 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
                     (stage_cycles, periodicity_error) = (0, f64::INFINITY);
                     previous.clear();
                 }
-                _ => break,
+                _ => break 'cycles,
             }
         }
         stage_cycles += 1;
@@ -593,18 +646,18 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
             let from = k as f64 * cycle.step_deg;
             let to = (k + 1) as f64 * cycle.step_deg;
             let mut counts = Counts::default();
-            let report = drive
-                .advance(&mut stepper, &mut state, from, to, 0, &mut counts)
-                .map_err(|error| {
-                    (
-                        Some(StepFailure {
-                            crank_deg: to,
-                            cycle: cycles_run,
-                            error,
-                        }),
-                        SolveError::Kernel(error),
-                    )
-                })?;
+            let advanced = drive.advance(&mut stepper, &mut state, from, to, 0, &mut counts);
+            let report = match advanced {
+                Ok(report) => report,
+                Err(error) => {
+                    ending = Ending::Failed(StepFailure {
+                        crank_deg: to,
+                        cycle: cycles_run,
+                        error,
+                    });
+                    break 'cycles;
+                }
+            };
             totals.iterations += counts.iterations;
             totals.factorizations += counts.factorizations;
             totals.krylov_iterations += counts.krylov_iterations;
@@ -635,6 +688,13 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
             if let Some(bar) = &progress {
                 bar.inc(1);
             }
+            if crate::interrupt::requested() {
+                ending = Ending::Interrupted {
+                    crank_deg: to,
+                    cycle: cycles_run,
+                };
+                break 'cycles;
+            }
         }
         let orbit: Vec<[f64; 2]> = rows.iter().map(|r| [r.ex_m, r.ey_m]).collect();
         if previous.len() == orbit.len() {
@@ -649,7 +709,8 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     if let Some(bar) = progress {
         bar.finish_and_clear();
     }
-    let mean = |v: Vec<f64>| v.into_iter().map(|x| x / steps as f64).collect();
+    // The mean over the steps run (all of the cycle's, unless it stopped early).
+    let mean = |v: Vec<f64>| v.into_iter().map(|x| x / rows.len() as f64).collect();
     let maps = PressureMaps {
         theta_deg: (0..g.n_theta()).map(|i| g.theta(i).to_degrees()).collect(),
         z_m: (0..g.n_z()).map(|j| g.zeta(j) * bearing.radius()).collect(),
@@ -677,7 +738,8 @@ fn run_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
         frames,
         cycles_run,
         periodicity_error,
-        periodic: periodicity_error <= cycle.periodicity_tolerance,
+        periodic: ending == Ending::Complete && periodicity_error <= cycle.periodicity_tolerance,
+        ending,
         wear_updates: updates_done,
         total_newton_iterations: totals.iterations,
         total_factorizations: totals.factorizations,

@@ -10,10 +10,9 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use crate::case::{Case, Linear, couette_name, integrator_name};
-use crate::cycle::{CycleOutcome, CycleRow};
+use crate::cycle::{CycleOutcome, CycleRow, Ending};
 use crate::damage::DamageSummary;
 use crate::error::Error;
-use crate::report::create_dir;
 use crate::report::linear_note;
 
 /// The content of `summary.json` for one cycle run (SI units unless the key
@@ -26,6 +25,23 @@ pub struct CycleSummary {
     pub case_file: String,
     /// Case kind (`"cycle"`).
     pub kind: &'static str,
+    /// How the run ended: `"ok"`, `"failed"` (a step failed after its
+    /// halvings) or `"interrupted"` (Ctrl-C); the figures of a stopped run
+    /// are those of the steps of its last cycle up to the last committed one.
+    pub status: &'static str,
+    /// A stopped run's crank angle: the end of the failed step, or of the
+    /// last committed step when interrupted, degrees.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stopped_at_crank_deg: Option<f64>,
+    /// The cycle it stopped in.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stopped_in_cycle: Option<u32>,
+    /// The solver's error of the failed step.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    /// Steps of the last cycle in the outputs (the whole cycle unless it
+    /// stopped early).
+    pub steps_completed: usize,
     /// Cavitation formulation.
     pub cavitation: &'static str,
     /// Linear solver of the complementarity Newton (`solver.linear` resolved
@@ -123,6 +139,26 @@ impl CycleSummary {
             case: case.name.clone(),
             case_file: file.display().to_string(),
             kind: case.kind.name(),
+            status: match outcome.ending {
+                Ending::Complete => "ok",
+                Ending::Failed(_) => "failed",
+                Ending::Interrupted { .. } => "interrupted",
+            },
+            stopped_at_crank_deg: match outcome.ending {
+                Ending::Complete => None,
+                Ending::Failed(f) => Some(f.crank_deg),
+                Ending::Interrupted { crank_deg, .. } => Some(crank_deg),
+            },
+            stopped_in_cycle: match outcome.ending {
+                Ending::Complete => None,
+                Ending::Failed(f) => Some(f.cycle),
+                Ending::Interrupted { cycle, .. } => Some(cycle),
+            },
+            error: match outcome.ending {
+                Ending::Failed(f) => Some(f.error.to_string()),
+                _ => None,
+            },
+            steps_completed: rows.len(),
             cavitation: outcome.cavitation.name(),
             linear_solver: outcome.linear.map_or("none", Linear::name),
             asperity: outcome.asperity.name(),
@@ -178,6 +214,19 @@ impl CycleSummary {
         let mut line = |label: &str, value: String| {
             let _ = writeln!(t, "  {label:<34} {value}");
         };
+        if let (Some(crank), Some(cycle)) = (self.stopped_at_crank_deg, self.stopped_in_cycle) {
+            let how = match &self.error {
+                Some(error) => format!("failed at {crank:.3}° crank (cycle {cycle}): {error}"),
+                None => format!("interrupted after {crank:.3}° crank (cycle {cycle})"),
+            };
+            line(
+                "status",
+                format!(
+                    "{how}; the figures cover the {} steps run of the last cycle",
+                    self.steps_completed
+                ),
+            );
+        }
         line(
             "minimum film (MOFT)",
             format!(
@@ -308,22 +357,15 @@ pub fn write_pressure_maps(dir: &Path, outcome: &CycleOutcome) -> Result<PathBuf
     Ok(path)
 }
 
-/// Writes a CSV file through `fill`, creating its folder.
+/// Writes a CSV file through `fill`, creating its folder (atomically,
+/// [`crate::atomic`]).
 pub(crate) fn write_csv(
     path: &Path,
     fill: impl FnOnce(&mut csv::Writer<std::fs::File>) -> Result<(), csv::Error>,
 ) -> Result<(), Error> {
-    let err = |e: csv::Error| Error::Write {
-        path: path.to_path_buf(),
-        source: std::io::Error::other(e),
-    };
-    if let Some(dir) = path.parent() {
-        create_dir(dir)?;
-    }
-    let mut w = csv::Writer::from_path(path).map_err(err)?;
-    fill(&mut w).map_err(err)?;
-    w.flush().map_err(|source| Error::Write {
-        path: path.to_path_buf(),
-        source,
+    crate::atomic::replace(path, |tmp| {
+        let mut w = csv::Writer::from_path(tmp).map_err(std::io::Error::other)?;
+        fill(&mut w).map_err(std::io::Error::other)?;
+        w.flush()
     })
 }

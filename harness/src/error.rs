@@ -80,6 +80,20 @@ pub enum Error {
         /// The kernel (or resource) error.
         source: SolveError,
     },
+    /// A cycle run stopped on request (Ctrl-C, [`crate::interrupt`]) after
+    /// the step ending at `crank_deg`; its outputs are written, marked
+    /// `"status": "interrupted"`.
+    #[error("{}: cycle{context}: interrupted after the step ending at crank angle {crank_deg:.3}° (cycle {cycle}); the results so far are written, marked \"status\": \"interrupted\"", file.display())]
+    Interrupted {
+        /// The case file.
+        file: PathBuf,
+        /// Crank angle at the end of the last committed step, degrees.
+        crank_deg: f64,
+        /// Its cycle.
+        cycle: u32,
+        /// Extra context such as the sweep point (empty or starting with a space).
+        context: String,
+    },
     /// An output file or folder could not be written.
     #[error("{}: cannot write", path.display())]
     Write {

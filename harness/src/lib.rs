@@ -21,10 +21,14 @@
 //!   models, side by side.
 //! * [`cli`]: the `bigend run` / `bigend refine` / `bigend compare` command line.
 //! * [`error`]: the harness [`Error`] type.
+//! * [`atomic`]: every output file written to a temporary file and renamed.
+//! * [`interrupt`]: Ctrl-C stops a cycle run after the current step.
+//! * [`input`]: reading input files within a size limit.
 //!
 //! Case-file keys are documented in `docs/cases.md`.
 #![deny(missing_docs)]
 
+pub mod atomic;
 pub mod case;
 pub mod cli;
 pub mod compare;
@@ -33,6 +37,8 @@ pub mod cycle_report;
 pub mod damage;
 pub mod elastic;
 pub mod error;
+pub mod input;
+pub mod interrupt;
 pub mod plots;
 pub mod refine;
 pub mod report;

@@ -39,6 +39,8 @@ pub struct Summary {
     pub case_file: String,
     /// Case kind (`"steady"`).
     pub kind: &'static str,
+    /// How the run ended: `"ok"` (a steady run that fails writes no summary).
+    pub status: &'static str,
     /// `"position"` (prescribed eccentricity) or `"load"` (prescribed load).
     pub prescribed: &'static str,
     /// Cavitation formulation.
@@ -179,6 +181,7 @@ impl Summary {
             case: case.name.clone(),
             case_file: file.display().to_string(),
             kind: case.kind.name(),
+            status: "ok",
             prescribed: match steady.target {
                 SteadyTarget::Position { .. } => "position",
                 SteadyTarget::Load { .. } => "load",
@@ -386,7 +389,8 @@ pub fn create_dir(dir: &Path) -> Result<(), Error> {
     })
 }
 
-/// Writes `value` as pretty JSON (with a final newline) to `dir/name`, creating `dir`.
+/// Writes `value` as pretty JSON (with a final newline) to `dir/name`, creating `dir`
+/// (atomically, [`crate::atomic`]).
 ///
 /// # Errors
 /// [`Error::Write`].
@@ -398,10 +402,7 @@ pub fn write_json<T: Serialize>(dir: &Path, name: &str, value: &T) -> Result<Pat
         source: e.into(),
     })?;
     text.push('\n');
-    std::fs::write(&path, text).map_err(|source| Error::Write {
-        path: path.clone(),
-        source,
-    })?;
+    crate::atomic::write_bytes(&path, text.as_bytes())?;
     Ok(path)
 }
 

@@ -1,6 +1,13 @@
-//! One run of a case (`bigend run`, and each point of `bigend sweep`): the
-//! solve, its tables and maps, the damage outputs, the ParaView fields and
-//! the plots, written into one folder.
+//! One run of a case (`bigend run`, each point of `bigend sweep`, each run
+//! of `bigend compare` and `bigend verify`): the solve, its tables and maps,
+//! the damage outputs, the ParaView fields and the plots, written into one
+//! folder.
+//!
+//! A cycle run that stops early (a step that fails after its halvings, or
+//! Ctrl-C) writes the same files from the steps it committed, its
+//! `summary.json` marked `"status": "failed"` or `"interrupted"`, and the
+//! plots from those steps (none when it stopped before the first step of a
+//! cycle was committed); [`Ran::stopped`] then holds the error to report.
 
 use std::path::{Path, PathBuf};
 
@@ -25,7 +32,7 @@ pub struct Outputs {
 }
 
 /// What a run wrote and printed.
-#[derive(Debug, Clone)]
+#[derive(Debug)]
 pub struct Ran {
     /// The result table.
     pub table: String,
@@ -35,6 +42,9 @@ pub struct Ran {
     pub paths: Vec<PathBuf>,
     /// The content of `summary.json`.
     pub summary: serde_json::Value,
+    /// Why a cycle run stopped before its end (its outputs are partial and
+    /// marked so); `None` for a complete run.
+    pub stopped: Option<Error>,
 }
 
 /// A solved case, kept for the outputs written after the solve.
@@ -89,30 +99,42 @@ fn finish<S: RunSummary>(
     Ok((summary.table(), value))
 }
 
-/// Runs `case` (read from `file`) and writes its outputs into `dir`.
+/// Runs `case` (read from `file`) and writes its outputs into `dir`;
+/// `context` is appended to the key path of error messages (`" (sweep
+/// point 3)"`, or empty).
 ///
 /// # Errors
-/// Any [`Error`] of the solve or of writing.
-pub fn run_case(case: &Case, file: &Path, dir: &Path, outputs: Outputs) -> Result<Ran, Error> {
+/// Any [`Error`] of the solve or of writing. A cycle run that stopped early
+/// is not an error here: its partial outputs are written and
+/// [`Ran::stopped`] says why.
+pub fn run_case(
+    case: &Case,
+    file: &Path,
+    dir: &Path,
+    outputs: Outputs,
+    context: &str,
+) -> Result<Ran, Error> {
     // The fretting history first: a bad file fails before the solve.
     let fretting = fretting_of(case.damage.fretting.as_ref()).map_err(|source| Error::Solve {
         file: file.to_path_buf(),
         key: "damage.fretting_history".into(),
-        context: String::new(),
+        context: context.to_owned(),
         source,
     })?;
     let mut paths = Vec::new();
     let mut plot_note = None;
     let mut vtk_note = None;
+    let mut stopped = None;
     let (table, summary, solved) = match case.kind {
         CaseKind::Steady => {
-            let outcome = run_steady(case, file, case.grid, "")?;
+            let outcome = run_steady(case, file, case.grid, context)?;
             let summary = Summary::new(case, file, &outcome);
             let (table, value) = finish(dir, summary, fretting.as_ref(), &mut paths)?;
             (table, value, Solved::Steady(Box::new(outcome)))
         }
         CaseKind::Cycle => {
-            let outcome = run_cycle(case, file, case.grid, "", outputs.vtk)?;
+            let outcome = run_cycle(case, file, case.grid, context, outputs.vtk)?;
+            stopped = outcome.stop_error(file, context);
             let summary = CycleSummary::new(case, file, &outcome);
             paths.push(write_timeseries(dir, &outcome.rows)?);
             paths.push(write_pressure_maps(dir, &outcome)?);
@@ -140,7 +162,12 @@ pub fn run_case(case: &Case, file: &Path, dir: &Path, outputs: Outputs) -> Resul
         }
         vtk_note = Some(start.elapsed());
     }
-    if outputs.plots {
+    // A cycle stopped before its first committed step has nothing to draw.
+    let drawable = match &solved {
+        Solved::Steady(_) => true,
+        Solved::Cycle(o) => !o.rows.is_empty(),
+    };
+    if outputs.plots && drawable {
         let start = std::time::Instant::now();
         let figures = match &solved {
             Solved::Steady(o) => write_steady_plots(dir, case, o)?,
@@ -150,6 +177,12 @@ pub fn run_case(case: &Case, file: &Path, dir: &Path, outputs: Outputs) -> Resul
         paths.extend(figures);
     }
     let mut notes = Vec::new();
+    if outputs.plots && !drawable {
+        notes.push(format!(
+            "  {:<34} none: no step of the last cycle was committed",
+            "plots"
+        ));
+    }
     if let Some(time) = vtk_note {
         notes.push(format!(
             "  {:<34} {:.3} s",
@@ -169,6 +202,7 @@ pub fn run_case(case: &Case, file: &Path, dir: &Path, outputs: Outputs) -> Resul
         notes,
         paths,
         summary,
+        stopped,
     })
 }
 

@@ -40,8 +40,12 @@ use crate::case::{
 use crate::error::Error;
 use crate::setup::{self, CavitationJob, Contact, MissingSurface};
 
-/// Largest solver memory (film fields and scratch) a run may allocate, bytes.
-pub const MAX_SOLVER_BYTES: u64 = 8 << 30;
+/// Default of `solver.memory_limit_gib`, the largest memory a run may
+/// allocate for its solver (film fields and scratch) and its large per-node
+/// data, GiB: well inside a 16 GiB machine, and room for about 7 million
+/// nodes on the default linear solver (multigrid above 1024 nodes, about
+/// 1.1 kB per node).
+pub const DEFAULT_MEMORY_LIMIT_GIB: f64 = 8.0;
 
 /// Why a solve failed.
 #[derive(Debug, thiserror::Error)]
@@ -58,9 +62,10 @@ pub enum SolveError {
         /// The kernel's error (`InvalidInput { Eccentricity }` or `FilmCollapse`).
         kernel: KernelError,
     },
-    /// The grid needs more solver memory than [`MAX_SOLVER_BYTES`].
+    /// The run would need more memory than `solver.memory_limit_gib`
+    /// ([`check_memory`]).
     #[error(
-        "grid {grid} needs {needed_gib:.1} GiB of solver memory (limit {limit_gib} GiB); use a coarser grid, or solver.linear = \"multigrid\" (memory proportional to the node count)"
+        "grid {grid} needs {needed_gib:.1} GiB of memory{what} (limit solver.memory_limit_gib = {limit_gib} GiB); use a coarser grid, or solver.linear = \"multigrid\" (memory proportional to the node count), or raise solver.memory_limit_gib on a machine that has the memory"
     )]
     TooLarge {
         /// The grid.
@@ -68,7 +73,10 @@ pub enum SolveError {
         /// Memory needed, GiB.
         needed_gib: f64,
         /// The limit, GiB.
-        limit_gib: u64,
+        limit_gib: f64,
+        /// What needs it beyond the solver (empty, or starting with a space:
+        /// `" with the dense elastic matrix"`).
+        what: &'static str,
     },
     /// The case has no `[surface]` data for its asperity model.
     #[error(transparent)]
@@ -265,11 +273,14 @@ pub fn solve_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     let start = Instant::now();
     let steady = case.steady.ok_or(SolveError::NotSteady(case.kind))?;
     let bearing = setup::build_bearing(case, grid, cavitation, asperity)?;
+    let n = bearing.grid().len();
+    let elastic_bytes = elastic_memory(case, n);
+    check_memory(case, grid, n, MemReq::default(), elastic_bytes)?;
     let data = elastic::build(case, bearing.grid(), bearing.radius())?;
     // A steady case has no crank angle: its offset is the bore shape alone.
     let elastic = data.elastic(data.bore_shape.as_deref());
     let need = bearing.memory_with(&elastic);
-    check_memory(grid, bearing.grid().len(), need)?;
+    check_memory(case, grid, n, need, elastic_bytes)?;
     let mut ws = Workspace::with_memory(bearing.grid().len(), need);
     let (mut state, mut memory) = ws.split();
     let op = setup::operating_point(&steady);
@@ -332,16 +343,51 @@ pub fn solve_with<C: CavitationModel<f64>, A: AsperityModel<f64>>(
     })
 }
 
-pub(crate) fn check_memory(grid: GridSize, nodes: usize, memory: MemReq) -> Result<(), SolveError> {
-    // pressure, void fraction, gap, asperity pressure + scratch scalars (f64),
-    // indices (usize) and flags (u8).
+/// Bytes of the dense film-grid compliance of `elastic.full = true` on
+/// `nodes` nodes (`8 N²`; 0 for every other compliance, whose data grow
+/// with the node or mode count, or with the imported file).
+pub(crate) fn elastic_memory(case: &Case, nodes: usize) -> u128 {
+    match &case.elastic {
+        crate::case::ElasticInput::Import {
+            reduction: elastic::modal::Reduction::Full,
+            ..
+        } => 8 * (nodes as u128).pow(2),
+        _ => 0,
+    }
+}
+
+/// Refuses a run on `grid` (`nodes` nodes) whose solver memory `memory`
+/// (the film fields, pressure, void fraction, gap and asperity pressure,
+/// and the scratch: scalars `f64`, indices `usize`, flags `u8`) and
+/// `extra_bytes` of harness data (a dense compliance, kept frames) exceed
+/// `solver.memory_limit_gib`, before anything of that size is allocated.
+///
+/// # Errors
+/// [`SolveError::TooLarge`].
+pub(crate) fn check_memory(
+    case: &Case,
+    grid: GridSize,
+    nodes: usize,
+    memory: MemReq,
+    extra_bytes: u128,
+) -> Result<(), SolveError> {
     let scalars = (4 * nodes as u128) + memory.reals as u128;
-    let bytes = scalars * 8 + memory.indices as u128 * 8 + memory.flags as u128;
-    if bytes > u128::from(MAX_SOLVER_BYTES) {
+    let solver = scalars * 8 + memory.indices as u128 * 8 + memory.flags as u128;
+    let bytes = solver + extra_bytes;
+    let gib = f64::from(1u32 << 30);
+    let limit_gib = case.solver.memory_limit_gib;
+    if bytes as f64 > limit_gib * gib {
         return Err(SolveError::TooLarge {
             grid,
-            needed_gib: bytes as f64 / f64::from(1u32 << 30),
-            limit_gib: MAX_SOLVER_BYTES >> 30,
+            needed_gib: bytes as f64 / gib,
+            limit_gib,
+            what: if elastic_memory(case, nodes) > 0 {
+                " with the dense elastic matrix (elastic.full)"
+            } else if extra_bytes > 0 {
+                " with the kept fields (--vtk)"
+            } else {
+                ""
+            },
         });
     }
     Ok(())
@@ -407,7 +453,7 @@ mod tests {
         let need = mg.memory();
         let bytes = need.reals as f64 * 8.0 / nodes as f64;
         assert!(bytes < 1500.0, "{bytes} bytes per node");
-        assert!(check_memory(grid, nodes, need).is_ok());
+        assert!(check_memory(&case, grid, nodes, need, 0).is_ok());
         let dense = setup::build_bearing(
             &case,
             grid,
@@ -415,18 +461,35 @@ mod tests {
             NoContact,
         )
         .unwrap();
-        let e = check_memory(grid, nodes, dense.memory()).unwrap_err();
+        let e = check_memory(&case, grid, nodes, dense.memory(), 0).unwrap_err();
         assert!(e.to_string().contains("multigrid"), "{e}");
+        // The default limit holds a 10⁶-node grid on a 24 GiB machine with room
+        // to spare; the key raises it.
+        assert!(DEFAULT_MEMORY_LIMIT_GIB < 24.0);
+        assert_eq!(case.solver.memory_limit_gib, DEFAULT_MEMORY_LIMIT_GIB);
     }
 
     #[test]
-    fn memory_guard() {
+    fn memory_guard_follows_the_case_limit() {
+        let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../fixtures/ld1-eps06.toml");
+        let mut case = Case::load(Path::new(file)).unwrap();
         let g = GridSize {
             circumferential: 8,
             axial: 3,
         };
-        assert!(check_memory(g, 24, MemReq::reals(1000)).is_ok());
-        let e = check_memory(g, 24, MemReq::reals(2 << 30)).unwrap_err();
-        assert!(e.to_string().contains("GiB"), "{e}");
+        // 2³⁰ scalars are 8 GiB: just over the default limit.
+        let need = MemReq::reals(1 << 30);
+        assert!(check_memory(&case, g, 24, MemReq::reals(1000), 0).is_ok());
+        let e = check_memory(&case, g, 24, need, 0).unwrap_err();
+        assert!(
+            e.to_string().contains("solver.memory_limit_gib = 8 GiB"),
+            "{e}"
+        );
+        assert!(check_memory(&case, g, 24, MemReq::reals(1000), 9 << 30).is_err());
+        case.solver.memory_limit_gib = 9.0;
+        assert!(check_memory(&case, g, 24, need, 0).is_ok());
+        case.solver.memory_limit_gib = 1e-4;
+        assert!(check_memory(&case, g, 24, MemReq::reals(1000), 0).is_ok());
+        assert!(check_memory(&case, g, 24, MemReq::reals(1 << 20), 0).is_err());
     }
 }

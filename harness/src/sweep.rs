@@ -180,9 +180,11 @@ pub fn sweep(
     dir: &Path,
     plots: bool,
 ) -> Result<SweepResult, Error> {
-    let text = std::fs::read_to_string(file).map_err(|source| Error::Read {
-        file: file.to_path_buf(),
-        source,
+    let text = crate::input::read_text(file, crate::input::CASE_FILE_LIMIT).map_err(|source| {
+        Error::Read {
+            file: file.to_path_buf(),
+            source,
+        }
     })?;
     let case_dir = file.parent().unwrap_or_else(|| Path::new(""));
     let all = points(sets);
@@ -219,26 +221,38 @@ pub fn sweep(
             source: std::io::Error::other(e.to_string()),
         })?;
     let outputs = Outputs { plots, vtk: false };
-    let results: Vec<Result<(usize, String, f64, serde_json::Value), Error>> = pool.install(|| {
+    let results: Vec<Result<PointRun, Error>> = pool.install(|| {
         mine.par_iter()
             .zip(cases.par_iter())
             .map(|(p, (case, label))| {
                 let point_dir = dir.join(format!("point-{:03}", p.number));
-                let ran = run_case(case, file, &point_dir, outputs)?;
+                let context = format!(" (sweep point {})", p.number);
+                let ran = run_case(case, file, &point_dir, outputs, &context)?;
                 let wall = ran.summary["wall_time_s"].as_f64().unwrap_or(f64::NAN);
-                Ok((p.number, label.clone(), wall, ran.summary))
+                Ok((p.number, label.clone(), wall, ran.summary, ran.stopped))
             })
             .collect()
     });
-    let results = results.into_iter().collect::<Result<Vec<_>, _>>()?;
-    let keys: Vec<&str> = sets.iter().map(|s| s.key.as_str()).collect();
+    let mut results = results.into_iter().collect::<Result<Vec<_>, _>>()?;
+    // The swept keys, then the run's status (`ok`, `failed`, `interrupted`).
+    let keys: Vec<&str> = sets
+        .iter()
+        .map(|s| s.key.as_str())
+        .chain(["status"])
+        .collect();
     let mut points = Vec::with_capacity(results.len());
-    for ((number, _, _, summary), p) in results.iter().zip(&mine) {
+    for ((number, _, _, summary, _), p) in results.iter().zip(&mine) {
         let leaves = numeric_leaves(summary).map_err(|e| Error::Write {
             path: dir.join("sweep.csv"),
             source: e.into(),
         })?;
-        let values = p.values.iter().map(|(_, v)| v.clone()).collect();
+        let status = summary["status"].as_str().unwrap_or_default().to_owned();
+        let values = p
+            .values
+            .iter()
+            .map(|(_, v)| v.clone())
+            .chain([status])
+            .collect();
         points.push((*number, values, leaves));
     }
     let (header, rows) = figure_table(&keys, points);
@@ -246,12 +260,23 @@ pub fn sweep(
     let csv = dir.join("sweep.csv");
     write_rows(&csv, &header, &rows)?;
     let plots = crate::plots::write_sweep_plots(&dir.join("plots"), &header, &rows, keys.len())?;
+    // A point that stopped early fails the sweep, after the table of all points is written.
+    if let Some(stopped) = results.iter_mut().find_map(|r| r.4.take()) {
+        return Err(stopped);
+    }
     Ok(SweepResult {
         csv,
         plots,
-        runs: results.into_iter().map(|(n, l, w, _)| (n, l, w)).collect(),
+        runs: results
+            .into_iter()
+            .map(|(n, l, w, _, _)| (n, l, w))
+            .collect(),
     })
 }
+
+/// One point's run: its number, label, wall time (s), `summary.json`, and
+/// why it stopped early.
+type PointRun = (usize, String, f64, serde_json::Value, Option<Error>);
 
 /// One point's row before formatting: its number, swept values as written,
 /// and the numeric leaves of its summary.
@@ -322,10 +347,13 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<PathBuf, Error> {
     let mut rows: Vec<Vec<String>> = Vec::new();
     for dir in dirs {
         let path = dir.join("sweep.csv");
-        let text = std::fs::read_to_string(&path).map_err(|source| Error::Read {
-            file: path.clone(),
-            source,
-        })?;
+        let text =
+            crate::input::read_text(&path, crate::input::DATA_FILE_LIMIT).map_err(|source| {
+                Error::Read {
+                    file: path.clone(),
+                    source,
+                }
+            })?;
         let mut reader = csv::Reader::from_reader(text.as_bytes());
         let h: Vec<String> = reader
             .headers()

@@ -66,9 +66,11 @@ pub struct Verification {
 /// Reads `dir/references.csv`.
 fn read_references(dir: &Path) -> Result<Vec<Check>, Error> {
     let path = dir.join("references.csv");
-    let text = std::fs::read_to_string(&path).map_err(|source| Error::Read {
-        file: path.clone(),
-        source,
+    let text = crate::input::read_text(&path, crate::input::DATA_FILE_LIMIT).map_err(|source| {
+        Error::Read {
+            file: path.clone(),
+            source,
+        }
     })?;
     let bad = |line: usize, message: String| Error::Invalid {
         file: path.clone(),
@@ -150,7 +152,9 @@ pub fn verify(dir: &Path, out: &Path) -> Result<Verification, Error> {
                     plots: false,
                     vtk: false,
                 },
+                "",
             )
+            .and_then(|mut ran| ran.stopped.take().map_or(Ok(ran), Err))
         });
         for check in checks.iter_mut().filter(|c| &c.case == name) {
             match &result {
@@ -168,10 +172,7 @@ pub fn verify(dir: &Path, out: &Path) -> Result<Verification, Error> {
     }
     crate::report::create_dir(out)?;
     let report = out.join("verification.md");
-    std::fs::write(&report, markdown(&checks)).map_err(|source| Error::Write {
-        path: report.clone(),
-        source,
-    })?;
+    crate::atomic::write_bytes(&report, markdown(&checks).as_bytes())?;
     let plots = crate::plots::write_verification_plots(&out.join("plots"), &checks)?;
     Ok(Verification {
         checks,

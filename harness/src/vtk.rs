@@ -14,7 +14,6 @@
 //! `fields.vts`. The `.pvd` collection is four lines of XML that vtkio does
 //! not model, so it is written here.
 
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 use vtkio::model::{
@@ -104,14 +103,13 @@ impl Surface<'_> {
         }
     }
 
-    /// Writes the grid with `fields` to `path`.
+    /// Writes the grid with `fields` to `path` (atomically, [`crate::atomic`]).
     fn write(&self, path: &Path, title: &str, fields: &[(&str, &[f64])]) -> Result<(), Error> {
-        self.grid(title, fields)
-            .export(path)
-            .map_err(|e| Error::Write {
-                path: path.to_path_buf(),
-                source: std::io::Error::other(e.to_string()),
-            })
+        let vtk = self.grid(title, fields);
+        crate::atomic::replace(path, |tmp| {
+            vtk.export(tmp)
+                .map_err(|e| std::io::Error::other(e.to_string()))
+        })
     }
 }
 
@@ -156,12 +154,7 @@ pub fn write_cycle_vtk(
     }
     collection.push_str("</Collection>\n</VTKFile>\n");
     let pvd = dir.join("fields.pvd");
-    std::fs::File::create(&pvd)
-        .and_then(|mut f| f.write_all(collection.as_bytes()))
-        .map_err(|source| Error::Write {
-            path: pvd.clone(),
-            source,
-        })?;
+    crate::atomic::write_bytes(&pvd, collection.as_bytes())?;
     let mean = dir.join("cycle_mean.vts");
     surface.write(&mean, "bigend cycle averages", means)?;
     Ok(vec![pvd, mean, steps])

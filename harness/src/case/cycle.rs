@@ -487,7 +487,7 @@ fn read_csv(
     columns: &[&str],
     optional: Option<&str>,
 ) -> Result<Table, CaseIssue> {
-    let text = std::fs::read_to_string(file)
+    let text = crate::input::read_text(file, crate::input::DATA_FILE_LIMIT)
         .map_err(|e| CaseIssue::new(key, format!("{}: cannot read: {e}", file.display())))?;
     read_table(&text, columns, optional).map_err(|e| CaseIssue::new(key, e.in_file(file)))
 }

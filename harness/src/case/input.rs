@@ -127,6 +127,8 @@ pub struct SolverInput {
     pub couette: CouetteScheme,
     /// Linear solver of the complementarity Newton (`solver.linear`).
     pub linear: Linear,
+    /// Largest memory a run may allocate, GiB (`solver.memory_limit_gib`).
+    pub memory_limit_gib: f64,
 }
 
 impl Default for SolverInput {
@@ -139,6 +141,7 @@ impl Default for SolverInput {
             elastic_tolerance: k.elastic_tolerance,
             couette: k.couette,
             linear: Linear::default(),
+            memory_limit_gib: crate::solve::DEFAULT_MEMORY_LIMIT_GIB,
         }
     }
 }

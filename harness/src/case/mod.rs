@@ -116,10 +116,13 @@ impl Case {
     /// # Errors
     /// As [`Case::load`].
     pub fn load_for(path: &Path, also: &[Plugin]) -> Result<Self, Error> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
-            file: path.to_path_buf(),
-            source,
-        })?;
+        let text =
+            crate::input::read_text(path, crate::input::CASE_FILE_LIMIT).map_err(|source| {
+                Error::Read {
+                    file: path.to_path_buf(),
+                    source,
+                }
+            })?;
         let dir = path.parent().unwrap_or_else(|| Path::new(""));
         Self::from_toml_in_for(&text, dir, also).map_err(|issue| Error::invalid(path, issue))
     }

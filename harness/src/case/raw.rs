@@ -176,6 +176,7 @@ pub(super) struct RawSolver {
     pub(super) elastic_tolerance: Option<f64>,
     pub(super) couette: Option<String>,
     pub(super) linear: Option<String>,
+    pub(super) memory_limit_gib: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -140,6 +140,7 @@ fn every_key_is_documented() {
         "solver.max_iterations",
         "solver.load_tolerance",
         "solver.couette",
+        "solver.memory_limit_gib",
         "steady.speed_rpm",
         "steady.eccentricity_ratio",
         "steady.eccentricity_angle_deg",

@@ -118,6 +118,9 @@ pub(super) fn validate(raw: RawCase, also: &[Plugin], dir: &Path) -> Result<Case
         if let Some(t) = s.elastic_tolerance {
             solver.elastic_tolerance = positive("solver.elastic_tolerance", t)?;
         }
+        if let Some(gib) = s.memory_limit_gib {
+            solver.memory_limit_gib = positive("solver.memory_limit_gib", gib)?;
+        }
         if let Some(name) = s.couette {
             solver.couette = parse_couette(&name)
                 .map_err(|message| CaseIssue::new("solver.couette", message))?;

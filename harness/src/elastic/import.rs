@@ -394,7 +394,7 @@ impl InertiaDisplacements {
 
 /// Reads a whole text file.
 pub(crate) fn read_text(path: &Path, file: &str) -> Result<String, ElasticDataError> {
-    std::fs::read_to_string(path)
+    crate::input::read_text(path, crate::input::DATA_FILE_LIMIT)
         .map_err(|e| ElasticDataError::file(file, format!("cannot read the file: {e}")))
 }
 

@@ -44,7 +44,8 @@ pub(crate) trait Figure {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult<DB>;
 }
 
-/// Writes `figure` as `dir/stem.png` and `dir/stem.svg`.
+/// Writes `figure` as `dir/stem.png` and `dir/stem.svg` (each atomically,
+/// [`crate::atomic`]).
 ///
 /// # Errors
 /// [`Error::Write`] naming the file.
@@ -52,23 +53,24 @@ pub(crate) fn render<F: Figure>(figure: &F, dir: &Path, stem: &str) -> Result<[P
     register_font();
     let png = dir.join(format!("{stem}.png"));
     let svg = dir.join(format!("{stem}.svg"));
-    let fail = |path: &Path, e: String| Error::Write {
-        path: path.to_path_buf(),
-        source: std::io::Error::other(e),
-    };
-    {
-        let root = BitMapBackend::new(&png, figure.size()).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| fail(&png, e.to_string()))?;
-        figure.draw(&root).map_err(|e| fail(&png, e.to_string()))?;
-        root.present().map_err(|e| fail(&png, e.to_string()))?;
-    }
-    {
-        let root = SVGBackend::new(&svg, figure.size()).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| fail(&svg, e.to_string()))?;
-        figure.draw(&root).map_err(|e| fail(&svg, e.to_string()))?;
-        root.present().map_err(|e| fail(&svg, e.to_string()))?;
-    }
+    crate::atomic::replace(&png, |tmp| {
+        let root = BitMapBackend::new(tmp, figure.size()).into_drawing_area();
+        root.fill(&WHITE).map_err(drawing)?;
+        figure.draw(&root).map_err(drawing)?;
+        root.present().map_err(drawing)
+    })?;
+    crate::atomic::replace(&svg, |tmp| {
+        let root = SVGBackend::new(tmp, figure.size()).into_drawing_area();
+        root.fill(&WHITE).map_err(drawing)?;
+        figure.draw(&root).map_err(drawing)?;
+        root.present().map_err(drawing)
+    })?;
     Ok([png, svg])
+}
+
+/// A drawing error as an I/O error of the file drawn.
+fn drawing(e: impl core::fmt::Display) -> std::io::Error {
+    std::io::Error::other(e.to_string())
 }
 
 /// The range `[min, max]` of `values` widened by `margin` of its span (and

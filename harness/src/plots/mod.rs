@@ -338,7 +338,8 @@ pub fn write_steady_plots(
 }
 
 /// Writes one plot per figure column of a sweep table (`header`, `rows`;
-/// column 0 the point, then `keys` swept keys) against the first swept key,
+/// column 0 the point, then `keys` columns that are not figures: the swept
+/// keys and the status) against the first swept key,
 /// when its values are numbers; into `dir`.
 ///
 /// # Errors
