@@ -88,6 +88,30 @@ pub struct CycleRow {
     pub max_deflection_m: f64,
 }
 
+impl CycleRow {
+    /// The column names of `timeseries.csv`: the fields, in order.
+    pub const COLUMNS: [&'static str; 18] = [
+        "crank_deg",
+        "wx_n",
+        "wy_n",
+        "ex_m",
+        "ey_m",
+        "eccentricity_ratio",
+        "min_film_m",
+        "min_film_angle_deg",
+        "max_pressure_pa",
+        "max_pressure_angle_deg",
+        "max_asperity_pressure_pa",
+        "asperity_load_share",
+        "friction_power_w",
+        "side_flow_m3s",
+        "supply_flow_m3s",
+        "cavitated_fraction",
+        "newton_iterations",
+        "max_deflection_m",
+    ];
+}
+
 /// Cycle-averaged pressure maps on the film grid (last cycle), Pa.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PressureMaps {

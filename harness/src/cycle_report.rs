@@ -314,13 +314,19 @@ impl CycleSummary {
     }
 }
 
-/// Writes `timeseries.csv` (the last cycle) to `dir`.
+/// Writes `timeseries.csv` (the last cycle, or its steps up to a stop) to `dir`.
 ///
 /// # Errors
 /// [`Error::Write`].
 pub fn write_timeseries(dir: &Path, rows: &[CycleRow]) -> Result<PathBuf, Error> {
     let path = dir.join("timeseries.csv");
-    write_csv(&path, |w| rows.iter().try_for_each(|r| w.serialize(r)))?;
+    write_csv(&path, |w| {
+        if rows.is_empty() {
+            // A run that stopped before its first step: the header alone.
+            return w.write_record(CycleRow::COLUMNS);
+        }
+        rows.iter().try_for_each(|r| w.serialize(r))
+    })?;
     Ok(path)
 }
 
@@ -368,4 +374,42 @@ pub(crate) fn write_csv(
         fill(&mut w).map_err(std::io::Error::other)?;
         w.flush()
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The header written for no rows is the one the rows serialise to.
+    #[test]
+    fn timeseries_columns_are_the_row_fields() {
+        let dir = std::env::temp_dir().join(format!("bigend-ts-{}", std::process::id()));
+        let row = CycleRow {
+            crank_deg: 4.0,
+            wx_n: 0.0,
+            wy_n: 0.0,
+            ex_m: 0.0,
+            ey_m: 0.0,
+            eccentricity_ratio: 0.0,
+            min_film_m: 0.0,
+            min_film_angle_deg: 0.0,
+            max_pressure_pa: 0.0,
+            max_pressure_angle_deg: 0.0,
+            max_asperity_pressure_pa: 0.0,
+            asperity_load_share: 0.0,
+            friction_power_w: 0.0,
+            side_flow_m3s: 0.0,
+            supply_flow_m3s: 0.0,
+            cavitated_fraction: 0.0,
+            newton_iterations: 0,
+            max_deflection_m: 0.0,
+        };
+        let header = |rows: &[CycleRow]| {
+            let text = std::fs::read_to_string(write_timeseries(&dir, rows).unwrap()).unwrap();
+            text.lines().next().unwrap().to_owned()
+        };
+        assert_eq!(header(&[]), header(&[row]));
+        assert_eq!(header(&[]), CycleRow::COLUMNS.join(","));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

@@ -18,6 +18,8 @@ mod elastic;
 mod plots;
 #[path = "cli/reformation.rs"]
 mod reformation;
+#[path = "cli/robustness.rs"]
+mod robustness;
 #[path = "cli/runs.rs"]
 mod runs;
 #[path = "cli/sweep.rs"]

@@ -221,7 +221,8 @@ fn steady_table_in_a_cycle_case() {
 /// A step that cannot converge (one Newton iteration allowed) is halved
 /// `cycle.max_step_halvings` times, then the run stops with one error line
 /// naming the case key, the crank angle, the cycle, the iterations and the
-/// residual, and writes no results.
+/// residual. It failed at the first step: the summary says so, with no
+/// figures, the time series has its header only, and there are no plots.
 #[test]
 fn failed_step_names_the_crank_angle() {
     let dir = TempDir::new("cycle-fail");
@@ -232,14 +233,32 @@ fn failed_step_names_the_crank_angle() {
     let file_s = file.display().to_string();
     let out_dir = dir.path().join("out");
     let out = bigend_to(&["run", &file_s], &out_dir);
-    let line = check_error(
-        &out,
-        &file_s,
-        "cycle at crank angle 4.000° (cycle 1): ",
-        "did not converge in",
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    let line = stderr.trim_end();
+    assert!(
+        line.starts_with(&format!(
+            "error: {file_s}: cycle at crank angle 4.000° (cycle 1): "
+        )),
+        "{line}"
     );
+    assert!(line.contains("did not converge in"), "{line}");
     assert!(line.contains("(residual "), "{line}");
-    assert!(!out_dir.join("summary.json").exists());
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["status"], "failed");
+    assert_eq!(summary["stopped_at_crank_deg"], 4.0);
+    assert_eq!(summary["steps_completed"], 0);
+    assert!(summary["min_film_m"].is_null(), "no figure without a step");
+    let series = std::fs::read_to_string(out_dir.join("timeseries.csv")).unwrap();
+    assert_eq!(series.lines().count(), 1, "the header only");
+    assert!(!out_dir.join("moft.png").exists());
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("none: no step of the last cycle was committed"),
+        "{stdout}"
+    );
 }
 
 /// `bigend compare` runs cycle cases: both formulations on the coarse case
