@@ -25,7 +25,7 @@
 //!
 //! The compared quantities are the numeric leaves of `summary.json`, in its
 //! order, named by their JSON path (`load_vector_n[0]`,
-//! `max_pressure_at.theta_deg`): the [`Summary`] struct is the only field
+//! `max_pressure_at.theta_deg`): the [`Summary`](crate::report::Summary) struct is the only field
 //! list. The leaves in [`COST_KEYS`] (wall time, iteration counts) measure the
 //! cost of a run rather than its result; they are listed per run, without
 //! differences.
@@ -1087,7 +1087,7 @@ mod tests {
             + "[elastic]\nmodel = \"winkler\"\nliner_thickness = 1e-3\nliner_modulus = 1e9\n";
         let case = Case::from_toml(&text).unwrap();
         let outcome = crate::solve::solve_steady(&case, case.grid).unwrap();
-        let summary = Summary::new(&case, Path::new("c.toml"), &outcome);
+        let summary = crate::report::Summary::new(&case, Path::new("c.toml"), &outcome);
         let leaves = numeric_leaves(&summary).unwrap();
         // The cycle summary's keys, from an (empty) outcome.
         let cycle = crate::cycle::CycleOutcome {

@@ -70,6 +70,7 @@ max_iterations = 50
 load_tolerance = 1e-8
 couette = "upwind"
 linear = "multigrid"
+memory_limit_gib = 20
 [steady]
 speed_rpm = -2000
 load_n = [0.0, 1500]
@@ -101,6 +102,7 @@ angle_deg = 270
             elastic_tolerance: 1e-8,
             couette: CouetteScheme::Upwind,
             linear: Linear::Multigrid,
+            memory_limit_gib: 20.0,
         }
     );
     assert_eq!(
