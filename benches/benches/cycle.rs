@@ -132,7 +132,11 @@ fn one_cycle_case(entry: &Entry) -> Case {
 
 /// One cycle of `case` from the centred, flooded start.
 fn run(case: &Case, file: &Path) -> CycleOutcome {
-    run_cycle(case, file, case.grid, "", false).expect("the cycle runs")
+    let outcome = run_cycle(case, file, case.grid, "", false).expect("the cycle starts");
+    if let Some(e) = outcome.stop_error(file, "") {
+        panic!("the cycle stopped: {e}");
+    }
+    outcome
 }
 
 fn benches(c: &mut Criterion) {

@@ -7,7 +7,7 @@
 //! The `bigend` command installs the handler ([`install`]); a library
 //! caller that does not never sees [`requested`] turn true.
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use core::sync::atomic::{AtomicBool, Ordering};
 
 /// Whether a stop was requested.
 static REQUESTED: AtomicBool = AtomicBool::new(false);

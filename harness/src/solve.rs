@@ -74,9 +74,8 @@ pub enum SolveError {
         needed_gib: f64,
         /// The limit, GiB.
         limit_gib: f64,
-        /// What needs it beyond the solver (empty, or starting with a space:
-        /// `" with the dense elastic matrix"`).
-        what: &'static str,
+        /// What needs it beyond the solver.
+        what: MemoryUse,
     },
     /// The case has no `[surface]` data for its asperity model.
     #[error(transparent)]
@@ -103,6 +102,28 @@ impl SolveError {
             Self::Input { key, .. } => Some(key),
             _ => None,
         }
+    }
+}
+
+/// What a run needs memory for beyond the solver, for the message of
+/// [`SolveError::TooLarge`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MemoryUse {
+    /// The solver alone.
+    Solver,
+    /// The dense elastic matrix (`elastic.full`).
+    DenseCompliance,
+    /// The fields of every step kept for `--vtk`.
+    Frames,
+}
+
+impl core::fmt::Display for MemoryUse {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(match self {
+            Self::Solver => "",
+            Self::DenseCompliance => " with the dense elastic matrix (elastic.full)",
+            Self::Frames => " with the kept fields (--vtk)",
+        })
     }
 }
 
@@ -382,11 +403,11 @@ pub(crate) fn check_memory(
             needed_gib: bytes as f64 / gib,
             limit_gib,
             what: if elastic_memory(case, nodes) > 0 {
-                " with the dense elastic matrix (elastic.full)"
+                MemoryUse::DenseCompliance
             } else if extra_bytes > 0 {
-                " with the kept fields (--vtk)"
+                MemoryUse::Frames
             } else {
-                ""
+                MemoryUse::Solver
             },
         });
     }
@@ -465,7 +486,7 @@ mod tests {
         assert!(e.to_string().contains("multigrid"), "{e}");
         // The default limit holds a 10⁶-node grid on a 24 GiB machine with room
         // to spare; the key raises it.
-        assert!(DEFAULT_MEMORY_LIMIT_GIB < 24.0);
+        const { assert!(DEFAULT_MEMORY_LIMIT_GIB < 24.0) };
         assert_eq!(case.solver.memory_limit_gib, DEFAULT_MEMORY_LIMIT_GIB);
     }
 

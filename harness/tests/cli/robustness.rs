@@ -5,7 +5,8 @@
 //! input size limits refuse a run before it starts.
 
 use std::path::Path;
-use std::time::{Duration, Instant};
+use core::time::Duration;
+use std::time::Instant;
 
 use serde_json::Value;
 
