@@ -5,9 +5,9 @@
 //! the previous file (or none) and at most a hidden temporary file
 //! (`.NAME.tmp-PID-K.EXT`), never a truncated file under the real name.
 
+use core::sync::atomic::{AtomicU64, Ordering};
 use std::io::{self, Write as _};
 use std::path::{Path, PathBuf};
-use core::sync::atomic::{AtomicU64, Ordering};
 
 use crate::error::Error;
 

@@ -5,8 +5,11 @@
 //! and `ω_rel` from the case ([`CycleInput::load_at`]), the crankpin holes
 //! moved to `θ_h0 + φ + β(φ)`, `Δt = Δφ/ω`, and one implicit step of film,
 //! contact and load balance. A step that fails is retried as two half steps,
-//! down to `cycle.max_step_halvings` levels; then the run stops with an error
-//! naming the crank angle, the iterations and the residual.
+//! down to `cycle.max_step_halvings` levels; then the run stops, and so it
+//! does after the step it is solving when Ctrl-C is pressed
+//! ([`crate::interrupt`]): the outcome keeps the steps of the last cycle so
+//! far and says how it ended ([`Ending`]; [`CycleOutcome::stop_error`] names
+//! the crank angle, the iterations and the residual).
 //!
 //! The run starts with the journal at the bore centre and a flooded film
 //! and repeats cycles until the largest change of the journal position at

@@ -4,8 +4,8 @@
 //! under `sweep --jobs 1` and `--jobs 2` and under `compare`; memory and
 //! input size limits refuse a run before it starts.
 
-use std::path::Path;
 use core::time::Duration;
+use std::path::Path;
 use std::time::Instant;
 
 use serde_json::Value;
