@@ -67,10 +67,11 @@ fn check_partial(dir: &Path, status: &str, crank_deg: f64, cycle: u64, steps: us
         .iter()
         .map(|r| r.split(',').nth(6).unwrap().parse::<f64>().unwrap())
         .fold(f64::INFINITY, f64::min);
-    assert_eq!(
-        s["min_film_m"].as_f64(),
-        Some(min_film),
-        "MOFT of the rows run"
+    // serde_json parses floats to within an ulp, not always exactly.
+    let moft = s["min_film_m"].as_f64().unwrap();
+    assert!(
+        (moft - min_film).abs() <= 1e-15 * min_film,
+        "MOFT {moft} of the rows run: {min_film}"
     );
     let maps = std::fs::read_to_string(dir.join("pressure_mean.csv")).unwrap();
     assert_eq!(maps.lines().count(), 1 + 48 * 9, "a row per node");
