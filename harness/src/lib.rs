@@ -28,6 +28,7 @@
 pub mod case;
 pub mod cli;
 pub mod compare;
+mod csv_line;
 pub mod cycle;
 pub mod cycle_report;
 pub mod damage;

@@ -312,6 +312,8 @@ pub fn kernel_key(err: &KernelError, case: &Case) -> String {
         KernelError::CapacityExceeded { .. } => "supply".into(),
         KernelError::BufferTooSmall { .. } => "grid".into(),
         KernelError::Linear(_) => "solver".into(),
+        // The operating point's loads or speeds drove a result out of range.
+        KernelError::NotFinite { .. } => table.into(),
     }
 }
 

@@ -167,6 +167,13 @@ pub enum KernelError {
     },
     /// The linear solver failed.
     Linear(LinalgError),
+    /// A converged solution's integral is not a finite number: the inputs
+    /// put it beyond the floating-point range (a load or friction power
+    /// overflowing), so no result is returned.
+    NotFinite {
+        /// The first output that is not finite (`"load"`, `"friction power"`, …).
+        quantity: &'static str,
+    },
 }
 
 impl From<LinalgError> for KernelError {
@@ -200,6 +207,10 @@ impl fmt::Display for KernelError {
                 )
             }
             Self::Linear(e) => write!(f, "linear solver: {e}"),
+            Self::NotFinite { quantity } => write!(
+                f,
+                "the {quantity} of the solution is not a finite number (inputs far outside a bearing's range)"
+            ),
         }
     }
 }

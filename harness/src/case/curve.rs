@@ -15,6 +15,7 @@ use core::fmt;
 use std::path::Path;
 
 use super::issue::fmt_number;
+use crate::csv_line::line_of;
 
 /// Length of the four-stroke cycle, degrees of crank angle.
 pub const CYCLE_DEG: f64 = 720.0;
@@ -234,23 +235,10 @@ pub fn read_table(
                 "empty file (expected the header {expected})"
             )));
         }
-        Some(r) => r.map_err(|e| csv_issue(&e))?,
+        Some(r) => r.map_err(|e| csv_issue(text, &e))?,
     };
-    let line_of = |r: &csv::StringRecord| {
-        // From the byte offset (the reader's own line count skips blank
-        // lines), past the blank lines the record's offset may include.
-        r.position().map_or(0, |p| {
-            let bytes = text.as_bytes();
-            let mut at = usize::try_from(p.byte())
-                .unwrap_or(usize::MAX)
-                .min(bytes.len());
-            while at < bytes.len() && matches!(bytes[at], b'\n' | b'\r') {
-                at += 1;
-            }
-            bytes[..at].iter().filter(|&&b| b == b'\n').count() as u64 + 1
-        })
-    };
-    let header_line = line_of(&header);
+    let record_line = |r: &csv::StringRecord| r.position().map_or(0, |p| line_of(text, p));
+    let header_line = record_line(&header);
     let names: Vec<&str> = header.iter().collect();
     let with_optional = matches!(optional,
         Some(o) if names.len() == columns.len() + 1 && names.last() == Some(&o));
@@ -266,8 +254,8 @@ pub fn read_table(
     let mut rows = Vec::new();
     let mut lines = Vec::new();
     for record in records {
-        let record = record.map_err(|e| csv_issue(&e))?;
-        let line = line_of(&record);
+        let record = record.map_err(|e| csv_issue(text, &e))?;
+        let line = record_line(&record);
         if record.len() != width {
             return Err(CurveIssue::at(
                 line,
@@ -297,9 +285,9 @@ pub fn read_table(
     })
 }
 
-fn csv_issue(e: &csv::Error) -> CurveIssue {
+fn csv_issue(text: &str, e: &csv::Error) -> CurveIssue {
     match e.position() {
-        Some(p) => CurveIssue::at(p.line(), format!("invalid CSV: {e}")),
+        Some(p) => CurveIssue::at(line_of(text, p), format!("invalid CSV: {e}")),
         None => CurveIssue::whole(format!("invalid CSV: {e}")),
     }
 }

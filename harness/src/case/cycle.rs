@@ -10,6 +10,7 @@ pub use bigend_kernel::stepper::Integrator;
 
 use super::checks::{count, non_negative, positive, required};
 use super::curve::{CYCLE_DEG, CurveIssue, CycleCurve, Table, read_table};
+use super::files::DataFiles;
 use super::issue::{CaseIssue, fmt_number};
 use super::plugins::parse_choice;
 use super::raw::{RawCycle, RawEngine, RawLoad};
@@ -241,13 +242,14 @@ impl CycleInput {
 
 /// Validates the cycle tables; `crankpin_hole` is the index of the first
 /// crankpin-hole supply, if any (it needs the crank radius and rod length);
-/// CSV paths are resolved against `dir`.
+/// CSV paths are resolved against `dir` and read from `files`.
 pub(super) fn validate_cycle(
     engine: Option<RawEngine>,
     load: Option<RawLoad>,
     cycle: Option<RawCycle>,
     crankpin_hole: Option<usize>,
     dir: &Path,
+    files: &dyn DataFiles,
 ) -> Result<CycleInput, CaseIssue> {
     let for_cycle = |t: &str| CaseIssue::new(t, "missing required table (case.kind = \"cycle\")");
     let engine = engine.ok_or_else(|| for_cycle("engine"))?;
@@ -293,7 +295,7 @@ pub(super) fn validate_cycle(
                 crank_speed: engine.omega(),
             };
             let file = dir.join(path);
-            let Table { rows, lines, .. } = read_csv(key, &file, &PRESSURE_COLUMNS, None)?;
+            let Table { rows, lines, .. } = read_csv(key, &file, files, &PRESSURE_COLUMNS, None)?;
             let issue = |e: CurveIssue| CaseIssue::new(key, e.in_file(&file));
             if let Some((row, &line)) = rows.iter().zip(&lines).find(|(r, _)| r[1] < 0.0) {
                 return Err(issue(CurveIssue {
@@ -319,7 +321,7 @@ pub(super) fn validate_cycle(
                 rows,
                 lines,
                 has_optional: has_omega,
-            } = read_csv(key, &file, &DIAGRAM_COLUMNS, Some(OMEGA_REL_COLUMN))?;
+            } = read_csv(key, &file, files, &DIAGRAM_COLUMNS, Some(OMEGA_REL_COLUMN))?;
             let issue = |e: CurveIssue| CaseIssue::new(key, e.in_file(&file));
             let load = CycleCurve::new(rows.iter().map(|r| (r[0], [r[1], r[2]])).collect(), &lines)
                 .map_err(issue)?;
@@ -480,14 +482,16 @@ fn validate_engine(e: RawEngine) -> Result<EngineInput, CaseIssue> {
     }
 }
 
-/// Reads and parses the CSV `file` named by `key`.
+/// Reads the CSV `file` named by `key` from `files` and parses it.
 fn read_csv(
     key: &str,
     file: &Path,
+    files: &dyn DataFiles,
     columns: &[&str],
     optional: Option<&str>,
 ) -> Result<Table, CaseIssue> {
-    let text = std::fs::read_to_string(file)
+    let text = files
+        .read(file)
         .map_err(|e| CaseIssue::new(key, format!("{}: cannot read: {e}", file.display())))?;
     read_table(&text, columns, optional).map_err(|e| CaseIssue::new(key, e.in_file(file)))
 }

@@ -71,8 +71,9 @@ impl ElasticInput {
 }
 
 /// Keys of `[elastic]` per model (besides `model`).
-fn keys_of(model: &str) -> &'static [&'static str] {
-    match model {
+fn keys_of(model: &str) -> Option<&'static [&'static str]> {
+    Some(match model {
+        "rigid" => &[],
         "winkler" => &["liner_thickness", "liner_modulus", "liner_poisson"],
         "ring" => &["modulus", "ring_thickness", "ring_width", "ring_orders"],
         "import" => &[
@@ -83,8 +84,15 @@ fn keys_of(model: &str) -> &'static [&'static str] {
             "full",
             "inertia_loads",
         ],
-        _ => &[],
-    }
+        _ => return None,
+    })
+}
+
+fn unknown_model(model: &str) -> CaseIssue {
+    CaseIssue::new(
+        "elastic.model",
+        format!("unknown model {model:?} (choose from {ELASTIC_MODELS})"),
+    )
 }
 
 /// Validates `[elastic]` of a bearing of length `length` (m); files are
@@ -98,7 +106,8 @@ pub(super) fn validate_elastic(
         return Ok(ElasticInput::Rigid);
     };
     let model = raw.model.clone().unwrap_or_else(|| "rigid".into());
-    let allowed = keys_of(&model);
+    // The model first: a key cannot be judged against an unknown model.
+    let allowed = keys_of(&model).ok_or_else(|| unknown_model(&model))?;
     for (key, given) in raw.given() {
         if given && !allowed.contains(&key) {
             return Err(CaseIssue::new(
@@ -168,11 +177,6 @@ pub(super) fn validate_elastic(
                 inertia_loads: raw.inertia_loads.map(|f| dir.join(f)),
             }
         }
-        other => {
-            return Err(CaseIssue::new(
-                "elastic.model",
-                format!("unknown model {other:?} (choose from {ELASTIC_MODELS})"),
-            ));
-        }
+        other => return Err(unknown_model(other)),
     })
 }

@@ -15,11 +15,12 @@ pub struct CaseIssue {
 }
 
 impl CaseIssue {
-    /// An issue at `key`.
+    /// An issue at `key`. Control characters (line breaks among them) that
+    /// either quotes from the input are escaped, so the issue stays one line.
     pub fn new(key: impl Into<String>, message: impl Into<String>) -> Self {
         Self {
-            key: key.into(),
-            message: message.into(),
+            key: escape_controls(key.into()),
+            message: escape_controls(message.into()),
         }
     }
 
@@ -39,6 +40,23 @@ impl fmt::Display for CaseIssue {
 }
 
 impl core::error::Error for CaseIssue {}
+
+/// `text` with its control characters escaped (`\r`, `\n`, `\u{1b}`), so
+/// that a message quoting the input stays on one line.
+pub(crate) fn escape_controls(text: String) -> String {
+    if !text.chars().any(char::is_control) {
+        return text;
+    }
+    text.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_debug().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
+}
 
 /// Formats a number the way error messages show it: shortest round-trip
 /// digits, exponent notation (two-digit exponent, `-5e-05`) outside
@@ -82,5 +100,12 @@ mod tests {
         assert_eq!(fmt_number(1.25e20), "1.25e+20");
         assert_eq!(fmt_number(f64::NAN), "nan");
         assert_eq!(fmt_number(f64::NEG_INFINITY), "-inf");
+    }
+
+    #[test]
+    fn issues_stay_on_one_line() {
+        let issue = CaseIssue::new("bearing.\"a\nb\"", "found `x\ry`");
+        assert_eq!(issue.to_string(), r#"bearing."a\nb": found `x\ry`"#);
+        assert_eq!(escape_controls("θ = 1°".into()), "θ = 1°");
     }
 }

@@ -22,6 +22,7 @@ mod curve;
 mod cycle;
 mod damage;
 mod elastic;
+mod files;
 mod input;
 mod issue;
 mod parse;
@@ -43,12 +44,13 @@ pub use cycle::{
 };
 pub use damage::{DAMAGE_LAWS, DamageInput, DamageLaw, FrettingInput};
 pub use elastic::{ELASTIC_MODELS, ElasticInput, MAX_RING_ORDER, Reduction};
+pub use files::{DataFiles, Disk, MemoryFiles};
 pub use input::{
     BearingInput, CaseKind, GridSize, MAX_AXIAL, MAX_CIRCUMFERENTIAL, Profile, SolverInput,
     SteadyInput, SteadyTarget, SupplyInput, SupplyKind, Thermal,
 };
-pub(crate) use issue::two_digit_exponent;
 pub use issue::{CaseIssue, fmt_number};
+pub(crate) use issue::{escape_controls, two_digit_exponent};
 pub use plugins::{
     AUTO_MULTIGRID_NODES, Asperity, CAVITATED_SHEAR_CHOICES, COUETTE_SCHEMES, Cavitation,
     F52_CHOICES, FlowFactorModel, Linear, Plugin, ROUGH_SURFACE_CHOICES, RoughSurfaces,
@@ -157,6 +159,21 @@ impl Case {
     /// # Errors
     /// The first problem found, with its key path.
     pub fn from_toml_in_for(text: &str, dir: &Path, also: &[Plugin]) -> Result<Self, CaseIssue> {
-        validate::validate(parse::parse(text)?, also, dir)
+        Self::from_toml_with(text, dir, also, &Disk)
+    }
+
+    /// [`Case::from_toml_in_for`] with the data files read from `files`
+    /// instead of the disk ([`MemoryFiles`]: a case validated without the
+    /// file system, as the property tests and the fuzz targets do).
+    ///
+    /// # Errors
+    /// The first problem found, with its key path.
+    pub fn from_toml_with(
+        text: &str,
+        dir: &Path,
+        also: &[Plugin],
+        files: &dyn DataFiles,
+    ) -> Result<Self, CaseIssue> {
+        validate::validate(parse::parse(text)?, also, dir, files)
     }
 }

@@ -13,6 +13,7 @@ use super::checks::{count, finite, in_range, non_negative, positive, required};
 use super::cycle::validate_cycle;
 use super::damage::validate_damage;
 use super::elastic::{ElasticInput, validate_elastic};
+use super::files::DataFiles;
 use super::input::{
     BearingInput, CaseKind, GridSize, MAX_AXIAL, MAX_CIRCUMFERENTIAL, Profile, SolverInput,
     SteadyInput, SteadyTarget, SupplyInput, SupplyKind, Thermal,
@@ -32,8 +33,14 @@ fn valid_name(name: &str) -> bool {
             .all(|c| c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-'))
 }
 
-/// Validates `raw`; the data files of a cycle case are read relative to `dir`.
-pub(super) fn validate(raw: RawCase, also: &[Plugin], dir: &Path) -> Result<Case, CaseIssue> {
+/// Validates `raw`; the data files of a cycle case are read from `files`,
+/// relative to `dir`.
+pub(super) fn validate(
+    raw: RawCase,
+    also: &[Plugin],
+    dir: &Path,
+    files: &dyn DataFiles,
+) -> Result<Case, CaseIssue> {
     let header = raw.case.ok_or_else(|| CaseIssue::missing_table("case"))?;
     let name = required("case.name", header.name)?;
     if !valid_name(&name) {
@@ -185,7 +192,7 @@ pub(super) fn validate(raw: RawCase, also: &[Plugin], dir: &Path) -> Result<Case
             let crankpin_hole = supplies
                 .iter()
                 .position(|s| matches!(s.kind, SupplyKind::CrankpinHole { .. }));
-            let cycle = validate_cycle(raw.engine, raw.load, raw.cycle, crankpin_hole, dir)?;
+            let cycle = validate_cycle(raw.engine, raw.load, raw.cycle, crankpin_hole, dir, files)?;
             (None, Some(cycle))
         }
     };

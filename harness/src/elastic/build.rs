@@ -102,7 +102,7 @@ fn fe_key(error: &ElasticDataError, nodes: &Path) -> &'static str {
     let file = match error {
         ElasticDataError::Line { file, .. } | ElasticDataError::File { file, .. } => file,
     };
-    if *file == nodes.display().to_string() {
+    if *file == crate::case::escape_controls(nodes.display().to_string()) {
         "elastic.nodes"
     } else {
         "elastic.matrix"

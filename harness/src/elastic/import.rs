@@ -44,6 +44,8 @@
 //! linear in φ, periodic over 720° ([`InertiaDisplacements::at_into`]).
 
 use super::mapping::{Interpolation, MapError, SurfacePoint};
+use crate::case::escape_controls;
+use crate::csv_line::line_of;
 use bigend_kernel::grid::Grid;
 use std::path::Path;
 
@@ -76,19 +78,21 @@ pub enum ElasticDataError {
 
 impl ElasticDataError {
     /// A problem on `line` of `file`.
+    /// (Control characters in the file name or the message, which may quote
+    /// the file, are escaped: the error stays one line.)
     pub(crate) fn line(file: &str, line: usize, message: impl Into<String>) -> Self {
         Self::Line {
-            file: file.to_owned(),
+            file: escape_controls(file.to_owned()),
             line,
-            message: message.into(),
+            message: escape_controls(message.into()),
         }
     }
 
     /// A problem with `file` as a whole.
     pub(crate) fn file(file: &str, message: impl Into<String>) -> Self {
         Self::File {
-            file: file.to_owned(),
-            message: message.into(),
+            file: escape_controls(file.to_owned()),
+            message: escape_controls(message.into()),
         }
     }
 }
@@ -444,11 +448,12 @@ pub(crate) fn csv_records(
         .trim(csv::Trim::All)
         .comment(Some(b'#'))
         .from_reader(without_bom(text).as_bytes());
+    let text = without_bom(text);
     let mut records = Vec::new();
     let mut header_seen = false;
     for result in reader.records() {
-        let record = result.map_err(|e| csv_error(&e, file))?;
-        let line = record.position().map_or(0, |p| p.line() as usize);
+        let record = result.map_err(|e| csv_error(&e, text, file))?;
+        let line = record.position().map_or(0, |p| line_of(text, p) as usize);
         if !header_seen {
             let matches = record.len() == header.len()
                 && record
@@ -495,13 +500,13 @@ fn without_bom(text: &str) -> &str {
 }
 
 /// A CSV reader error as one line.
-fn csv_error(error: &csv::Error, file: &str) -> ElasticDataError {
+fn csv_error(error: &csv::Error, text: &str, file: &str) -> ElasticDataError {
     let message = match error.kind() {
         csv::ErrorKind::Utf8 { .. } => "not valid UTF-8".to_owned(),
         _ => error.to_string(),
     };
     match error.position() {
-        Some(p) => ElasticDataError::line(file, p.line() as usize, message),
+        Some(p) => ElasticDataError::line(file, line_of(text, p) as usize, message),
         None => ElasticDataError::file(file, message),
     }
 }

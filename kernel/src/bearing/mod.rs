@@ -550,6 +550,9 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
             setup.asperity_pressure(),
             balance.film,
         );
+        if let Some(quantity) = solution.non_finite() {
+            return Err(KernelError::NotFinite { quantity });
+        }
         Ok(Equilibrium { solution, balance })
     }
 

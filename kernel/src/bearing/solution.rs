@@ -90,6 +90,55 @@ pub struct SteadySolution<T> {
     pub film: FilmReport<T>,
 }
 
+impl<T: Real> SteadySolution<T> {
+    /// The name of the first output that is not a finite number, if any.
+    pub fn non_finite(&self) -> Option<&'static str> {
+        let outputs: [(&'static str, &[T]); 19] = [
+            ("displacement", &self.displacement),
+            ("eccentricity ratio", &[self.eccentricity_ratio]),
+            ("load", &[self.load[0], self.load[1], self.load_magnitude]),
+            ("film load", &self.film_load),
+            ("asperity load", &self.asperity_load),
+            ("attitude angle", &[self.attitude_angle]),
+            ("Sommerfeld number", &[self.sommerfeld]),
+            ("maximum pressure", &[self.max_pressure]),
+            ("maximum asperity pressure", &[self.max_asperity_pressure]),
+            ("contact area", &[self.contact_area_fraction]),
+            ("minimum film", &[self.min_film]),
+            (
+                "friction force",
+                &[
+                    self.friction_force,
+                    self.fluid_friction_force,
+                    self.asperity_friction_force,
+                ],
+            ),
+            ("friction power", &[self.friction_power]),
+            ("side flow", &[self.side_flow]),
+            ("supply flow", &[self.supply_flow, self.inlet_flow]),
+            ("cavitated area", &[self.cavitated_fraction]),
+            ("liquid volume", &[self.liquid_volume]),
+            ("clearance", &[self.clearance]),
+            (
+                "film residual",
+                &[self.film.mass_residual, self.film.complementarity_residual],
+            ),
+        ];
+        let places = [
+            self.max_pressure_at,
+            self.max_asperity_pressure_at,
+            self.min_film_at,
+        ];
+        if places.iter().flatten().any(|x| !x.is_finite()) {
+            return Some("position of an extreme");
+        }
+        outputs
+            .iter()
+            .find(|(_, x)| x.iter().any(|x| !x.is_finite()))
+            .map(|(name, _)| *name)
+    }
+}
+
 impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
     #[allow(clippy::too_many_arguments)]
     pub(super) fn integrate(

@@ -1,0 +1,100 @@
+//! Every input the fuzz targets (`fuzz/`, `docs/robustness.md`) or the
+//! properties found that broke a promise, reduced to a named test.
+
+use bigend_formulations::Complementarity;
+use bigend_harness::case::Case;
+use bigend_harness::elastic::bore_shape::parse_bore_shape;
+use bigend_harness::elastic::import::FeCompliance;
+use bigend_kernel::KernelError;
+use bigend_kernel::bearing::{Bearing, BearingSpec, OperatingPoint, SupplySpec};
+use bigend_kernel::film::SolverSettings;
+use bigend_kernel::gap::{BoreProfile, Clearance};
+use bigend_kernel::grid::{AxialBoundary, Grid};
+use bigend_kernel::models::NoContact;
+use bigend_kernel::workspace::Workspace;
+
+/// `kernel_steady` crash-3de56896: a converged film of a bearing whose
+/// pressure scale `μ ω (R/c)²` is near the top of the `f64` range
+/// integrated to an infinite load and friction power, returned as a
+/// solution. It is now `KernelError::NotFinite`.
+#[test]
+fn a_solution_beyond_the_float_range_is_a_typed_error() {
+    let spec = BearingSpec {
+        diameter: 0.05,
+        length: 0.025,
+        clearance: Clearance::fixed(50e-6),
+        profile: BoreProfile::default(),
+        viscosity: 1e300,
+        ambient_pressure: 0.0,
+    };
+    let groove = [SupplySpec::AxialGroove {
+        angle: core::f64::consts::PI,
+        pressure: 0.0,
+    }];
+    let b = Bearing::new(
+        spec,
+        16,
+        5,
+        AxialBoundary::Ambient,
+        &groove,
+        SolverSettings::default(),
+        Complementarity::new(),
+        NoContact,
+    )
+    .expect("a valid bearing");
+    let mut ws = Workspace::new(&b);
+    let (mut state, mut memory) = ws.split();
+    let result = b.solve_position(
+        &OperatingPoint::steady(314.0),
+        [25e-6, 0.0],
+        &mut state,
+        &mut memory,
+    );
+    assert!(
+        matches!(result, Err(KernelError::NotFinite { .. })),
+        "{result:?}"
+    );
+}
+
+/// `data_csv` crash-45bb0cfc: a Matrix Market entry line ending in a bare
+/// carriage return was quoted in the error, which then spanned two lines.
+#[test]
+fn a_matrix_market_error_quoting_a_carriage_return_is_one_line() {
+    let matrix =
+        "%%MatrixMarket matrix coordinate real symmetric\n2 2 2\n1 1 2e-12\r2 1 3,9\n2 2 2e-12\n";
+    let nodes = "node,theta_deg,z_m\n1,0,0\n2,180,0\n";
+    let e = FeCompliance::parse(matrix, "c.mtx", nodes, "nodes.csv")
+        .expect_err("a malformed entry")
+        .to_string();
+    assert!(e.starts_with("c.mtx line 3: "), "{e}");
+    assert!(!e.contains(['\r', '\n']), "{e:?}");
+    assert!(e.contains("\\r"), "the carriage return shown escaped: {e}");
+}
+
+/// Property `a_malformed_data_file_line_is_named`: the data files read
+/// after validation counted lines without the comment and blank lines (the
+/// `csv` reader's own count), so an error after them named an earlier line.
+#[test]
+fn a_bore_shape_error_after_comment_and_blank_lines_names_its_line() {
+    let text = "theta_deg,z_m,dh_m\n# measured\n\n0,0,0\n\n180,0,x\n";
+    let grid = Grid::new(8, 3, 0.8, AxialBoundary::Ambient).expect("grid");
+    let e = parse_bore_shape(text, "bore.csv", &grid, 0.025)
+        .expect_err("a bad number")
+        .to_string();
+    assert!(e.starts_with("bore.csv line 6: "), "{e}");
+}
+
+/// Property `an_out_of_range_value_is_named`: an unknown `elastic.model`
+/// with the keys of a known one was reported at the first key, "does not
+/// apply to elastic.model = \"rubber\"", instead of at the model.
+#[test]
+fn an_unknown_elastic_model_is_named_before_its_keys() {
+    let text = include_str!("../data/cycle-case.toml").replace(
+        "[engine]",
+        "[elastic]\nmodel = \"rubber\"\nliner_thickness = 1e-3\n[engine]",
+    );
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+    let e = Case::from_toml_in(&text, &dir).expect_err("an unknown model");
+    assert_eq!(e.key, "elastic.model", "{e}");
+    assert!(e.message.starts_with("unknown model \"rubber\""), "{e}");
+}
