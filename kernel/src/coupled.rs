@@ -168,9 +168,21 @@ impl<T: Real> CoupledReport<T> {
 }
 
 /// `|v|` of a 2-vector.
+///
+/// Finite for every finite `v` whose norm is: where the squares overflow,
+/// the vector is scaled by its largest component first.
 #[inline]
 pub fn norm2<T: Real>(v: [T; 2]) -> T {
-    (v[0] * v[0] + v[1] * v[1]).sqrt()
+    let plain = (v[0] * v[0] + v[1] * v[1]).sqrt();
+    if plain.is_finite() {
+        return plain;
+    }
+    let m = v[0].abs().max(v[1].abs());
+    if !m.is_finite() {
+        return plain;
+    }
+    let (a, b) = (v[0] / m, v[1] / m);
+    m * (a * a + b * b).sqrt()
 }
 
 /// Largest step multiplier `λ ≤ 1` that keeps `|x + λ δx|` within three

@@ -2,7 +2,7 @@
 //! system ([`Disk`]), or memory ([`MemoryFiles`]: tests and fuzzing, which
 //! validate a case and its CSV tables without touching the disk).
 
-use std::collections::BTreeMap;
+use std::collections::HashMap;
 use std::io;
 use std::path::{Path, PathBuf};
 
@@ -29,7 +29,7 @@ impl DataFiles for Disk {
 /// Files held in memory by path; any other path is not found.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct MemoryFiles {
-    files: BTreeMap<PathBuf, String>,
+    files: HashMap<PathBuf, String>,
 }
 
 impl MemoryFiles {

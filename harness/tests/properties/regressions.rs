@@ -2,16 +2,19 @@
 //! properties found that broke a promise, reduced to a named test.
 
 use bigend_formulations::Complementarity;
+use bigend_formulations::multigrid::Multigrid;
 use bigend_harness::case::Case;
 use bigend_harness::elastic::bore_shape::parse_bore_shape;
 use bigend_harness::elastic::import::FeCompliance;
-use bigend_kernel::KernelError;
 use bigend_kernel::bearing::{Bearing, BearingSpec, OperatingPoint, SupplySpec};
-use bigend_kernel::film::SolverSettings;
+use bigend_kernel::elastic::Elastic;
+use bigend_kernel::film::{CouetteScheme, SolverSettings};
 use bigend_kernel::gap::{BoreProfile, Clearance};
 use bigend_kernel::grid::{AxialBoundary, Grid};
 use bigend_kernel::models::NoContact;
+use bigend_kernel::stepper::{Integrator, StepInputs, StepState, StepTarget, Stepper};
 use bigend_kernel::workspace::Workspace;
+use bigend_kernel::{InputField, KernelError};
 
 /// `kernel_steady` crash-3de56896: a converged film of a bearing whose
 /// pressure scale `μ ω (R/c)²` is near the top of the `f64` range
@@ -54,6 +57,135 @@ fn a_solution_beyond_the_float_range_is_a_typed_error() {
         matches!(result, Err(KernelError::NotFinite { .. })),
         "{result:?}"
     );
+}
+
+/// Found while reducing `kernel_stepper` crash-5364f0da (below): a bearing
+/// whose pressure scale `μ ω_ref (R/c)²` underflows (a viscosity near the
+/// smallest float) divides the load by a force unit without a float
+/// reciprocal, an infinite dimensionless load. Such scales are now an
+/// input error.
+#[test]
+fn a_step_whose_pressure_scale_underflows_is_a_typed_error() {
+    let spec = BearingSpec {
+        diameter: 0.05,
+        length: 0.025,
+        clearance: Clearance::fixed(50e-6),
+        profile: BoreProfile::default(),
+        viscosity: 5e-324,
+        ambient_pressure: 0.0,
+    };
+    let groove = [SupplySpec::AxialGroove {
+        angle: core::f64::consts::PI,
+        pressure: 0.0,
+    }];
+    let b = Bearing::new(
+        spec,
+        16,
+        5,
+        AxialBoundary::Ambient,
+        &groove,
+        SolverSettings::default(),
+        Complementarity::new(),
+        NoContact,
+    )
+    .expect("a valid bearing");
+    let mut ws = Workspace::with_memory(b.grid().len(), Stepper::memory(&b));
+    let (film, memory) = ws.split();
+    let mut stepper = Stepper::new(&b, Integrator::Bdf2, 300.0, memory).expect("stepper");
+    let mut state = StepState {
+        film,
+        displacement: [0.0, 0.0],
+    };
+    let started = stepper.start(&b, &groove, &Elastic::RIGID, &mut state, &mut ());
+    assert!(started.is_ok(), "{started:?}");
+    let inputs = StepInputs {
+        target: StepTarget::Load([100.0, 0.0]),
+        journal_speed: 300.0,
+        dt: 1e-4,
+        supplies: &groove,
+        elastic: Elastic::RIGID,
+    };
+    let step = stepper.step(&b, &inputs, &mut state);
+    assert!(
+        matches!(
+            step,
+            Err(KernelError::InvalidInput {
+                field: InputField::Speed
+            })
+        ),
+        "{step:?}"
+    );
+}
+
+/// `kernel_stepper` crash-5364f0da: a step under a finite load so large
+/// (5e303 N) that its squares overflow: `|W|` was infinite, and the step
+/// "converged" with a NaN relative load residual. The 2-norm of the load
+/// balance now scales before squaring where the squares overflow.
+#[test]
+fn a_step_under_a_load_near_the_float_limit_reports_finite_results() {
+    let spec = BearingSpec {
+        diameter: 0.05,
+        length: 0.025,
+        clearance: Clearance::fixed(50e-6),
+        profile: BoreProfile::default(),
+        viscosity: 0.01,
+        ambient_pressure: 0.0,
+    };
+    let groove = |angle| SupplySpec::AxialGroove {
+        angle,
+        pressure: 0.0,
+    };
+    let at_start = [groove(core::f64::consts::PI); 3];
+    let settings = SolverSettings {
+        max_iterations: 30,
+        couette: CouetteScheme::Upwind,
+        ..SolverSettings::default()
+    };
+    let b = Bearing::new(
+        spec,
+        10,
+        3,
+        AxialBoundary::Ambient,
+        &at_start,
+        settings,
+        Complementarity::with_linear(Multigrid),
+        NoContact,
+    )
+    .expect("a valid bearing");
+    let mut ws = Workspace::with_memory(b.grid().len(), Stepper::memory(&b));
+    let (film, memory) = ws.split();
+    let mut stepper = Stepper::new(&b, Integrator::Bdf2, 1000.0, memory).expect("stepper");
+    let mut state = StepState {
+        film,
+        displacement: [0.0, 0.0],
+    };
+    stepper
+        .start(&b, &at_start, &Elastic::RIGID, &mut state, &mut ())
+        .expect("start");
+    let turned = [groove(3.1540926535897933); 3];
+    let inputs = StepInputs {
+        target: StepTarget::Load([-5.486124068793689e303, 1681.792830507429]),
+        journal_speed: 3.1663878437475586e118,
+        dt: 2.008776679223566e-139,
+        supplies: &turned,
+        elastic: Elastic::RIGID,
+    };
+    match stepper.step(&b, &inputs, &mut state) {
+        Ok(report) => {
+            assert!(report.balance.load_residual.is_finite(), "{report:?}");
+            assert_eq!(report.solution.non_finite(), None, "{report:?}");
+        }
+        // Not converging under such a load is a fair answer; NaN was not.
+        Err(e) => assert!(
+            matches!(
+                e,
+                KernelError::NotConverged { .. }
+                    | KernelError::FilmCollapse { .. }
+                    | KernelError::NotFinite { .. }
+            ),
+            "{e:?}"
+        ),
+    }
 }
 
 /// `data_csv` crash-45bb0cfc: a Matrix Market entry line ending in a bare

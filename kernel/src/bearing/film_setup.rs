@@ -255,7 +255,21 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
     ) -> Result<FilmSetup<'a, T, A>, KernelError> {
         let p_ref = self.pressure_scale(op);
         let force_unit = p_ref * self.radius * self.radius;
+        // The scales must be floats with a float reciprocal (viscosity and
+        // speed so small, or large, that they are not would turn loads and
+        // contact forces into infinities and NaN).
+        let representable = |x: T| x > T::zero() && x.is_finite() && (T::one() / x).is_finite();
+        if !(representable(p_ref) && representable(force_unit)) {
+            return Err(KernelError::InvalidInput {
+                field: InputField::Speed,
+            });
+        }
         let target = load.map_or([T::zero(); 2], |w| [w[0] / force_unit, w[1] / force_unit]);
+        if !(target[0].is_finite() && target[1].is_finite()) {
+            return Err(KernelError::InvalidInput {
+                field: InputField::Load,
+            });
+        }
         // |W − W_target| ≤ max(load_tolerance |W|, 10 · tolerance · p_ref L D).
         let film_precision =
             cst::<T>(10.0) * self.settings.tolerance * self.spec.length * self.spec.diameter
