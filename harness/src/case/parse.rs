@@ -44,6 +44,20 @@ fn toml_issue(text: &str, e: &toml::de::Error) -> CaseIssue {
 }
 
 /// Joins serde_path_to_error segments as `table.key`, `supply[0].kind`.
+/// A key as a path segment: bare if TOML writes it bare, else quoted
+/// (`""`, `"a b"`), so that no key path is empty or ambiguous.
+fn segment(key: &str) -> String {
+    if !key.is_empty()
+        && key
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '-'))
+    {
+        key.to_owned()
+    } else {
+        format!("{key:?}")
+    }
+}
+
 fn key_path(path: &serde_path_to_error::Path) -> String {
     use serde_path_to_error::Segment;
     let mut out = String::new();
@@ -54,7 +68,7 @@ fn key_path(path: &serde_path_to_error::Path) -> String {
                 if !out.is_empty() {
                     out.push('.');
                 }
-                out.push_str(key);
+                out.push_str(&segment(key));
             }
             Segment::Unknown => {
                 if !out.is_empty() {
@@ -89,11 +103,12 @@ fn serde_issue(text: &str, e: &serde_path_to_error::Error<toml::de::Error>) -> C
         && let Some((field, tail)) = rest.split_once('`')
     {
         // serde_path_to_error usually has the unknown key in the path already.
+        let field = segment(field);
         if !(key == field || key.ends_with(&format!(".{field}"))) {
             if !key.is_empty() {
                 key.push('.');
             }
-            key.push_str(field);
+            key.push_str(&field);
         }
         let tail = tail.trim_start_matches(',').trim();
         let message = if tail.is_empty() {

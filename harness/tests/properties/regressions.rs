@@ -188,6 +188,18 @@ fn a_step_under_a_load_near_the_float_limit_reports_finite_results() {
     }
 }
 
+/// `case_toml` crash-c7faea25: an empty quoted key (`'' = 9`) at the top
+/// level was reported at an empty key path (`: unknown key …`). A key that
+/// TOML cannot write bare is now quoted in the path.
+#[test]
+fn an_unknown_key_that_is_not_bare_is_quoted() {
+    let e = Case::from_toml("''= 9#'.'?'").expect_err("an unknown key");
+    assert_eq!(e.key, "\"\"", "{e}");
+    assert!(e.message.starts_with("unknown key"), "{e}");
+    let e = Case::from_toml("[case]\n\"na me\" = 1\n").expect_err("an unknown key");
+    assert_eq!(e.key, "case.\"na me\"", "{e}");
+}
+
 /// `data_csv` crash-45bb0cfc: a Matrix Market entry line ending in a bare
 /// carriage return was quoted in the error, which then spanned two lines.
 #[test]
