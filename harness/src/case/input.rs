@@ -131,6 +131,8 @@ pub struct SolverInput {
     /// Pair function the complementarity Newton starts with
     /// (`solver.pair_function`).
     pub pair_function: PairFunction,
+    /// Largest memory a run may allocate, GiB (`solver.memory_limit_gib`).
+    pub memory_limit_gib: f64,
 }
 
 impl Default for SolverInput {
@@ -144,6 +146,7 @@ impl Default for SolverInput {
             couette: k.couette,
             linear: Linear::default(),
             pair_function: Complementarity::new().pair(),
+            memory_limit_gib: crate::solve::DEFAULT_MEMORY_LIMIT_GIB,
         }
     }
 }

@@ -71,6 +71,7 @@ load_tolerance = 1e-8
 couette = "upwind"
 linear = "multigrid"
 pair_function = "fischer-burmeister"
+memory_limit_gib = 20
 [steady]
 speed_rpm = -2000
 load_n = [0.0, 1500]
@@ -103,6 +104,7 @@ angle_deg = 270
             couette: CouetteScheme::Upwind,
             linear: Linear::Multigrid,
             pair_function: PairFunction::FischerBurmeister,
+            memory_limit_gib: 20.0,
         }
     );
     assert_eq!(
