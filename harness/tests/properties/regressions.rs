@@ -16,35 +16,43 @@ use bigend_kernel::stepper::{Integrator, StepInputs, StepState, StepTarget, Step
 use bigend_kernel::workspace::Workspace;
 use bigend_kernel::{InputField, KernelError};
 
+/// The axial groove at 180° of [`grooved_bearing`].
+const GROOVE: [SupplySpec<f64>; 1] = [SupplySpec::AxialGroove {
+    angle: core::f64::consts::PI,
+    pressure: 0.0,
+}];
+
+/// A 16 × 5 bearing (D = 50 mm, L/D = ½, c = 50 µm, [`GROOVE`]) of oil
+/// viscosity `viscosity` (Pa s).
+fn grooved_bearing(viscosity: f64) -> Bearing<f64, Complementarity> {
+    let spec = BearingSpec {
+        diameter: 0.05,
+        length: 0.025,
+        clearance: Clearance::fixed(50e-6),
+        profile: BoreProfile::default(),
+        viscosity,
+        ambient_pressure: 0.0,
+    };
+    Bearing::new(
+        spec,
+        16,
+        5,
+        AxialBoundary::Ambient,
+        &GROOVE,
+        SolverSettings::default(),
+        Complementarity::new(),
+        NoContact,
+    )
+    .expect("a valid bearing")
+}
+
 /// `kernel_steady` crash-3de56896: a converged film of a bearing whose
 /// pressure scale `μ ω (R/c)²` is near the top of the `f64` range
 /// integrated to an infinite load and friction power, returned as a
 /// solution. It is now `KernelError::NotFinite`.
 #[test]
 fn a_solution_beyond_the_float_range_is_a_typed_error() {
-    let spec = BearingSpec {
-        diameter: 0.05,
-        length: 0.025,
-        clearance: Clearance::fixed(50e-6),
-        profile: BoreProfile::default(),
-        viscosity: 1e300,
-        ambient_pressure: 0.0,
-    };
-    let groove = [SupplySpec::AxialGroove {
-        angle: core::f64::consts::PI,
-        pressure: 0.0,
-    }];
-    let b = Bearing::new(
-        spec,
-        16,
-        5,
-        AxialBoundary::Ambient,
-        &groove,
-        SolverSettings::default(),
-        Complementarity::new(),
-        NoContact,
-    )
-    .expect("a valid bearing");
+    let b = grooved_bearing(1e300);
     let mut ws = Workspace::new(&b);
     let (mut state, mut memory) = ws.split();
     let result = b.solve_position(
@@ -66,29 +74,7 @@ fn a_solution_beyond_the_float_range_is_a_typed_error() {
 /// input error.
 #[test]
 fn a_step_whose_pressure_scale_underflows_is_a_typed_error() {
-    let spec = BearingSpec {
-        diameter: 0.05,
-        length: 0.025,
-        clearance: Clearance::fixed(50e-6),
-        profile: BoreProfile::default(),
-        viscosity: 5e-324,
-        ambient_pressure: 0.0,
-    };
-    let groove = [SupplySpec::AxialGroove {
-        angle: core::f64::consts::PI,
-        pressure: 0.0,
-    }];
-    let b = Bearing::new(
-        spec,
-        16,
-        5,
-        AxialBoundary::Ambient,
-        &groove,
-        SolverSettings::default(),
-        Complementarity::new(),
-        NoContact,
-    )
-    .expect("a valid bearing");
+    let b = grooved_bearing(5e-324);
     let mut ws = Workspace::with_memory(b.grid().len(), Stepper::memory(&b));
     let (film, memory) = ws.split();
     let mut stepper = Stepper::new(&b, Integrator::Bdf2, 300.0, memory).expect("stepper");
@@ -96,13 +82,13 @@ fn a_step_whose_pressure_scale_underflows_is_a_typed_error() {
         film,
         displacement: [0.0, 0.0],
     };
-    let started = stepper.start(&b, &groove, &Elastic::RIGID, &mut state, &mut ());
+    let started = stepper.start(&b, &GROOVE, &Elastic::RIGID, &mut state, &mut ());
     assert!(started.is_ok(), "{started:?}");
     let inputs = StepInputs {
         target: StepTarget::Load([100.0, 0.0]),
         journal_speed: 300.0,
         dt: 1e-4,
-        supplies: &groove,
+        supplies: &GROOVE,
         elastic: Elastic::RIGID,
     };
     let step = stepper.step(&b, &inputs, &mut state);
