@@ -423,7 +423,11 @@ fn common(cycle: bool) -> impl Strategy<Value = CaseFiles> {
             elastic(cycle, geometry),
             prop::option::of(0.0f64..5e-6),
             prop::option::of(1e5f64..1e7),
-            (prop_oneof![Just("centred"), Just("upwind")], 0.005f64..0.05),
+            (
+                prop_oneof![Just("centred"), Just("upwind")],
+                0.005f64..0.05,
+                prop_oneof![Just("min"), Just("fischer-burmeister")],
+            ),
             Just(geometry),
         )
             .prop_map(
@@ -436,7 +440,7 @@ fn common(cycle: bool) -> impl Strategy<Value = CaseFiles> {
                     (elastic, mut files),
                     shape,
                     fretting_pressure,
-                    (couette, viscosity),
+                    (couette, viscosity, pair_function),
                     geometry,
                 )| {
                     if let Some(depth) = shape {
@@ -471,6 +475,7 @@ fn common(cycle: bool) -> impl Strategy<Value = CaseFiles> {
                             "solver",
                             Value::Table(table(vec![
                                 ("couette", s(couette)),
+                                ("pair_function", s(pair_function)),
                                 ("max_iterations", i(100)),
                             ])),
                         ),

@@ -82,6 +82,8 @@ fn out_of_range() -> Vec<(&'static str, Value)> {
         ("model.flow_factors", string("foo")),
         ("solver.couette", string("downwind")),
         ("solver.max_iterations", int(0)),
+        ("solver.pair_function", string("fb")),
+        ("solver.memory_limit_gib", float(0.0)),
         ("surface.roughness", float(-1e-6)),
         ("surface.contact_stiffness", float(0.0)),
         ("surface.poisson_ratio_bore", float(0.5)),
