@@ -640,11 +640,13 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
     let system_rhs = mem.take_reals(n + 2)?;
     let step = mem.take_reals(n + 2)?;
     // The start, for the restart with Fischer–Burmeister when min steps
-    // give up (module docs).
+    // give up (module docs); a Fischer–Burmeister solve never restarts.
     let start_p = mem.take_reals(n)?;
     let start_r = mem.take_reals(n)?;
-    start_p.copy_from_slice(p);
-    start_r.copy_from_slice(r);
+    if pair == PairFunction::Minimum {
+        start_p.copy_from_slice(p);
+        start_r.copy_from_slice(r);
+    }
     let start_x = border.border();
     let tol = settings.tolerance;
     let tol_load = border.tolerance();
@@ -664,7 +666,6 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
     };
     // Iterations before this pass (the min pass, then Fischer–Burmeister).
     let mut pass_start = 0u32;
-    let mut gave_up = false;
     let mut coupled;
     let mut weight;
     let mut now;
@@ -674,9 +675,10 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
         coupled = bordered && border.warm();
         weight = if coupled { load_weight } else { T::zero() };
         now = merit(border, p, r, weight, pair);
-        // An error of a min step's linear algebra (a singular Jacobian or
-        // Schur complement) gives the min steps up too; the restart with
-        // Fischer–Burmeister meets the same error if it is not theirs.
+        // The min steps give up by leaving `'iterate` unconverged. An error
+        // of a min step's linear algebra (a singular Jacobian or Schur
+        // complement) gives them up too; the restart with Fischer–Burmeister
+        // meets the same error if it is not theirs.
         macro_rules! attempt {
             ($label:lifetime, $e:expr) => {
                 match $e {
@@ -685,7 +687,6 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                         if pair == PairFunction::Minimum
                             && !matches!(e, KernelError::BufferTooSmall { .. }) =>
                     {
-                        gave_up = true;
                         break $label;
                     }
                     Err(e) => return Err(e),
@@ -718,7 +719,6 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                 }
             }
             if pair == PairFunction::Minimum && iterations - pass_start >= MIN_ITERATIONS {
-                gave_up = true;
                 break;
             }
             iterations += 1;
@@ -737,8 +737,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                     // linearisation is unavailable here, as after a stall.
                     Err(e) if at_wall(&e) => {
                         if pair == PairFunction::Minimum {
-                            gave_up = true;
-                            break;
+                            break 'iterate;
                         }
                         return Ok(Newton::Stalled {
                             iterations,
@@ -886,8 +885,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
             let mut halvings = 0;
             loop {
                 if pair == PairFunction::Minimum && halvings >= MIN_STEP_HALVINGS {
-                    gave_up = true;
-                    break;
+                    break 'iterate;
                 }
                 let trial_x = [x[0] + lambda * dx[0], x[1] + lambda * dx[1]];
                 let moved = !coupled || border.set_border(trial_x).is_ok();
@@ -918,11 +916,8 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                 lambda *= cst(0.5);
                 halvings += 1;
             }
-            if gave_up {
-                break;
-            }
         }
-        if !gave_up {
+        if converged(&now, coupled) {
             break;
         }
         // Min steps gave up: the same solve from its start with Fischer–Burmeister.
@@ -932,7 +927,6 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
         pair = PairFunction::FischerBurmeister;
         factored = false;
         pass_start = iterations;
-        gave_up = false;
     }
     let film = FilmReport {
         iterations,
