@@ -15,9 +15,11 @@
 //! machine, so the group uses criterion's smallest sample size (10) with
 //! flat sampling, one cycle per sample: about 3 and 7 minutes with warm-up.
 //!
-//! Set `BIGEND_BENCH_QUICK=1` for a smoke test: each formulation runs one
-//! cycle, timed once and printed, instead of ten samples. `--test` (what CI
-//! runs) also runs each cycle once.
+//! Set `BIGEND_BENCH_QUICK=1` for a smoke test: each entry runs one cycle
+//! on the grid halved in both directions (48 × 12: the same code paths at
+//! about a sixth of the cost), timed once and printed, instead of ten
+//! samples; its times are not the bench's. `--test` without it runs each
+//! cycle once on the fixture's grid.
 
 use core::hint::black_box;
 use core::time::Duration;
@@ -142,14 +144,19 @@ fn run(case: &Case, file: &Path) -> CycleOutcome {
 fn benches(c: &mut Criterion) {
     let quick = std::env::var_os("BIGEND_BENCH_QUICK").is_some();
     for entry in &ENTRIES {
-        let case = one_cycle_case(entry);
+        let mut case = one_cycle_case(entry);
+        if quick {
+            case.grid.circumferential /= 2;
+            case.grid.axial /= 2;
+        }
         let file = fixture(entry.fixture);
         let label = format!("{}/{}", entry.group, entry.name);
         if quick {
             let start = Instant::now();
             let outcome = run(&case, &file);
             println!(
-                "{label}: one cycle in {:.2} s (BIGEND_BENCH_QUICK: one run, not sampled; {} film iterations, {} elastic passes)",
+                "{label}: one cycle on {} in {:.2} s (BIGEND_BENCH_QUICK: one run on the halved grid, not sampled; {} film iterations, {} elastic passes)",
+                case.grid,
                 start.elapsed().as_secs_f64(),
                 outcome.total_newton_iterations,
                 outcome.total_elastic_iterations

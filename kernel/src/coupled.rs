@@ -25,7 +25,8 @@
 //! * Models without a Jacobian (p-θ) use [`solve_outer`]: Newton on `x`
 //!   around whole film solves with a finite-difference Jacobian, each
 //!   column a warm-started film solve, the step capped at three quarters of
-//!   the way to the bore wall, backtracking on `|F|`, and wider secant steps
+//!   the way to the bore wall (at one clearance where a deforming contact
+//!   leaves no wall), backtracking on `|F|`, and wider secant steps
 //!   (`10⁻⁴`, then `10⁻²`) after a failed line search to reach across kinks
 //!   of the load map (contact onset) ([`crate::film::LoadBalance::Outer`]).
 //!
@@ -185,11 +186,30 @@ pub fn norm2<T: Real>(v: [T; 2]) -> T {
     m * (a * a + b * b).sqrt()
 }
 
+/// Longest border step `|λ δx|` (in clearances) where no wall limits it
+/// (a deforming contact, [`BorderedFilm::room`] `None`): one clearance.
+///
+/// Without it a Newton step from a nearly flat load map (a journal near
+/// the centre, or a film that barely responds to the first secant step)
+/// can land many clearances deep in the contact, and the line search then
+/// halves its way back with one film solve per halving: seen in the outer
+/// load balance of a p-θ engine cycle at 48 × 12, where a step to
+/// `|x| ≈ 10⁹` cost about 30 film solves (each exhausting multigrid's
+/// cycles on the absurd gap) at a few steps of every cycle.
+pub const MAX_STEP_WITHOUT_WALL: f64 = 1.0;
+
 /// Largest step multiplier `λ ≤ 1` that keeps `|x + λ δx|` within three
-/// quarters of the remaining `room` to the wall (no limit without a wall).
+/// quarters of the remaining `room` to the wall, or, without a wall, keeps
+/// the step within [`MAX_STEP_WITHOUT_WALL`].
 pub fn wall_cap<T: Real>(x: [T; 2], dx: [T; 2], room: Option<T>) -> T {
     let Some(room) = room else {
-        return T::one();
+        let length = norm2(dx);
+        let most = cst::<T>(MAX_STEP_WITHOUT_WALL);
+        return if length > most {
+            most / length
+        } else {
+            T::one()
+        };
     };
     let room = room * cst::<T>(0.75);
     let grow = norm2([x[0] + dx[0], x[1] + dx[1]]) - norm2(x);
