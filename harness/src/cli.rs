@@ -257,7 +257,7 @@ fn run(
 fn verify_cmd(dir: &Path, out: Option<&Path>, stdout: &mut impl Write) -> Result<(), Error> {
     let out = out.map_or_else(|| PathBuf::from("out/verification"), Path::to_path_buf);
     let v = crate::verify::verify(dir, &out)?;
-    write!(stdout, "{}", crate::verify::markdown(&v.checks)).map_err(Error::Stdout)?;
+    write!(stdout, "{}", crate::verify::markdown(&v.checks, &v.studies)).map_err(Error::Stdout)?;
     writeln!(stdout, "wrote {}", v.report.display()).map_err(Error::Stdout)?;
     for p in &v.plots {
         writeln!(stdout, "wrote {}", p.display()).map_err(Error::Stdout)?;

@@ -43,7 +43,27 @@ pub struct Level {
     pub wall_time_s: f64,
 }
 
+/// The keys of the quantities [`Level::quantity`] knows (those of [`Orders`]).
+pub const LEVEL_QUANTITIES: [&str; 4] = [
+    "load_n",
+    "attitude_angle_deg",
+    "eccentricity_ratio",
+    "max_pressure_pa",
+];
+
 impl Level {
+    /// The quantity of this level named by its `refinement.json` key (one of
+    /// [`LEVEL_QUANTITIES`]), `None` for another key.
+    pub fn quantity(&self, key: &str) -> Option<f64> {
+        match key {
+            "load_n" => Some(self.load_n),
+            "attitude_angle_deg" => Some(self.attitude_angle_deg),
+            "eccentricity_ratio" => Some(self.eccentricity_ratio),
+            "max_pressure_pa" => Some(self.max_pressure_pa),
+            _ => None,
+        }
+    }
+
     fn new(o: &Outcome) -> Self {
         let s = &o.solution;
         Self {

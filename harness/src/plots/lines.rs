@@ -51,6 +51,9 @@ pub(crate) struct Chart {
     /// label below the point (the second revolution of a cycle, whose
     /// points often fall on the first's).
     pub(crate) markers: Vec<(f64, f64, String, bool)>,
+    /// Whether the legend sits in the lower right corner (else the upper
+    /// right), off the curves that end high on the right.
+    pub(crate) legend_lower_right: bool,
 }
 
 /// Colours of successive series.
@@ -73,6 +76,7 @@ impl Chart {
             x_step: None,
             series: Vec::new(),
             markers: Vec::new(),
+            legend_lower_right: false,
         }
     }
 
@@ -165,7 +169,11 @@ impl Chart {
                 .label_font((FAMILY, 15))
                 .background_style(WHITE.mix(0.85))
                 .border_style(RGBColor(180, 180, 180))
-                .position(SeriesLabelPosition::UpperRight)
+                .position(if self.legend_lower_right {
+                    SeriesLabelPosition::LowerRight
+                } else {
+                    SeriesLabelPosition::UpperRight
+                })
                 .draw()?;
         }
         Ok(())

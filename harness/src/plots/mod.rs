@@ -20,6 +20,10 @@
 //! fraction along θ in the row nearest the mid-plane).
 //!
 //! `bigend run --no-plots` skips them.
+//!
+//! `bigend verify` writes into `DIR/plots/` each quantity checked on several
+//! cases against the eccentricity ratio, the `timeseries.csv` column of a
+//! cycle case against its reference curve, and each grid-convergence study.
 
 mod figure;
 mod lines;
@@ -424,7 +428,7 @@ pub fn write_verification_plots(
         let chart = Chart::new(
             &format!("verification: {q}, {fam} cases"),
             "eccentricity ratio ε [–]",
-            q,
+            &quantity_label(q),
         )
         .with(
             "bigend",
@@ -443,4 +447,128 @@ pub fn write_verification_plots(
         )?);
     }
     Ok(written)
+}
+
+/// An axis label for the summary key `key`: its words and the unit its
+/// suffix names (`load_n`: `load [N]`, `sommerfeld`: `sommerfeld [–]`).
+fn quantity_label(key: &str) -> String {
+    const UNITS: [(&str, &str); 7] = [
+        ("_m3s", "m³/s"),
+        ("_deg", "deg"),
+        ("_pa", "Pa"),
+        ("_n", "N"),
+        ("_m", "m"),
+        ("_w", "W"),
+        ("_s", "s"),
+    ];
+    let (name, unit) = UNITS
+        .iter()
+        .find_map(|(suffix, unit)| Some((key.strip_suffix(suffix)?, *unit)))
+        .unwrap_or((key, "–"));
+    format!("{} [{unit}]", name.replace('_', " "))
+}
+
+/// Writes `verify_<case>_<column>`: the `timeseries.csv` column `column` of
+/// the cycle case `case` (`bigend`) against its reference curve over the
+/// crank angle, and below it their difference (the reference interpolated
+/// linearly at bigend's crank angles).
+///
+/// # Errors
+/// [`Error::Write`] naming the file.
+pub fn write_curve_plot(
+    dir: &Path,
+    case: &str,
+    column: &str,
+    bigend: &[(f64, f64)],
+    reference: &[(f64, f64)],
+) -> Result<Vec<PathBuf>, Error> {
+    crate::report::create_dir(dir)?;
+    let crank = "crank angle φ [deg] (time t = φ/ω)";
+    let label = quantity_label(column);
+    let at = |x: f64| {
+        let k = reference.partition_point(|p| p.0 < x).clamp(1, reference.len() - 1);
+        let ((x0, y0), (x1, y1)) = (reference[k - 1], reference[k]);
+        y0 + (x - x0) / (x1 - x0) * (y1 - y0)
+    };
+    let mut top = Chart::new(
+        &format!("verification: {case}, {column} over the cycle"),
+        crank,
+        &label,
+    )
+    .with("bigend", bigend.to_vec(), Mark::Line)
+    .with("closed form", reference.to_vec(), Mark::Dots)
+    .over_crank_angle();
+    top.legend_lower_right = true;
+    let mut charts = vec![top];
+    if reference.len() >= 2 {
+        charts.push(
+            Chart::new(
+                "bigend − closed form",
+                crank,
+                &format!("difference {label}"),
+            )
+            .with(
+                "difference",
+                bigend.iter().map(|&(x, y)| (x, y - at(x))).collect(),
+                Mark::Line,
+            )
+            .over_crank_angle(),
+        );
+    }
+    let figure = Stack {
+        charts,
+        size: (1000, 800),
+    };
+    Ok(render(&figure, dir, &format!("verify_{case}_{column}"))?.to_vec())
+}
+
+/// Writes `verify_convergence_<case>_<quantity>`: the studied quantity on
+/// each grid against the circumferential spacing, with its Richardson limit.
+///
+/// # Errors
+/// [`Error::Write`] naming the file.
+pub fn write_convergence_plot(
+    dir: &Path,
+    study: &crate::verify::Study,
+) -> Result<Vec<PathBuf>, Error> {
+    let values = study.values();
+    let Some(&(coarsest, _)) = values.first() else {
+        return Ok(Vec::new());
+    };
+    crate::report::create_dir(dir)?;
+    let q = &study.quantity;
+    let order = study
+        .convergence(values.len() - 1)
+        .and_then(|c| c.observed_order)
+        .map_or_else(|| "–".to_owned(), |p| format!("{p:.2}"));
+    let mut chart = Chart::new(
+        &format!(
+            "grid convergence: {q}, {} (observed order {order})",
+            study.case
+        ),
+        "circumferential spacing Δθ = 360°/Nθ [deg] (Nz refined alike)",
+        &quantity_label(q),
+    )
+    .with("bigend", values.clone(), Mark::Line);
+    chart.markers = study
+        .refinement
+        .iter()
+        .flat_map(|r| &r.levels)
+        .zip(&values)
+        .map(|(l, &(x, y))| (x, y, format!("{} x {}", l.grid[0], l.grid[1]), true))
+        .collect();
+    if let Some(limit) = study.limit() {
+        chart = chart.with(
+            "Richardson limit (Δθ → 0)",
+            vec![(0.0, limit), (coarsest, limit)],
+            Mark::Dashed,
+        );
+    }
+    chart.x_range = Some((0.0, coarsest * 1.12));
+    Ok(render(
+        &Stack::single(chart, (900, 560)),
+        dir,
+        &format!("verify_convergence_{}_{q}", study.case),
+    )?
+    .to_vec())
 }
