@@ -84,8 +84,9 @@ pub enum Command {
         out: Option<PathBuf>,
     },
     /// Run the reference cases of a folder against their published or
-    /// closed-form values (its references.csv) and write DIR/verification.md;
-    /// exit non-zero if a check fails.
+    /// closed-form values (its references.csv) and its grid-convergence
+    /// studies (convergence.csv), and write DIR/verification.md with its
+    /// plots; exit non-zero if a check fails.
     Verify {
         /// The folder of reference cases.
         #[arg(default_value = "fixtures/verification")]

@@ -3,13 +3,20 @@
 //!
 //! The folder's `references.csv` (`case,quantity,reference,tolerance,source`,
 //! `#` lines are comments) lists the checks: `quantity` is a key of the
-//! case's `summary.json`, `tolerance` relative. Every case named there runs
-//! as `bigend run` would (no plots) into `DIR/<case>/`; a case that fails
-//! to run fails its checks. `DIR/verification.md` has one table (case,
-//! quantity, reference, bigend, error, tolerance, pass; a failing row reads
-//! **FAIL**), and `DIR/plots/` each quantity checked on several cases,
-//! bigend and reference against the eccentricity ratio. The command exits
-//! non-zero when any check fails.
+//! case's `summary.json` (a steady or a cycle case), `tolerance` relative.
+//! Every case named there runs as `bigend run` would (no plots) into
+//! `DIR/<case>/`; a case that fails to run fails its checks. The optional
+//! `convergence.csv` (`case,quantity,grid,levels,factor,order,tolerance,source`)
+//! lists grid-convergence studies: the steady case on `levels` grids from
+//! `grid` ([`refine`]), checked by the observed order of a refinement
+//! quantity from the last three grids. `DIR/verification.md` has one table
+//! (case, quantity, reference, bigend, error, tolerance, pass; a failing row
+//! reads **FAIL**) and a section per study (value per grid, error against
+//! the Richardson limit, observed order). `DIR/plots/` gets each quantity
+//! checked on several cases against the eccentricity ratio, each study, and
+//! for a cycle case with a reference curve `<case>.curve.csv`
+//! (`crank_deg,COLUMN`) that `timeseries.csv` column against it. The command
+//! exits non-zero when any check fails.
 
 use core::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -311,12 +318,14 @@ fn read_studies(dir: &Path) -> Result<Vec<(Study, Check)>, Error> {
                     circumferential,
                     axial,
                 })
-                .ok_or_else(|| {
-                    invalid(&path, line, format!("grid `{}` is not `NθxNz`", f[2]))
-                })?;
+                .ok_or_else(|| invalid(&path, line, format!("grid `{}` is not `NθxNz`", f[2])))?;
             let count = |s: &str, what: &str, min: u32| {
                 s.parse::<u32>().ok().filter(|&n| n >= min).ok_or_else(|| {
-                    invalid(&path, line, format!("{what} `{s}` is not an integer ≥ {min}"))
+                    invalid(
+                        &path,
+                        line,
+                        format!("{what} `{s}` is not an integer ≥ {min}"),
+                    )
                 })
             };
             let levels = count(&f[3], "levels", 3)?;
@@ -416,7 +425,11 @@ fn curve_plot(dir: &Path, case: &str, run_dir: &Path, plots: &Path) -> Result<Ve
         ));
     };
     if x != "crank_deg" {
-        return Err(invalid(&file, 1, "the first column must be `crank_deg`".into()));
+        return Err(invalid(
+            &file,
+            1,
+            "the first column must be `crank_deg`".into(),
+        ));
     }
     let reference = read_curve(&file, column)?;
     let bigend = read_curve(&run_dir.join("timeseries.csv"), column)?;

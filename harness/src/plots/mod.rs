@@ -486,7 +486,9 @@ pub fn write_curve_plot(
     let crank = "crank angle φ [deg] (time t = φ/ω)";
     let label = quantity_label(column);
     let at = |x: f64| {
-        let k = reference.partition_point(|p| p.0 < x).clamp(1, reference.len() - 1);
+        let k = reference
+            .partition_point(|p| p.0 < x)
+            .clamp(1, reference.len() - 1);
         let ((x0, y0), (x1, y1)) = (reference[k - 1], reference[k]);
         y0 + (x - x0) / (x1 - x0) * (y1 - y0)
     };

@@ -94,7 +94,11 @@ fn shipped_references_pass_and_a_perturbed_one_fails() {
     let conv = refs.path().join("convergence.csv");
     let text = std::fs::read_to_string(&conv).unwrap();
     assert!(text.contains(",24x6,4,2,2.0,0.25,"));
-    std::fs::write(&conv, text.replace(",24x6,4,2,2.0,0.25,", ",24x6,4,2,1.0,0.25,")).unwrap();
+    std::fs::write(
+        &conv,
+        text.replace(",24x6,4,2,2.0,0.25,", ",24x6,4,2,1.0,0.25,"),
+    )
+    .unwrap();
     let bad_dir = refs.path().display().to_string();
     let bad_out = out.path().join("bad").display().to_string();
     let bad = bigend(&["verify", &bad_dir, "--out", &bad_out], None);
