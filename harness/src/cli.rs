@@ -84,8 +84,9 @@ pub enum Command {
         out: Option<PathBuf>,
     },
     /// Run the reference cases of a folder against their published or
-    /// closed-form values (its references.csv) and write DIR/verification.md;
-    /// exit non-zero if a check fails.
+    /// closed-form values (its references.csv) and its grid-convergence
+    /// studies (convergence.csv), and write DIR/verification.md with its
+    /// plots; exit non-zero if a check fails.
     Verify {
         /// The folder of reference cases.
         #[arg(default_value = "fixtures/verification")]
@@ -257,7 +258,7 @@ fn run(
 fn verify_cmd(dir: &Path, out: Option<&Path>, stdout: &mut impl Write) -> Result<(), Error> {
     let out = out.map_or_else(|| PathBuf::from("out/verification"), Path::to_path_buf);
     let v = crate::verify::verify(dir, &out)?;
-    write!(stdout, "{}", crate::verify::markdown(&v.checks)).map_err(Error::Stdout)?;
+    write!(stdout, "{}", crate::verify::markdown(&v.checks, &v.studies)).map_err(Error::Stdout)?;
     writeln!(stdout, "wrote {}", v.report.display()).map_err(Error::Stdout)?;
     for p in &v.plots {
         writeln!(stdout, "wrote {}", p.display()).map_err(Error::Stdout)?;
