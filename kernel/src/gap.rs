@@ -127,6 +127,13 @@ impl<T: Real> BoreProfile<T> {
         Ok(())
     }
 
+    /// Whether the profile adds no gap anywhere (a cylindrical bore): no
+    /// lemon shape and no crush relief, or both of zero depth.
+    pub fn is_plain(&self) -> bool {
+        self.lemon.is_none_or(|l| l.depth == T::zero())
+            && self.crush.is_none_or(|c| c.depth == T::zero())
+    }
+
     /// Extra gap `h_prof(θ)` in m at shell angle `theta` on a bore of `radius`.
     pub fn extra_gap(&self, theta: T, radius: T) -> T {
         let psi = split_distance(theta);

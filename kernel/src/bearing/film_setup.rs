@@ -47,12 +47,15 @@ impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
     /// the contact model keeps the film open by itself
     /// ([`AsperityModel::film_gap_floor`]) or an elastic field shapes the
     /// gap (then [`fill_gap`] checks every node: a deforming bore may take
-    /// the journal past `|x| = 1`).
+    /// the journal past `|x| = 1`). A cylindrical bore also needs `|x| < 1`
+    /// (its wall is the clearance circle, between the nodes too); a
+    /// profiled one (lemon, crush relief) gives the journal room past
+    /// `|x| = 1` towards its relieved parts, so there the nodes decide.
     ///
     /// # Errors
-    /// [`InputField::Eccentricity`] for `|x| ≥ 1` (rigid surfaces) or a
-    /// non-finite `x`, [`KernelError::FilmCollapse`] where the profile cannot
-    /// keep the gap open.
+    /// [`InputField::Eccentricity`] for `|x| ≥ 1` (rigid surfaces, a
+    /// cylindrical bore) or a non-finite `x`, [`KernelError::FilmCollapse`]
+    /// where the profile cannot keep the gap open.
     fn check(&self, x: [T; 2]) -> Result<(), KernelError> {
         if !(x[0].is_finite() && x[1].is_finite()) {
             return Err(KernelError::InvalidInput {
@@ -64,7 +67,7 @@ impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
             // the elastic gap is checked node by node.
             return Ok(());
         }
-        if norm2(x) >= T::one() {
+        if self.profile.is_plain() && norm2(x) >= T::one() {
             return Err(KernelError::InvalidInput {
                 field: InputField::Eccentricity,
             });
@@ -306,6 +309,23 @@ impl<T: Real, A: AsperityModel<T>> FilmSetup<'_, T, A> {
     pub(crate) fn asperity_pressure(&self) -> &[T] {
         self.asperity_pressure
     }
+
+    /// One residual sweep at the gap in the scratch `work`: `out[k] =
+    /// update(out[k], R_k)` at the free nodes, 0 elsewhere.
+    fn sweep(&self, p: &[T], r: &[T], out: &mut [T], update: impl Fn(T, T) -> T) {
+        let g = self.ctx.law.grid;
+        let problem = self.ctx.problem(self.work, None);
+        for i in 0..g.n_theta() {
+            for j in 0..g.n_z() {
+                let k = g.index(i, j);
+                out[k] = if self.ctx.conditions[k] == NODE_FREE {
+                    update(out[k], node_residual(&problem, p, r, i, j))
+                } else {
+                    T::zero()
+                };
+            }
+        }
+    }
 }
 
 impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
@@ -324,9 +344,11 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
     fn room(&self) -> Option<T> {
         match (self.ctx.law.asperity.film_gap_floor(), self.ctx.law.elastic) {
             (Some(_), _) => None,
-            (None, None) => Some(T::one() - norm2(self.x)),
-            // A move of the journal by |Δx| closes no gap by more than |Δx|.
-            (None, Some(_)) => self.gap.iter().copied().reduce(|a, b| a.min(b)),
+            (None, None) if self.ctx.law.profile.is_plain() => Some(T::one() - norm2(self.x)),
+            // A move of the journal by |Δx| closes no gap by more than |Δx|
+            // (a profiled or deforming bore: the clearance circle is not
+            // its wall).
+            _ => self.gap.iter().copied().reduce(|a, b| a.min(b)),
         }
     }
 
@@ -388,33 +410,22 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
         columns: [&mut [T]; 2],
     ) -> Result<[[T; 2]; 2], KernelError> {
         let delta: T = cst(BORDER_FD_STEP);
-        let inv_two_delta = T::one() / (delta + delta);
-        let g = self.ctx.law.grid;
+        let inv_delta = T::one() / delta;
+        let n = self.ctx.law.grid.len();
+        let [first, second] = columns;
+        // The base sweep at x into both columns; each then becomes
+        // (R(x + δ e_c) − R(x)) / δ.
+        let base = self.ctx.law.fill(self.x, self.work, None)?;
+        self.sweep(p, r, first, |_, v| v);
+        second[..n].copy_from_slice(&first[..n]);
         let mut dfdx = [[T::zero(); 2]; 2];
-        for (c, col) in columns.into_iter().enumerate() {
-            for (sign, weight) in [(T::one(), inv_two_delta), (-T::one(), -inv_two_delta)] {
-                let mut x = self.x;
-                x[c] += sign * delta;
-                let force = self.ctx.law.fill(x, self.work, None)?;
-                dfdx[0][c] += force[0] * weight;
-                dfdx[1][c] += force[1] * weight;
-                let problem = self.ctx.problem(self.work, None);
-                for i in 0..g.n_theta() {
-                    for j in 0..g.n_z() {
-                        let k = g.index(i, j);
-                        let value = if self.ctx.conditions[k] == NODE_FREE {
-                            node_residual(&problem, p, r, i, j) * weight
-                        } else {
-                            T::zero()
-                        };
-                        if sign > T::zero() {
-                            col[k] = value;
-                        } else {
-                            col[k] += value;
-                        }
-                    }
-                }
-            }
+        for (c, col) in [first, second].into_iter().enumerate() {
+            let mut x = self.x;
+            x[c] += delta;
+            let force = self.ctx.law.fill(x, self.work, None)?;
+            dfdx[0][c] = (force[0] - base[0]) * inv_delta;
+            dfdx[1][c] = (force[1] - base[1]) * inv_delta;
+            self.sweep(p, r, col, |old, v| (v - old) * inv_delta);
         }
         Ok(dfdx)
     }
