@@ -30,7 +30,7 @@
 //!   of the load map (contact onset) ([`crate::film::LoadBalance::Outer`]).
 //!
 //! `∂R/∂x` and the asperity part of `∂F/∂x` are central differences of the
-//! *residual* (not of film solves) in `x`, step [`BORDER_FD_STEP`]: one
+//! *residual* (not of film solves) in `x`, step [`border_fd_step`]: one
 //! general rule for every gap law (flow factors, contact deformation),
 //! accurate to about `10⁻¹⁰` relative, which leaves Newton's convergence
 //! quadratic down to the film tolerance.
@@ -42,8 +42,20 @@ use crate::memory::{MemReq, Memory};
 use crate::models::CavitationModel;
 use crate::scalar::{Real, cst, to_f64};
 
-/// Step of the central differences in the border unknowns (`x = e/c`).
+/// Step of the central differences in the border unknowns (`x = e/c`) in
+/// f64; [`border_fd_step`] scales it to the scalar type.
 pub const BORDER_FD_STEP: f64 = 1e-6;
+
+/// The central-difference step in `x` for scalar `T`: [`BORDER_FD_STEP`]
+/// times `(ε_T / ε_f64)^(1/3)`, so rounding (`ε/δ`) and truncation (`δ²`)
+/// keep the balance they have in f64 (the step that minimises their sum
+/// scales with the cube root of the unit roundoff): exactly `1e-6` in f64,
+/// `8.1e-4` in f32, where `1e-6` would be only 8 ulps of `x ≈ 1` and leave
+/// the border columns about 10 % off.
+pub fn border_fd_step<T: Real>() -> T {
+    let ratio = to_f64(T::default_epsilon()) / f64::EPSILON;
+    cst(BORDER_FD_STEP * libm::cbrt(ratio))
+}
 
 /// Finite-difference steps of the outer load-balance Jacobian, in `x`: the
 /// first for Newton, the wider ones after a failed line search.

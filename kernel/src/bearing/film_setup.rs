@@ -13,7 +13,7 @@
 //! and the face cache, once per position, not per residual.
 
 use super::{Bearing, FilmState, OperatingPoint};
-use crate::coupled::{BORDER_FD_STEP, BorderedFilm, norm2};
+use crate::coupled::{BorderedFilm, border_fd_step, norm2};
 use crate::elastic::Elastic;
 use crate::error::{InputField, KernelError};
 use crate::film::{
@@ -387,7 +387,7 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
         r: &[T],
         columns: [&mut [T]; 2],
     ) -> Result<[[T; 2]; 2], KernelError> {
-        let delta: T = cst(BORDER_FD_STEP);
+        let delta: T = border_fd_step();
         let inv_two_delta = T::one() / (delta + delta);
         let g = self.ctx.law.grid;
         let mut dfdx = [[T::zero(); 2]; 2];

@@ -1,0 +1,48 @@
+//! The coarse real-time engine cycle of bigend, without an allocator.
+//!
+//! One crate that the firmware (`firmware/`, a Cortex-M4F on QEMU's
+//! `mps2-an386` board) and the host (its tests, the `coarse_cycle` bench)
+//! both call, so the emulated and the host runs solve the same case with the
+//! same code, only the scalar type and the machine differ:
+//!
+//! - [`case`]: the case of `fixtures/hp-steel-12500-coarse.toml` as
+//!   constants (the firmware has no file system and no TOML parser), the
+//!   cylinder-pressure curve as a table generated from the fixture's CSV by
+//!   the build script, and the kernel objects built from them. The tests
+//!   check every constant against the harness's reading of the fixture.
+//! - [`cycle`]: one engine cycle on caller buffers: film, linear contact and
+//!   load balance of every 2° step ([`bigend_kernel::stepper::Stepper`]),
+//!   a failed step retried as two half steps as the harness does, and the
+//!   figures of the cycle (MOFT, POFP and where they occur).
+//!
+//! Memory is the caller's: [`case::NODES`] values per film field and the
+//! [`case::REALS`] scalars, [`case::INDICES`] indices and [`case::FLAGS`]
+//! flags of [`bigend_kernel::memory::Memory`]; on a microcontroller these
+//! are `static` arrays, on the host vectors.
+//!
+//! Decisions (`docs/embedded.md` has the measurements):
+//!
+//! - **Linear complementarity contact, not Greenwood–Tripp.** A rigid
+//!   journal with Greenwood–Tripp contact sinks onto the bore near
+//!   gas-exchange TDC on this case (the load balance fails at 46° crank in
+//!   the first cycle, ε = 0.998): its pressure is finite at `h = 0`. The
+//!   linear contact of the full fixture deforms and keeps the film open.
+//! - **Complementarity on the dense block-cyclic LU**, not p-θ: the Newton
+//!   system has a Jacobian, so the load balance is one bordered Newton
+//!   iteration per step (monolithic), where p-θ needs an outer iteration of
+//!   whole film solves with a finite-difference Jacobian; the block-cyclic
+//!   LU needs no allocation, and on 48 × 8 nodes its `O(Nθ Nz³)` work is
+//!   small. Both run in f32.
+//! - **f32 tolerances** `solver.tolerance = 1e-5` (scaled mass and
+//!   complementarity residual) and `solver.load_tolerance = 1e-5`: f32 has
+//!   a unit roundoff of 6e-8, and a residual summed over a row of the
+//!   discrete Reynolds operator (coefficients up to ~10³ times the
+//!   residual's scale near the minimum film) carries rounding of about
+//!   1e-5·10⁻¹–10⁻⁰; the f64 default 1e-10 cannot be met. The fixture sets
+//!   them, so the host f64 run of `bigend run` uses them too.
+
+#![no_std]
+#![deny(missing_docs)]
+
+pub mod case;
+pub mod cycle;
