@@ -17,10 +17,52 @@ use bigend_kernel::KernelError;
 use bigend_kernel::bearing::FilmState;
 use bigend_kernel::elastic::Elastic;
 use bigend_kernel::memory::Memory;
-use bigend_kernel::scalar::{Real, cst, from_usize};
+use bigend_kernel::scalar::{Real, cst, from_usize, to_f64};
 use bigend_kernel::stepper::{StepInputs, StepReport, StepState, StepTarget, Stepper};
 
 use crate::case::{self, CoarseBearing};
+
+/// The buffers of a run: the five film fields and the stepper's memory, in
+/// one value that a microcontroller places in a `static` and the host in a
+/// `Box`.
+#[derive(Debug, Clone)]
+pub struct Buffers<T> {
+    fields: [T; 5 * case::NODES],
+    reals: [T; case::REALS],
+    indices: [usize; case::INDICES],
+    flags: [u8; case::FLAGS],
+}
+
+impl<T: Copy> Buffers<T> {
+    /// Buffers with every scalar `zero` (const: for a `static`).
+    pub const fn filled(zero: T) -> Self {
+        Self {
+            fields: [zero; 5 * case::NODES],
+            reals: [zero; case::REALS],
+            indices: [0; case::INDICES],
+            flags: [0; case::FLAGS],
+        }
+    }
+
+    /// The film fields and the memory, for [`run`].
+    pub fn split(&mut self) -> (FilmState<'_, T>, Memory<'_, T>) {
+        let n = case::NODES;
+        let (pressure, rest) = self.fields.split_at_mut(n);
+        let (void_fraction, rest) = rest.split_at_mut(n);
+        let (gap, rest) = rest.split_at_mut(n);
+        let (asperity_pressure, deflection) = rest.split_at_mut(n);
+        (
+            FilmState {
+                pressure,
+                void_fraction,
+                gap,
+                asperity_pressure,
+                deflection,
+            },
+            Memory::new(&mut self.reals, &mut self.indices, &mut self.flags),
+        )
+    }
+}
 
 /// What one committed step of the cycle reports to the caller's hook.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -60,6 +102,22 @@ pub struct Figures<T> {
     pub step_halvings: u32,
 }
 
+impl<T: Real> Figures<T> {
+    /// The figures in f64 (exact: every f32 is an f64), for comparisons.
+    pub fn to_f64(&self) -> Figures<f64> {
+        Figures {
+            moft: to_f64(self.moft),
+            moft_crank_deg: to_f64(self.moft_crank_deg),
+            pofp: to_f64(self.pofp),
+            pofp_crank_deg: to_f64(self.pofp_crank_deg),
+            max_eccentricity_ratio: to_f64(self.max_eccentricity_ratio),
+            max_asperity_pressure: to_f64(self.max_asperity_pressure),
+            newton_iterations: self.newton_iterations,
+            step_halvings: self.step_halvings,
+        }
+    }
+}
+
 /// A cycle that stopped: the crank angle (degrees) at the end of the step
 /// that still failed after its halvings, or 0 for a failure before the
 /// first step, and the kernel's error.
@@ -73,7 +131,8 @@ pub struct Failure<T> {
 
 /// Runs one engine cycle of the coarse case on `film` (each field
 /// [`case::NODES`] long; overwritten with the flooded start) and `memory`
-/// (at least [`case::REALS`], [`case::INDICES`], [`case::FLAGS`]), calling
+/// (at least [`case::REALS`], [`case::INDICES`], [`case::FLAGS`]; both from
+/// [`Buffers::split`], or the caller's own), calling
 /// `on_step` after every committed step; allocates nothing.
 ///
 /// # Errors

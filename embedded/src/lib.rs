@@ -10,15 +10,16 @@
 //!   cylinder-pressure curve as a table generated from the fixture's CSV by
 //!   the build script, and the kernel objects built from them. The tests
 //!   check every constant against the harness's reading of the fixture.
-//! - [`cycle`]: one engine cycle on caller buffers: film, linear contact and
+//! - [`cycle`]: one engine cycle on caller buffers ([`cycle::Buffers`]): film, linear contact and
 //!   load balance of every 2° step ([`bigend_kernel::stepper::Stepper`]),
 //!   a failed step retried as two half steps as the harness does, and the
 //!   figures of the cycle (MOFT, POFP and where they occur).
+//! - [`agreement`]: when two runs (host f64, host f32, target) agree.
 //!
 //! Memory is the caller's: [`case::NODES`] values per film field and the
 //! [`case::REALS`] scalars, [`case::INDICES`] indices and [`case::FLAGS`]
 //! flags of [`bigend_kernel::memory::Memory`]; on a microcontroller these
-//! are `static` arrays, on the host vectors.
+//! are `static` arrays, on the host a `Box` ([`cycle::Buffers`] holds them).
 //!
 //! Decisions (`docs/embedded.md` has the measurements):
 //!
@@ -33,16 +34,19 @@
 //!   whole film solves with a finite-difference Jacobian; the block-cyclic
 //!   LU needs no allocation, and on 48 × 8 nodes its `O(Nθ Nz³)` work is
 //!   small. Both run in f32.
-//! - **f32 tolerances** `solver.tolerance = 1e-5` (scaled mass and
-//!   complementarity residual) and `solver.load_tolerance = 1e-5`: f32 has
-//!   a unit roundoff of 6e-8, and a residual summed over a row of the
-//!   discrete Reynolds operator (coefficients up to ~10³ times the
-//!   residual's scale near the minimum film) carries rounding of about
-//!   1e-5·10⁻¹–10⁻⁰; the f64 default 1e-10 cannot be met. The fixture sets
-//!   them, so the host f64 run of `bigend run` uses them too.
+//! - **f32 tolerances** `solver.tolerance = 1e-4` (scaled mass and
+//!   complementarity residual) and `solver.load_tolerance = 1e-4`: f32 has
+//!   a unit roundoff of 6e-8, and the mass residual of a node sums face
+//!   fluxes several hundred times larger than itself near the peak
+//!   pressure, so the f32 Newton stalls at a residual of 3.9e-5 on the
+//!   firing-TDC steps (measured); `1e-5` is out of reach there, `1e-4`
+//!   leaves a factor 2.5. The f64 default `1e-10` is out of the question.
+//!   The fixture sets them, so the host f64 run of `bigend run` solves to
+//!   the same tolerances; [`agreement`] says how close the runs must be.
 
 #![no_std]
 #![deny(missing_docs)]
 
+pub mod agreement;
 pub mod case;
 pub mod cycle;

@@ -21,9 +21,7 @@
 #![no_main]
 
 use bigend_embedded::case;
-use bigend_embedded::cycle::{self, StepRecord};
-use bigend_kernel::bearing::FilmState;
-use bigend_kernel::memory::Memory;
+use bigend_embedded::cycle::{self, Buffers, StepRecord};
 use core::sync::atomic::{AtomicU32, Ordering};
 
 use cortex_m::peripheral::syst::SystClkSource;
@@ -67,10 +65,7 @@ fn now() -> u64 {
 
 #[entry]
 fn main() -> ! {
-    static mut FIELDS: [f32; 5 * case::NODES] = [0.0; 5 * case::NODES];
-    static mut REALS: [f32; case::REALS] = [0.0; case::REALS];
-    static mut INDICES: [usize; case::INDICES] = [0; case::INDICES];
-    static mut FLAGS: [u8; case::FLAGS] = [0; case::FLAGS];
+    static mut BUFFERS: Buffers<f32> = Buffers::filled(0.0);
 
     let Some(peripherals) = cortex_m::Peripherals::take() else {
         hprintln!("error=peripherals already taken");
@@ -92,19 +87,7 @@ fn main() -> ! {
     cortex_m::asm::delay(CALIBRATION_CYCLES);
     let calibration = now() - t0;
 
-    let n = case::NODES;
-    let (pressure, rest) = FIELDS.split_at_mut(n);
-    let (void_fraction, rest) = rest.split_at_mut(n);
-    let (gap, rest) = rest.split_at_mut(n);
-    let (asperity_pressure, deflection) = rest.split_at_mut(n);
-    let film = FilmState {
-        pressure,
-        void_fraction,
-        gap,
-        asperity_pressure,
-        deflection,
-    };
-    let memory = Memory::new(REALS, INDICES, FLAGS);
+    let (film, memory) = BUFFERS.split();
 
     let (mut total, mut max, mut max_at) = (0u64, 0u64, 0.0f32);
     let start = now();
