@@ -89,14 +89,14 @@ fn main() -> ! {
 
     let (film, memory) = BUFFERS.split();
 
-    let (mut total, mut max, mut max_at) = (0u64, 0u64, 0.0f32);
+    let (mut total, mut max, mut max_at, mut max_iterations) = (0u64, 0u64, 0.0f32, 0u32);
     let start = now();
     let mut last = start;
     let result = cycle::run(film, memory, |step: &StepRecord<f32>| {
         let t = now() - last;
         total += t;
         if t > max {
-            (max, max_at) = (t, step.crank_deg);
+            (max, max_at, max_iterations) = (t, step.crank_deg, step.iterations);
         }
         last = now();
     });
@@ -130,6 +130,7 @@ fn main() -> ! {
             );
             hprintln!("step_instructions_max={}", max * INSTRUCTIONS_PER_TICK);
             hprintln!("step_instructions_max_crank_deg={}", max_at);
+            hprintln!("step_instructions_max_iterations={}", max_iterations);
             debug::exit(debug::EXIT_SUCCESS);
         }
         Err(e) => {
