@@ -4,7 +4,7 @@
 //! `#` comments, one header line). The harness validates the same file
 //! when it loads the coarse fixture; the crate's tests compare the loads.
 
-use std::fmt::Write as _;
+use core::fmt::Write as _;
 use std::path::Path;
 
 fn main() {

@@ -25,6 +25,9 @@ mod common;
 /// Clock of the Cortex-M4F the step time is quoted for, Hz.
 const CLOCK_HZ: f64 = 180e6;
 
+/// One figure of a run.
+type Figure = fn(&Figures<f64>) -> f64;
+
 /// The `key=value` lines of the firmware's log.
 fn parse(log: &str) -> HashMap<&str, &str> {
     log.lines()
@@ -85,7 +88,7 @@ fn main() -> ExitCode {
         "{:<26} {:>16} {:>16} {:>16}",
         "figure", "target f32", "host f32", "host f64"
     );
-    let rows: [(&str, fn(&Figures<f64>) -> f64); 8] = [
+    let rows: [(&str, Figure); 8] = [
         ("moft_m", |f| f.moft),
         ("moft_crank_deg", |f| f.moft_crank_deg),
         ("pofp_pa", |f| f.pofp),

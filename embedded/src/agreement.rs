@@ -51,8 +51,11 @@ pub struct Disagreement {
     pub reference: f64,
 }
 
+/// Figures by name.
+type Named<const N: usize> = [(&'static str, f64); N];
+
 /// The compared figures of `f`, by name: values, then crank angles.
-fn named(f: &Figures<f64>) -> ([(&'static str, f64); 4], [(&'static str, f64); 2]) {
+fn named(f: &Figures<f64>) -> (Named<4>, Named<2>) {
     (
         [
             ("moft_m", f.moft),
@@ -85,8 +88,9 @@ pub fn check(
             reference,
         };
     for (v, r) in values.into_iter().zip(ref_values) {
-        // Not `>`: a NaN disagrees too.
-        if !((v.1 - r.1).abs() <= relative * r.1.abs()) {
+        // False for a NaN too.
+        let within = (v.1 - r.1).abs() <= relative * r.1.abs();
+        if !within {
             return Err(off(v, r));
         }
     }
