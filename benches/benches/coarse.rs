@@ -7,7 +7,7 @@
 //! cycle of the engine at 12 500 rpm (`docs/embedded.md` has the numbers).
 //!
 //! Each measured iteration starts from the centred, flooded start, so the
-//! samples are independent. A cycle takes about 0.5 s on the development
+//! samples are independent. A cycle takes 0.3–0.6 s on the development
 //! machine: ten flat samples, about 10 s per scalar type.
 //!
 //! `BIGEND_BENCH_QUICK=1`: each scalar type runs one cycle, timed once and
