@@ -173,7 +173,19 @@ pub fn run<T: Real>(
         omega,
         halvings: 0,
     };
-    let mut figures: Option<Figures<T>> = None;
+    // Before the first step: every figure of it wins (strictly smaller
+    // film, larger pressure: the first step on ties).
+    let infinite = T::one() / T::zero();
+    let mut f = Figures {
+        moft: infinite,
+        moft_crank_deg: T::zero(),
+        pofp: -infinite,
+        pofp_crank_deg: T::zero(),
+        max_eccentricity_ratio: T::zero(),
+        max_asperity_pressure: T::zero(),
+        newton_iterations: 0,
+        step_halvings: 0,
+    };
     let step = cst::<T>(case::STEP_DEG);
     for index in 0..case::STEPS {
         let (from, to) = (
@@ -188,16 +200,6 @@ pub fn run<T: Real>(
                 error,
             })?;
         let s = &report.solution;
-        let f = figures.get_or_insert(Figures {
-            moft: s.min_film,
-            moft_crank_deg: to,
-            pofp: s.max_pressure,
-            pofp_crank_deg: to,
-            max_eccentricity_ratio: s.eccentricity_ratio,
-            max_asperity_pressure: s.max_asperity_pressure,
-            newton_iterations: 0,
-            step_halvings: 0,
-        });
         if s.min_film < f.moft {
             (f.moft, f.moft_crank_deg) = (s.min_film, to);
         }
@@ -217,10 +219,7 @@ pub fn run<T: Real>(
             iterations,
         });
     }
-    // STEPS > 0: the loop ran.
-    figures.ok_or(at_start(KernelError::InvalidInput {
-        field: bigend_kernel::InputField::TimeStep,
-    }))
+    Ok(f)
 }
 
 /// The stepper's world: the bearing, the crank speed, the halvings so far.
