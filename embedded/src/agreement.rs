@@ -11,7 +11,7 @@
 //! fixture's tolerances, `1e-4` on the scaled mass residual and `1e-4` of
 //! the load, anywhere inside that ball around the discrete solution, and
 //! f32 itself leaves a residual floor of about `4e-5` (measured: the f32
-//! Newton stalls at `3.9e-5` on the firing TDC steps). Two runs may thus
+//! Newton stalls at `3.9e-5` on its hardest steps). Two runs may thus
 //! stop up to twice the tolerance apart, and a figure moves by that times
 //! its sensitivity to the residual and the load; allowing a sensitivity up
 //! to 5 (a peak pressure grows faster than the load near the wall) gives

@@ -39,7 +39,7 @@
 //!   a unit roundoff of 6e-8, and the mass residual of a node sums face
 //!   fluxes several hundred times larger than itself near the peak
 //!   pressure, so the f32 Newton stalls at a residual of 3.9e-5 on the
-//!   firing-TDC steps (measured); `1e-5` is out of reach there, `1e-4`
+//!   hardest steps (measured: at `1e-5` the cycle fails at 186°), `1e-4`
 //!   leaves a factor 2.5. The f64 default `1e-10` is out of the question.
 //!   The fixture sets them, so the host f64 run of `bigend run` solves to
 //!   the same tolerances; [`agreement`] says how close the runs must be.
