@@ -33,7 +33,9 @@
 //!   iteration per step (monolithic), where p-θ needs an outer iteration of
 //!   whole film solves with a finite-difference Jacobian; the block-cyclic
 //!   LU needs no allocation, and on 48 × 8 nodes its `O(Nθ Nz³)` work is
-//!   small. Both run in f32.
+//!   small. Both formulations are generic over the scalar, but p-θ fails
+//!   this case already in f64 (load balance at 360° crank, after 300 times
+//!   complementarity's time for half the cycle; `docs/embedded.md`).
 //! - **f32 tolerances** `solver.tolerance = 1e-4` (scaled mass and
 //!   complementarity residual) and `solver.load_tolerance = 1e-4`: f32 has
 //!   a unit roundoff of 6e-8, and the mass residual of a node sums face
