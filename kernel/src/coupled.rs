@@ -31,7 +31,7 @@
 //!   of the load map (contact onset) ([`crate::film::LoadBalance::Outer`]).
 //!
 //! `∂R/∂x` and the asperity part of `∂F/∂x` are forward differences of the
-//! *residual* (not of film solves) in `x`, step [`BORDER_FD_STEP`]: one
+//! *residual* (not of film solves) in `x`, step [`border_fd_step`]: one
 //! general rule for every gap law (flow factors, contact deformation),
 //! three residual sweeps per Newton iteration (the base and one per
 //! column), accurate to about `δ / H_min` relative (`10⁻⁵` at a tenth of
@@ -48,8 +48,21 @@ use crate::memory::{MemReq, Memory};
 use crate::models::CavitationModel;
 use crate::scalar::{Real, cst, to_f64};
 
-/// Step of the forward differences in the border unknowns (`x = e/c`).
+/// Step of the forward differences in the border unknowns (`x = e/c`) in
+/// f64; [`border_fd_step`] scales it to the scalar type.
 pub const BORDER_FD_STEP: f64 = 1e-6;
+
+/// The finite-difference step in `x` for scalar `T`: [`BORDER_FD_STEP`]
+/// times `(ε_T / ε_f64)^(1/3)`: exactly `1e-6` in f64, `8.1e-4` in f32,
+/// where `1e-6` would be only 8 ulps of `x ≈ 1` and leave the border
+/// columns about 10 % off. (The rule keeps the balance of rounding `ε/δ` and
+/// truncation that central differences have in f64; for the forward
+/// differences used now, `8.1e-4` in f32 sits near their optimum
+/// `√ε_f32 ≈ 3.5e-4`, with both errors about `10⁻³` relative.)
+pub fn border_fd_step<T: Real>() -> T {
+    let ratio = to_f64(T::default_epsilon()) / f64::EPSILON;
+    cst(BORDER_FD_STEP * libm::cbrt(ratio))
+}
 
 /// Finite-difference steps of the outer load-balance Jacobian, in `x`: the
 /// first for Newton, the wider ones after a failed line search.
