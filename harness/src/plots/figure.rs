@@ -54,18 +54,28 @@ pub(crate) fn render<F: Figure>(figure: &F, dir: &Path, stem: &str) -> Result<[P
     let png = dir.join(format!("{stem}.png"));
     let svg = dir.join(format!("{stem}.svg"));
     crate::atomic::replace(&png, |tmp| {
-        let root = BitMapBackend::new(tmp, figure.size()).into_drawing_area();
-        root.fill(&WHITE).map_err(drawing)?;
-        figure.draw(&root).map_err(drawing)?;
-        root.present().map_err(drawing)
+        paint(
+            figure,
+            BitMapBackend::new(tmp, figure.size()).into_drawing_area(),
+        )
     })?;
     crate::atomic::replace(&svg, |tmp| {
-        let root = SVGBackend::new(tmp, figure.size()).into_drawing_area();
-        root.fill(&WHITE).map_err(drawing)?;
-        figure.draw(&root).map_err(drawing)?;
-        root.present().map_err(drawing)
+        paint(
+            figure,
+            SVGBackend::new(tmp, figure.size()).into_drawing_area(),
+        )
     })?;
     Ok([png, svg])
+}
+
+/// Draws `figure` on the white-filled `root` and writes it out.
+fn paint<F: Figure, DB: DrawingBackend>(
+    figure: &F,
+    root: DrawingArea<DB, Shift>,
+) -> std::io::Result<()> {
+    root.fill(&WHITE).map_err(drawing)?;
+    figure.draw(&root).map_err(drawing)?;
+    root.present().map_err(drawing)
 }
 
 /// A drawing error as an I/O error of the file drawn.
