@@ -416,7 +416,7 @@ fn curve_plot(dir: &Path, case: &str, run_dir: &Path, plots: &Path) -> Result<Ve
     if !file.exists() {
         return Ok(Vec::new());
     }
-    let (names, _) = read_numbers(&file)?;
+    let (names, rows) = read_numbers(&file)?;
     let [x, column] = names.as_slice() else {
         return Err(invalid(
             &file,
@@ -431,7 +431,7 @@ fn curve_plot(dir: &Path, case: &str, run_dir: &Path, plots: &Path) -> Result<Ve
             "the first column must be `crank_deg`".into(),
         ));
     }
-    let reference = read_curve(&file, column)?;
+    let reference: Vec<(f64, f64)> = rows.iter().map(|r| (r[0], r[1])).collect();
     let bigend = read_curve(&run_dir.join("timeseries.csv"), column)?;
     crate::plots::write_curve_plot(plots, case, column, &bigend, &reference)
 }
