@@ -8,7 +8,7 @@
 use bigend_formulations::{Complementarity, LinearContact};
 use bigend_kernel::KernelError;
 use bigend_kernel::bearing::{Bearing, BearingSpec, FrictionSpec, SupplySpec};
-use bigend_kernel::film::{CouetteScheme, LoadBalance, SolverSettings};
+use bigend_kernel::film::{CouetteScheme, ElasticCoupling, LoadBalance, SolverSettings};
 use bigend_kernel::gap::{BoreProfile, Clearance, CrushRelief, Lemon};
 use bigend_kernel::grid::AxialBoundary;
 use bigend_kernel::kinematics::CrankSlider;
@@ -88,6 +88,7 @@ pub fn settings<T: Real>() -> SolverSettings<T> {
         elastic_tolerance: cst(1e-8),
         couette: CouetteScheme::Centred,
         load_balance: LoadBalance::Monolithic,
+        elastic_coupling: ElasticCoupling::Monolithic,
     }
 }
 

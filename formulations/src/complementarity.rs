@@ -104,7 +104,7 @@
 //! `|F|` below the load tolerance of the border).
 
 use bigend_kernel::Real;
-use bigend_kernel::coupled::{BorderedFilm, CoupledReport, solve_outer, solve2, wall_cap};
+use bigend_kernel::coupled::{BorderedFilm, CoupledReport, norm2, solve_outer};
 use bigend_kernel::error::{InputField, KernelError, Solver};
 pub use bigend_kernel::film::PairFunction;
 use bigend_kernel::film::{
@@ -113,6 +113,7 @@ use bigend_kernel::film::{
 };
 use bigend_kernel::grid::Grid;
 use bigend_kernel::krylov::{dot, gmres, gmres_memory, norm};
+use bigend_kernel::linalg::{lu_factor_in_place, lu_solve_in_place};
 use bigend_kernel::memory::{MemReq, Memory};
 use bigend_kernel::models::CavitationModel;
 use bigend_kernel::scalar::{cst, to_f64};
@@ -228,23 +229,41 @@ struct Buffers<'s, T> {
     trial_r: &'s mut [T],
 }
 
-/// The border of a coupled Newton step: `B = ∂R/∂x`, `X = J_f⁻¹ B` for the
-/// factored `J_f`, the load rows `G` through the elimination.
+/// The border of a coupled Newton step with `len` border unknowns: the
+/// columns `B = ∂R/∂x` and `X = J_f⁻¹ B` for the factored `J_f`, the border
+/// rows `G` through the elimination (column or row `c` at `c n`), the block
+/// `E = ∂f/∂x` and the factored Schur complement `S = E − G X` (row-major
+/// `len × len`), the border residual and the border at the start of the
+/// line search and of the solve.
 struct BorderBuffers<'s, T> {
-    columns: [&'s mut [T]; 2],
-    solved: [&'s mut [T]; 2],
-    rows: [&'s mut [T]; 2],
+    len: usize,
+    columns: &'s mut [T],
+    solved: &'s mut [T],
+    rows: &'s mut [T],
+    e: &'s mut [T],
+    schur: &'s mut [T],
+    pivots: &'s mut [usize],
+    residual: &'s mut [T],
+    /// The border at the start of the line search, then the trial border.
+    last: &'s mut [T],
+    trial: &'s mut [T],
+    start: &'s mut [T],
 }
 
-/// Memory of the film Newton on `grid` with the linear solver `linear`;
-/// `bordered` adds the border columns and rows.
-fn film_memory<T: Real, L: LinearSolver<T>>(linear: &L, grid: &Grid<T>, bordered: bool) -> MemReq {
+/// Memory of the border buffers of `len` unknowns on `n` nodes.
+const fn border_memory(n: usize, len: usize) -> MemReq {
+    MemReq::reals(3 * n * len + 2 * len * len + 4 * len).and(MemReq::indices(len))
+}
+
+/// Memory of the film Newton on `grid` with the linear solver `linear` and
+/// a border of `border` unknowns (0: none).
+fn film_memory<T: Real, L: LinearSolver<T>>(linear: &L, grid: &Grid<T>, border: usize) -> MemReq {
     let n = grid.len();
-    let border = if bordered { 6 * n } else { 0 };
-    let unknowns = n + 2;
+    let unknowns = n + border;
     // 13 per node: the reduced Jacobian, weights, elimination, trials, and
     // the start kept for a restart with Fischer–Burmeister.
-    MemReq::reals(13 * n + border + unknowns * 2)
+    MemReq::reals(13 * n + unknowns * 2)
+        .and(border_memory(n, border))
         .and(MemReq::flags(2 * n))
         .and(linear.memory(grid))
         .and(gmres_memory(unknowns, L::KRYLOV_MAX))
@@ -284,12 +303,37 @@ impl<'s, T: Real> Buffers<'s, T> {
 }
 
 impl<'s, T: Real> BorderBuffers<'s, T> {
-    fn carve(n: usize, mem: &mut Memory<'s, T>) -> Result<Self, KernelError> {
+    fn carve(n: usize, len: usize, mem: &mut Memory<'s, T>) -> Result<Self, KernelError> {
         Ok(Self {
-            columns: [mem.take_reals(n)?, mem.take_reals(n)?],
-            solved: [mem.take_reals(n)?, mem.take_reals(n)?],
-            rows: [mem.take_reals(n)?, mem.take_reals(n)?],
+            len,
+            columns: mem.take_reals(n * len)?,
+            solved: mem.take_reals(n * len)?,
+            rows: mem.take_reals(n * len)?,
+            e: mem.take_reals(len * len)?,
+            schur: mem.take_reals(len * len)?,
+            pivots: mem.take_indices(len)?,
+            residual: mem.take_reals(len)?,
+            last: mem.take_reals(len)?,
+            trial: mem.take_reals(len)?,
+            start: mem.take_reals(len)?,
         })
+    }
+
+    /// Row `q` of `G`.
+    fn row(&self, q: usize) -> &[T] {
+        let n = self.rows.len() / self.len;
+        &self.rows[q * n..(q + 1) * n]
+    }
+
+    /// `y += s Σ_c v_c a_c` over the border columns `a` (`columns` or `solved`).
+    fn add_columns(y: &mut [T], a: &[T], v: &[T], s: T) {
+        let n = y.len();
+        for (column, &vc) in a.chunks_exact(n).zip(v) {
+            let w = s * vc;
+            for (yk, ak) in y.iter_mut().zip(column) {
+                *yk += w * *ak;
+            }
+        }
     }
 }
 
@@ -300,39 +344,40 @@ impl<T: Real> BorderedFilm<T> for Unbordered<'_, T> {
     fn problem(&self) -> FilmProblem<'_, T> {
         self.0
     }
-    fn border(&self) -> [T; 2] {
-        [T::zero(); 2]
+    fn border_len(&self) -> usize {
+        0
     }
-    fn room(&self) -> Option<T> {
-        None
+    fn border(&self) -> &[T] {
+        &[]
+    }
+    fn step_cap(&self, _dx: &[T]) -> T {
+        T::one()
     }
     fn warm(&self) -> bool {
         false
     }
-    fn set_border(&mut self, _x: [T; 2]) -> Result<(), KernelError> {
+    fn set_border(&mut self, _x: &[T]) -> Result<(), KernelError> {
         Ok(())
     }
-    fn residual(&self, _p: &[T]) -> [T; 2] {
-        [T::zero(); 2]
-    }
+    fn residual(&self, _p: &[T], _out: &mut [T]) {}
     fn tolerance(&self) -> T {
         T::one()
     }
     fn load_magnitude(&self) -> T {
         T::one()
     }
-    fn load_rows(&self, rows: [&mut [T]; 2]) {
-        for row in rows {
-            row.fill(T::zero());
-        }
+    fn extra_residual(&self, _f: &[T]) -> T {
+        T::zero()
     }
+    fn load_rows(&self, _rows: &mut [T]) {}
     fn jacobian(
         &mut self,
         _p: &[T],
         _r: &[T],
-        _columns: [&mut [T]; 2],
-    ) -> Result<[[T; 2]; 2], KernelError> {
-        Ok([[T::one(), T::zero()], [T::zero(), T::one()]])
+        _columns: &mut [T],
+        _e: &mut [T],
+    ) -> Result<(), KernelError> {
+        Ok(())
     }
 }
 
@@ -343,27 +388,38 @@ struct Merit<T> {
     mass: T,
     comp: T,
     load: T,
+    /// [`BorderedFilm::extra_residual`].
+    extra: T,
 }
 
 /// The merit at `(p, r)` and the border's current position (`weight`
-/// scales the load residual; 0 for an unbordered solve), with the pair
-/// conditions written by `pair`.
+/// scales the border rows, the first two the load residual, the others the
+/// rows past it; 0 for an uncoupled solve), with the pair conditions written
+/// by `pair`; `f` takes the border residual.
 fn merit<T: Real, B: BorderedFilm<T>>(
     border: &B,
     p: &[T],
     r: &[T],
-    weight: T,
+    weight: [T; 2],
     pair: PairFunction,
+    f: &mut [T],
 ) -> Merit<T> {
     let norms = residual_norms(&border.problem(), p, r, pair);
-    let f = border.residual(p);
-    let load = (f[0] * f[0] + f[1] * f[1]).sqrt();
-    let wf = weight * load;
+    border.residual(p, f);
+    let (load, extra_sq) = match f.split_first_chunk::<2>() {
+        Some((position, rest)) => (
+            norm2(*position),
+            rest.iter().fold(T::zero(), |s, v| s + *v * *v),
+        ),
+        None => (T::zero(), T::zero()),
+    };
+    let wf = weight[0] * load;
     Merit {
-        psi: (norms.sum_of_squares + wf * wf) * cst(0.5),
+        psi: (norms.sum_of_squares + wf * wf + weight[1] * weight[1] * extra_sq) * cst(0.5),
         mass: norms.mass,
         comp: norms.complementarity,
         load,
+        extra: border.extra_residual(f),
     }
 }
 
@@ -492,7 +548,7 @@ impl<T: Real, L: LinearSolver<T>> CavitationModel<T> for Complementarity<L> {
     const NAME: &'static str = "complementarity";
 
     fn memory(&self, grid: &Grid<T>) -> MemReq {
-        film_memory(&self.linear, grid, false)
+        film_memory(&self.linear, grid, 0)
     }
 
     fn solve(
@@ -505,7 +561,6 @@ impl<T: Real, L: LinearSolver<T>> CavitationModel<T> for Complementarity<L> {
             &self.linear,
             self.pair,
             &mut Unbordered(*problem),
-            false,
             fields,
             memory,
         )? {
@@ -519,9 +574,11 @@ impl<T: Real, L: LinearSolver<T>> CavitationModel<T> for Complementarity<L> {
         }
     }
 
-    fn coupled_memory(&self, grid: &Grid<T>) -> MemReq {
+    const WIDE_BORDER: bool = true;
+
+    fn coupled_memory(&self, grid: &Grid<T>, border: usize) -> MemReq {
         // The bordered Newton, then (after a stall) the outer iteration.
-        film_memory(&self.linear, grid, true)
+        film_memory(&self.linear, grid, border)
             .either(bigend_kernel::coupled::outer_memory(self, grid))
     }
 
@@ -531,26 +588,28 @@ impl<T: Real, L: LinearSolver<T>> CavitationModel<T> for Complementarity<L> {
         fields: &mut FilmFields<'_, T>,
         mut memory: Memory<'_, T>,
     ) -> Result<CoupledReport<T>, KernelError> {
-        if border.problem().settings.load_balance == LoadBalance::Outer {
+        let wide = border.border_len() > 2;
+        if border.problem().settings.load_balance == LoadBalance::Outer && !wide {
             return solve_outer(self, border, fields, memory);
         }
-        let start = border.border();
-        match newton(
-            &self.linear,
-            self.pair,
-            border,
-            true,
-            fields,
-            memory.reborrow(),
-        )? {
+        match newton(&self.linear, self.pair, border, fields, memory.reborrow())? {
             Newton::Converged(report) => Ok(report),
+            Newton::Stalled { iterations, .. } if wide => {
+                // The outer iteration moves the position alone: the caller
+                // falls back to its own iteration of the wider border.
+                Err(KernelError::NotConverged {
+                    solver: Solver::LoadBalance,
+                    iterations,
+                    residual: f64::NAN,
+                })
+            }
             Newton::Stalled {
                 iterations,
                 factorizations,
                 krylov_iterations,
             } => {
-                // Fall back to the outer iteration from the start position.
-                border.set_border(start)?;
+                // Fall back to the outer iteration from the start position
+                // (the stall left the border there).
                 let mut report = solve_outer(self, border, fields, memory)?;
                 report.iterations += iterations;
                 report.film_iterations += iterations;
@@ -564,28 +623,22 @@ impl<T: Real, L: LinearSolver<T>> CavitationModel<T> for Complementarity<L> {
 
 /// The exact bordered solve with the factored `J_f` (module docs), in place
 /// on `v = (v_u, v_x)`: `y = J_f⁻¹ v_u`, `δx = S⁻¹ (v_x − G y)`,
-/// `u = y − X δx`, with `S = E − G X` and `X = J_f⁻¹ B`.
+/// `u = y − X δx`, with `S = E − G X` (factored) and `X = J_f⁻¹ B`.
 fn bordered_solve<T: Real, F: Factorization<T>>(
     lu: &mut F,
-    border: Option<(&BorderBuffers<'_, T>, [[T; 2]; 2])>,
+    border: Option<&BorderBuffers<'_, T>>,
     v: &mut [T],
 ) -> Result<(), KernelError> {
-    let n = v.len() - if border.is_some() { 2 } else { 0 };
+    let len = border.map_or(0, |b| b.len);
+    let n = v.len() - len;
     let (u, x) = v.split_at_mut(n);
     lu.solve(u)?;
-    match border {
-        None => {}
-        Some((bb, schur)) => {
-            let gy = [dot(bb.rows[0], u), dot(bb.rows[1], u)];
-            let dx =
-                solve2(schur, [x[0] - gy[0], x[1] - gy[1]]).ok_or(KernelError::NotConverged {
-                    solver: Solver::LoadBalance,
-                    iterations: 0,
-                    residual: f64::NAN,
-                })?;
-            add_columns(u, [&*bb.solved[0], &*bb.solved[1]], [-dx[0], -dx[1]]);
-            x.copy_from_slice(&dx);
+    if let Some(bb) = border {
+        for (q, xq) in x.iter_mut().enumerate() {
+            *xq -= dot(bb.row(q), u);
         }
+        lu_solve_in_place(bb.schur, len, bb.pivots, x);
+        BorderBuffers::add_columns(u, bb.solved, x, -T::one());
     }
     Ok(())
 }
@@ -601,20 +654,13 @@ fn at_wall(e: &KernelError) -> bool {
     )
 }
 
-/// `y += c₀ a₀ + c₁ a₁` for the two columns `a` and weights `c`.
-fn add_columns<T: Real>(y: &mut [T], a: [&[T]; 2], c: [T; 2]) {
-    for ((yk, a0), a1) in y.iter_mut().zip(a[0]).zip(a[1]) {
-        *yk += c[0] * *a0 + c[1] * *a1;
-    }
-}
-
-/// Newton on the film, bordered by the load balance when `bordered`, its
-/// pair conditions written by `pair` (module docs).
+/// Newton on the film, bordered by the border's unknowns and equations
+/// (none for an unbordered problem), its pair conditions written by `pair`
+/// (module docs).
 fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
     linear: &L,
     mut pair: PairFunction,
     border: &mut B,
-    bordered: bool,
     fields: &mut FilmFields<'_, T>,
     mut mem: Memory<'_, T>,
 ) -> Result<Newton<T>, KernelError> {
@@ -622,23 +668,21 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
         let problem = border.problem();
         (problem.grid.len(), problem.settings, *problem.grid)
     };
+    let len = border.border_len();
+    let bordered = len > 0;
     if !border.warm() {
         // Min steps from a cold start overshoot (module docs).
         pair = PairFunction::FischerBurmeister;
     }
-    let need = film_memory(linear, &grid, bordered);
+    let need = film_memory(linear, &grid, len);
     let (p, r) = prepare_fields(&border.problem(), fields, &mem, need)?;
     apply_dirichlet(&border.problem(), p, r);
     let mut buf = Buffers::carve(n, &mut mem)?;
     fill_row_weights(&border.problem(), buf.weight);
     let mut lu = linear.factors(&grid, &mut mem)?;
-    let mut bb = if bordered {
-        Some(BorderBuffers::carve(n, &mut mem)?)
-    } else {
-        None
-    };
-    let system_rhs = mem.take_reals(n + 2)?;
-    let step = mem.take_reals(n + 2)?;
+    let bb = BorderBuffers::carve(n, len, &mut mem)?;
+    let system_rhs = mem.take_reals(n + len)?;
+    let step = mem.take_reals(n + len)?;
     // The start, for the restart with Fischer–Burmeister when min steps
     // give up (module docs); a Fischer–Burmeister solve never restarts.
     let start_p = mem.take_reals(n)?;
@@ -647,23 +691,42 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
         start_p.copy_from_slice(p);
         start_r.copy_from_slice(r);
     }
-    let start_x = border.border();
+    bb.start.copy_from_slice(border.border());
     let tol = settings.tolerance;
     let tol_load = border.tolerance();
+    let tol_extra = settings.elastic_tolerance;
     // The load residual relative to the load: O(1) at the start like the
     // film residuals, and ≤ load_tolerance at convergence; counted as often
     // as there are nodes, so that the film's sum of squares, which grows
     // with the node count, does not veto the journal's moves on fine grids.
+    // The rows past it (modal amplitudes, a gap in clearances) likewise.
     let nodes: T = cst(n as f64);
-    let load_weight = nodes.sqrt() / border.load_magnitude().max(tol_load);
+    let load_weight = [
+        nodes.sqrt() / border.load_magnitude().max(tol_load),
+        nodes.sqrt(),
+    ];
     let mut iterations = 0u32;
     let mut factorizations = 0u32;
     let mut krylov_iterations = 0u32;
     // Whether `lu` holds the Jacobian of an earlier iteration.
     let mut factored = false;
     let converged = |m: &Merit<T>, coupled: bool| {
-        m.mass <= tol && m.comp <= tol && (!bordered || (coupled && m.load <= tol_load))
+        m.mass <= tol
+            && m.comp <= tol
+            && (!bordered || (coupled && m.load <= tol_load && m.extra <= tol_extra))
     };
+    // A stalled bordered Newton: back to the start border for the caller's
+    // fallback.
+    macro_rules! stalled {
+        () => {{
+            border.set_border(bb.start)?;
+            return Ok(Newton::Stalled {
+                iterations,
+                factorizations,
+                krylov_iterations,
+            });
+        }};
+    }
     // Iterations before this pass (the min pass, then Fischer–Burmeister).
     let mut pass_start = 0u32;
     let mut coupled;
@@ -673,8 +736,8 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
         // A cold start: the border joins once the film at the start position
         // has settled. A warm start (the last converged step): coupled at once.
         coupled = bordered && border.warm();
-        weight = if coupled { load_weight } else { T::zero() };
-        now = merit(border, p, r, weight, pair);
+        weight = if coupled { load_weight } else { [T::zero(); 2] };
+        now = merit(border, p, r, weight, pair, bb.residual);
         // The min steps give up by leaving `'iterate` unconverged. An error
         // of a min step's linear algebra (a singular Jacobian or Schur
         // complement) gives them up too; the restart with Fischer–Burmeister
@@ -704,7 +767,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                     },
                     iterations,
                     residual: to_f64(if film_done {
-                        now.load / border.load_magnitude()
+                        (now.load / border.load_magnitude()).max(now.extra)
                     } else {
                         now.mass.max(now.comp)
                     }),
@@ -713,7 +776,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
             if bordered && !coupled && now.mass.max(now.comp) <= cst::<T>(COUPLING_THRESHOLD) {
                 coupled = true;
                 weight = load_weight;
-                now = merit(border, p, r, weight, pair);
+                now = merit(border, p, r, weight, pair, bb.residual);
                 if converged(&now, coupled) {
                     break;
                 }
@@ -727,50 +790,41 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
             system_rhs[..n].copy_from_slice(buf.rhs);
             system_rhs[n..].fill(T::zero());
             // The border rows and columns of this iterate.
-            let mut schur_e = [[T::one(), T::zero()], [T::zero(), T::one()]];
-            let active = bb.as_mut().filter(|_| coupled);
-            if let Some(bb) = active {
-                let [c0, c1] = &mut bb.columns;
-                schur_e = match border.jacobian(p, r, [&mut **c0, &mut **c1]) {
-                    Ok(e) => e,
+            if coupled {
+                match border.jacobian(p, r, bb.columns, bb.e) {
+                    Ok(()) => {}
                     // The position's difference quotient reaches the wall: the
                     // linearisation is unavailable here, as after a stall.
                     Err(e) if at_wall(&e) => {
                         if pair == PairFunction::Minimum {
                             break 'iterate;
                         }
-                        return Ok(Newton::Stalled {
-                            iterations,
-                            factorizations,
-                            krylov_iterations,
-                        });
+                        stalled!();
                     }
                     Err(e) => attempt!('iterate, Err(e)),
-                };
-                // Load rows through the elimination: δP_k = a_k + b_k u_k.
-                let f = border.residual(p);
-                let mut rhs = [-f[0], -f[1]];
-                {
-                    let [g0, g1] = &mut bb.rows;
-                    border.load_rows([&mut **g0, &mut **g1]);
                 }
-                for k in 0..n {
-                    let (a, b) = if buf.primary_is_void[k] != 0 {
-                        (buf.offset[k], buf.slope[k])
-                    } else {
-                        (T::zero(), T::one())
-                    };
-                    for (row, rhs) in bb.rows.iter_mut().zip(&mut rhs) {
-                        let g = row[k];
-                        row[k] = g * b;
-                        *rhs -= g * a;
+                // Border rows through the elimination: δP_k = a_k + b_k u_k.
+                border.residual(p, bb.residual);
+                border.load_rows(bb.rows);
+                let rhs = &mut system_rhs[n..];
+                for (q, rhs) in rhs.iter_mut().enumerate() {
+                    *rhs = -bb.residual[q];
+                    let row = &mut bb.rows[q * n..(q + 1) * n];
+                    for (k, g) in row.iter_mut().enumerate() {
+                        if buf.primary_is_void[k] != 0 {
+                            *rhs -= *g * buf.offset[k];
+                            *g *= buf.slope[k];
+                        }
                     }
                 }
-                system_rhs[n..].copy_from_slice(&rhs);
             }
-            let dim = if coupled { n + 2 } else { n };
+            let dim = if coupled { n + len } else { n };
             // Merit weights: rows scaled as in ψ (the preconditioner undoes them).
-            let row_weight = |w: &[T], k: usize| if k < n { w[k] } else { weight };
+            let row_weight = |w: &[T], k: usize| match k.checked_sub(n) {
+                None => w[k],
+                Some(0 | 1) => weight[0],
+                Some(_) => weight[1],
+            };
             for (k, v) in system_rhs[..dim].iter_mut().enumerate() {
                 *v *= row_weight(buf.weight, k);
             }
@@ -798,21 +852,29 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                     fresh = true;
                 }
                 // The preconditioner's border: X = J_f⁻¹ B and S = E − G X.
-                let mut pre_border = None;
-                if let Some(bb) = bb.as_mut().filter(|_| coupled) {
-                    let mut schur = schur_e;
-                    for c in 0..2 {
-                        bb.solved[c].copy_from_slice(bb.columns[c]);
-                        attempt!('iterate, lu.solve(bb.solved[c]));
+                if coupled {
+                    bb.solved.copy_from_slice(bb.columns);
+                    for column in bb.solved.chunks_exact_mut(n) {
+                        attempt!('iterate, lu.solve(column));
                     }
-                    for (q, row) in schur.iter_mut().enumerate() {
-                        for (c, s) in row.iter_mut().enumerate() {
-                            *s -= dot(bb.rows[q], bb.solved[c]);
+                    for q in 0..len {
+                        for c in 0..len {
+                            let x = &bb.solved[c * n..(c + 1) * n];
+                            bb.schur[q * len + c] = bb.e[q * len + c] - dot(bb.row(q), x);
                         }
                     }
-                    pre_border = Some(schur);
+                    attempt!(
+                        'iterate,
+                        lu_factor_in_place(bb.schur, len, bb.pivots).map_err(|_| {
+                            KernelError::NotConverged {
+                                solver: Solver::LoadBalance,
+                                iterations,
+                                residual: f64::NAN,
+                            }
+                        })
+                    );
                 }
-                let pre = bb.as_ref().zip(pre_border);
+                let pre = if coupled { Some(&bb) } else { None };
                 let weights = &*buf.weight;
                 let mut precondition = |v: &mut [T]| -> Result<(), KernelError> {
                     for (k, vk) in v.iter_mut().enumerate() {
@@ -829,14 +891,11 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                 let apply = |v: &[T], y: &mut [T]| -> Result<(), KernelError> {
                     let (vu, vx) = v.split_at(n);
                     stencil.apply(vu, &mut y[..n]);
-                    if let Some((bb, _)) = pre {
-                        add_columns(
-                            &mut y[..n],
-                            [&*bb.columns[0], &*bb.columns[1]],
-                            [vx[0], vx[1]],
-                        );
-                        for (q, e) in schur_e.iter().enumerate() {
-                            y[n + q] = dot(bb.rows[q], vu) + e[0] * vx[0] + e[1] * vx[1];
+                    if let Some(bb) = pre {
+                        BorderBuffers::add_columns(&mut y[..n], bb.columns, vx, T::one());
+                        for q in 0..len {
+                            let e = &bb.e[q * len..(q + 1) * len];
+                            y[n + q] = dot(bb.row(q), vu) + dot(e, vx);
                         }
                     }
                     for (k, yk) in y.iter_mut().enumerate() {
@@ -860,11 +919,6 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                 // The earlier factorisation no longer preconditions well enough.
                 factored = false;
             }
-            let dx = if coupled {
-                [step[n], step[n + 1]]
-            } else {
-                [T::zero(); 2]
-            };
             // Recover (δP, δr) in place: rhs ← δP, offset ← δr.
             for (k, &u) in step[..n].iter().enumerate() {
                 let other = buf.offset[k] + buf.slope[k] * u;
@@ -876,9 +930,10 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                     buf.offset[k] = other;
                 }
             }
-            let x = border.border();
+            let dx = &step[n..n + if coupled { len } else { 0 }];
+            bb.last.copy_from_slice(border.border());
             let mut lambda = if coupled {
-                wall_cap(x, dx, border.room())
+                border.step_cap(dx)
             } else {
                 T::one()
             };
@@ -887,14 +942,18 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                 if pair == PairFunction::Minimum && halvings >= MIN_STEP_HALVINGS {
                     break 'iterate;
                 }
-                let trial_x = [x[0] + lambda * dx[0], x[1] + lambda * dx[1]];
-                let moved = !coupled || border.set_border(trial_x).is_ok();
+                let moved = !coupled || {
+                    for ((t, x), d) in bb.trial.iter_mut().zip(bb.last.iter()).zip(dx) {
+                        *t = *x + lambda * *d;
+                    }
+                    border.set_border(bb.trial).is_ok()
+                };
                 if moved {
                     for k in 0..n {
                         buf.trial_p[k] = p[k] + lambda * buf.rhs[k];
                         buf.trial_r[k] = r[k] + lambda * buf.offset[k];
                     }
-                    let trial = merit(border, buf.trial_p, buf.trial_r, weight, pair);
+                    let trial = merit(border, buf.trial_p, buf.trial_r, weight, pair, bb.residual);
                     let armijo = trial.psi <= (T::one() - cst::<T>(2e-4) * lambda) * now.psi;
                     if (armijo && trial.psi.is_finite()) || halvings >= MAX_STEP_HALVINGS {
                         p.copy_from_slice(buf.trial_p);
@@ -904,14 +963,9 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                     }
                 }
                 if coupled && halvings >= STALL_HALVINGS {
-                    // The linearised load map is too far off here: back to the
-                    // last accepted point, and let the caller fall back.
-                    border.set_border(x)?;
-                    return Ok(Newton::Stalled {
-                        iterations,
-                        factorizations,
-                        krylov_iterations,
-                    });
+                    // The linearised load map is too far off here: let the
+                    // caller fall back.
+                    stalled!();
                 }
                 lambda *= cst(0.5);
                 halvings += 1;
@@ -923,7 +977,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
         // Min steps gave up: the same solve from its start with Fischer–Burmeister.
         p.copy_from_slice(start_p);
         r.copy_from_slice(start_r);
-        border.set_border(start_x)?;
+        border.set_border(bb.start)?;
         pair = PairFunction::FischerBurmeister;
         factored = false;
         pass_start = iterations;
@@ -948,7 +1002,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
             T::zero()
         },
         elastic_iterations: 0,
-        elastic_residual: T::zero(),
+        elastic_residual: now.extra,
     }))
 }
 

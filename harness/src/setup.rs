@@ -127,6 +127,7 @@ pub fn solver_settings(case: &Case) -> SolverSettings<f64> {
         elastic_tolerance: case.solver.elastic_tolerance,
         couette: case.solver.couette,
         load_balance: LoadBalance::default(),
+        elastic_coupling: case.solver.elastic_coupling,
     }
 }
 

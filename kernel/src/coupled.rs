@@ -78,18 +78,30 @@ const OUTER_FILM_TIGHTENING: f64 = 0.1;
 /// Iteration limit of the outer load balance.
 const OUTER_MAX_ITERATIONS: u32 = 60;
 
-/// A film problem bordered by the two journal-position unknowns.
+/// A film problem bordered by the journal position and, for an elastic
+/// bore solved in one system, its modal amplitudes.
+///
+/// The border has [`BorderedFilm::border_len`] unknowns and as many
+/// equations: none (a film solve at a prescribed position), the two of the
+/// journal position `x = e/c` with the load balance, or those and `m`
+/// modal amplitudes with their compliance rows (`crate::bearing`'s
+/// monolithic elastic setup). The first two entries of the border are
+/// always `x`, the first two rows always the load balance.
 pub trait BorderedFilm<T: Real> {
     /// The film problem at the current border.
     fn problem(&self) -> FilmProblem<'_, T>;
 
-    /// The current border `x = e/c`.
-    fn border(&self) -> [T; 2];
+    /// The number of border unknowns (and equations).
+    fn border_len(&self) -> usize;
 
-    /// How far `|x|` may still grow before the film closes (`1 − |x|` for a
-    /// rigid cylindrical bore, at least the smallest gap for a profiled or
-    /// elastic one), `None` when a deforming contact keeps it open.
-    fn room(&self) -> Option<T>;
+    /// The current border: `x = e/c` first, then any further unknowns.
+    fn border(&self) -> &[T];
+
+    /// The largest multiplier `λ ≤ 1` of the border step `dx` that keeps the
+    /// film open: three quarters of the way to the bore wall, or at most
+    /// [`MAX_STEP_WITHOUT_WALL`] where a deforming contact leaves no wall
+    /// ([`wall_cap`]).
+    fn step_cap(&self, dx: &[T]) -> T;
 
     /// Whether the fields and border start from the converged solution of a
     /// nearby problem (the last step of a stepper), so that a Newton-type
@@ -101,23 +113,31 @@ pub trait BorderedFilm<T: Real> {
     /// # Errors
     /// [`KernelError::FilmCollapse`] or [`KernelError::InvalidInput`]
     /// (eccentricity) when `x` touches the bore; the border is then unchanged.
-    fn set_border(&mut self, x: [T; 2]) -> Result<(), KernelError>;
+    fn set_border(&mut self, x: &[T]) -> Result<(), KernelError>;
 
-    /// The load-balance residual `F(P, x)` at the current border.
-    fn residual(&self, p: &[T]) -> [T; 2];
+    /// The border residual at the current border into `out`: the load
+    /// balance `F(P, x)` in its first two entries.
+    fn residual(&self, p: &[T], out: &mut [T]);
 
-    /// Tolerance on `|F|`.
+    /// Tolerance on the load balance's `|F|`.
     fn tolerance(&self) -> T;
 
     /// `|W|/(p_ref R²)`, the prescribed load in the residual's unit (for
     /// relative residuals), at least [`BorderedFilm::tolerance`].
     fn load_magnitude(&self) -> T;
 
-    /// Fills `rows[c][k] = ∂F_c/∂P_k` for every node `k`.
-    fn load_rows(&self, rows: [&mut [T]; 2]);
+    /// The convergence measure of the border rows past the load balance
+    /// (`f` a whole border residual): 0 without such rows; converged at
+    /// most the settings' `elastic_tolerance`.
+    fn extra_residual(&self, f: &[T]) -> T;
 
-    /// Fills `columns[c][k] = ∂R_k/∂x_c` at the fields `p`, `r` (0 at
-    /// Dirichlet nodes) and returns `∂F/∂x` (`[row][column]`).
+    /// Fills `rows[q n + k] = ∂f_q/∂P_k` for every border row `q` and node
+    /// `k` (`n` nodes).
+    fn load_rows(&self, rows: &mut [T]);
+
+    /// Fills `columns[c n + k] = ∂R_k/∂x_c` at the fields `p`, `r` (0 at
+    /// Dirichlet nodes) and the border block `e[q len + c] = ∂f_q/∂x_c`
+    /// (`len` = [`BorderedFilm::border_len`]).
     ///
     /// # Errors
     /// As [`BorderedFilm::set_border`], for a perturbed border at the wall.
@@ -125,8 +145,9 @@ pub trait BorderedFilm<T: Real> {
         &mut self,
         p: &[T],
         r: &[T],
-        columns: [&mut [T]; 2],
-    ) -> Result<[[T; 2]; 2], KernelError>;
+        columns: &mut [T],
+        e: &mut [T],
+    ) -> Result<(), KernelError>;
 }
 
 /// What a bordered solve reports.
@@ -206,7 +227,7 @@ pub fn norm2<T: Real>(v: [T; 2]) -> T {
 }
 
 /// Longest border step `|λ δx|` (in clearances) where no wall limits it
-/// (a deforming contact, [`BorderedFilm::room`] `None`): one clearance.
+/// (a deforming contact, `room` `None` in [`wall_cap`]): one clearance.
 ///
 /// Without it a Newton step from a nearly flat load map (a journal near
 /// the centre, or a film that barely responds to the first secant step)
@@ -218,11 +239,19 @@ pub fn norm2<T: Real>(v: [T; 2]) -> T {
 pub const MAX_STEP_WITHOUT_WALL: f64 = 1.0;
 
 /// Largest step multiplier `λ ≤ 1` that keeps `|x + λ δx|` within three
-/// quarters of the remaining `room` to the wall, or, without a wall, keeps
-/// the step within [`MAX_STEP_WITHOUT_WALL`].
-pub fn wall_cap<T: Real>(x: [T; 2], dx: [T; 2], room: Option<T>) -> T {
+/// quarters of the remaining `room` to the wall (how far `|x|` may still
+/// grow before the film closes: `1 − |x|` for a rigid cylindrical bore, the
+/// smallest gap for a profiled or elastic one), or, without a wall
+/// (`None`: a deforming contact keeps the film open), keeps the step within
+/// [`MAX_STEP_WITHOUT_WALL`].
+///
+/// `x` and `dx` are whole borders: the journal position first, then any
+/// modal amplitudes, each scaled to the largest gap change it makes (in
+/// clearances), so that an amplitude step `δb` closes no gap by more than
+/// `|δb|` and counts as that much growth.
+pub fn wall_cap<T: Real>(x: &[T], dx: &[T], room: Option<T>) -> T {
     let Some(room) = room else {
-        let length = norm2(dx);
+        let length = dx.iter().fold(T::zero(), |s, d| s + *d * *d).sqrt();
         let most = cst::<T>(MAX_STEP_WITHOUT_WALL);
         return if length > most {
             most / length
@@ -231,7 +260,8 @@ pub fn wall_cap<T: Real>(x: [T; 2], dx: [T; 2], room: Option<T>) -> T {
         };
     };
     let room = room * cst::<T>(0.75);
-    let grow = norm2([x[0] + dx[0], x[1] + dx[1]]) - norm2(x);
+    let amplitudes = dx[2..].iter().fold(T::zero(), |s, d| s + d.abs());
+    let grow = norm2([x[0] + dx[0], x[1] + dx[1]]) - norm2([x[0], x[1]]) + amplitudes;
     if grow > room && grow > T::zero() {
         room / grow
     } else {
@@ -246,18 +276,26 @@ pub fn outer_memory<T: Real, C: CavitationModel<T>>(model: &C, grid: &Grid<T>) -
 }
 
 /// The outer load balance (module docs): Newton on the border around whole
-/// film solves of `model`.
+/// film solves of `model`, for a border of the journal position alone
+/// (`border_len() == 2`).
 ///
 /// # Errors
 /// [`KernelError::NotConverged`] (`Solver::LoadBalance`) when the iteration
-/// limit is reached or the line search fails at the widest secant step, and
-/// the errors of the film solves.
+/// limit is reached, the line search fails at the widest secant step or the
+/// border has more than the position, and the errors of the film solves.
 pub fn solve_outer<T: Real, C: CavitationModel<T>, B: BorderedFilm<T>>(
     model: &C,
     border: &mut B,
     fields: &mut FilmFields<'_, T>,
     mut mem: Memory<'_, T>,
 ) -> Result<CoupledReport<T>, KernelError> {
+    if border.border_len() != 2 {
+        return Err(KernelError::NotConverged {
+            solver: Solver::LoadBalance,
+            iterations: 0,
+            residual: f64::NAN,
+        });
+    }
     let n = border.problem().grid.len();
     let saved = mem.take_reals(2 * n)?;
     let target_scale = border.tolerance();
@@ -273,7 +311,9 @@ pub fn solve_outer<T: Real, C: CavitationModel<T>, B: BorderedFilm<T>>(
         totals.1 += report.iterations;
         totals.2 += report.factorizations;
         totals.3 += report.krylov_iterations;
-        Ok((border.residual(fields.pressure), report))
+        let mut f = [T::zero(); 2];
+        border.residual(fields.pressure, &mut f);
+        Ok((f, report))
     };
     let save = |saved: &mut [T], fields: &FilmFields<'_, T>| {
         saved[..n].copy_from_slice(&fields.pressure[..n]);
@@ -283,7 +323,7 @@ pub fn solve_outer<T: Real, C: CavitationModel<T>, B: BorderedFilm<T>>(
         fields.pressure[..n].copy_from_slice(&saved[..n]);
         fields.void_fraction[..n].copy_from_slice(&saved[n..]);
     };
-    let mut x = border.border();
+    let mut x = [border.border()[0], border.border()[1]];
     let (mut f, mut report) = film_solve(border, fields, &mut mem)?;
     let mut widening = 0;
     let scale = border.load_magnitude();
@@ -311,7 +351,7 @@ pub fn solve_outer<T: Real, C: CavitationModel<T>, B: BorderedFilm<T>>(
             let mut xp = x;
             xp[col] += hc;
             restore(saved, fields);
-            border.set_border(xp)?;
+            border.set_border(&xp)?;
             let (fp, _) = film_solve(border, fields, &mut mem)?;
             jac[0][col] = (fp[0] - f[0]) / hc;
             jac[1][col] = (fp[1] - f[1]) / hc;
@@ -325,19 +365,19 @@ pub fn solve_outer<T: Real, C: CavitationModel<T>, B: BorderedFilm<T>>(
             // A film already converged within the tightened tolerance
             // does not move for the smallest step: difference wider.
             restore(saved, fields);
-            border.set_border(x)?;
+            border.set_border(&x)?;
             if widening + 1 < OUTER_SECANT_STEPS.len() {
                 widening += 1;
                 continue;
             }
             return Err(not_converged(iteration, f));
         };
-        let mut lambda = wall_cap(x, step, border.room());
+        let mut lambda = border.step_cap(&step);
         let mut accepted = false;
         for _ in 0..30 {
             let trial = [x[0] + lambda * step[0], x[1] + lambda * step[1]];
             restore(saved, fields);
-            if border.set_border(trial).is_ok()
+            if border.set_border(&trial).is_ok()
                 && let Ok((ft, rt)) = film_solve(border, fields, &mut mem)
                 && norm2(ft) < norm2(f) * (T::one() - cst::<T>(1e-4) * lambda)
             {
@@ -349,7 +389,7 @@ pub fn solve_outer<T: Real, C: CavitationModel<T>, B: BorderedFilm<T>>(
         if !accepted {
             // Back to the last accepted point before widening or giving up.
             restore(saved, fields);
-            border.set_border(x)?;
+            border.set_border(&x)?;
             if widening + 1 < OUTER_SECANT_STEPS.len() {
                 widening += 1;
                 continue;

@@ -130,6 +130,23 @@ pub struct SolverSettings<T> {
     /// Reynolds operator, 10³–10⁵ on working grids), and the deflection
     /// inherits that floor (seen at 1–2e-10 of c for a film at 1e-10).
     pub elastic_tolerance: T,
+    /// How a modal compliance joins a prescribed-load solve ([`crate::elastic`]).
+    pub elastic_coupling: ElasticCoupling,
+}
+
+/// How the amplitudes of a modal compliance are solved with the film.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ElasticCoupling {
+    /// As border unknowns of the film's Newton system, next to the journal
+    /// position, where the cavitation model solves such borders
+    /// ([`crate::models::CavitationModel::WIDE_BORDER`]) and the load is
+    /// prescribed; the partitioned iteration otherwise, and after a failed
+    /// monolithic solve. The default.
+    #[default]
+    Monolithic,
+    /// The partitioned iteration always: Newton on the amplitudes around
+    /// whole film solves ([`crate::elastic`]), for method comparison.
+    Partitioned,
 }
 
 /// How the journal position is found for a prescribed load.
@@ -158,6 +175,7 @@ impl<T: Real> Default for SolverSettings<T> {
             // A 1e-8 c gap error moves the film pressure by ~1e-8
             // relative: far below the discretisation error, above the floor.
             elastic_tolerance: cst(1e-8),
+            elastic_coupling: ElasticCoupling::Monolithic,
         }
     }
 }

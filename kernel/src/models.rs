@@ -46,8 +46,15 @@ pub trait CavitationModel<T: Real> {
         memory: Memory<'_, T>,
     ) -> Result<FilmReport<T>, KernelError>;
 
-    /// Memory [`CavitationModel::solve_coupled`] needs on `grid`.
-    fn coupled_memory(&self, grid: &Grid<T>) -> MemReq
+    /// Whether [`CavitationModel::solve_coupled`] solves borders wider than
+    /// the journal position (the modal amplitudes of an elastic bore in the
+    /// same Newton system); the default outer iteration does not.
+    const WIDE_BORDER: bool = false;
+
+    /// Memory [`CavitationModel::solve_coupled`] needs on `grid` for a
+    /// border of `_border` unknowns (the outer iteration's does not depend
+    /// on it).
+    fn coupled_memory(&self, grid: &Grid<T>, _border: usize) -> MemReq
     where
         Self: Sized,
     {
@@ -55,9 +62,10 @@ pub trait CavitationModel<T: Real> {
     }
 
     /// Solves the film and its border (the journal position of a prescribed
-    /// load, [`crate::coupled`]) together, starting from and overwriting
-    /// `fields` and the border. The default is the outer iteration
-    /// [`solve_outer`]; a model with a Jacobian overrides it with one
+    /// load, [`crate::coupled`], and, where [`CavitationModel::WIDE_BORDER`],
+    /// modal amplitudes) together, starting from and overwriting `fields`
+    /// and the border. The default is the outer iteration [`solve_outer`]
+    /// (the position alone); a model with a Jacobian overrides it with one
     /// bordered Newton system.
     ///
     /// # Errors

@@ -4,7 +4,7 @@
 use core::fmt;
 
 use bigend_formulations::Complementarity;
-use bigend_kernel::film::{CouetteScheme, PairFunction};
+use bigend_kernel::film::{CouetteScheme, ElasticCoupling, PairFunction};
 use bigend_kernel::grid::AxialBoundary;
 
 use super::plugins::Linear;
@@ -131,6 +131,8 @@ pub struct SolverInput {
     /// Pair function the complementarity Newton starts with
     /// (`solver.pair_function`).
     pub pair_function: PairFunction,
+    /// How a modal compliance is solved with the film (`solver.elastic_coupling`).
+    pub elastic_coupling: ElasticCoupling,
     /// Largest memory a run may allocate, GiB (`solver.memory_limit_gib`).
     pub memory_limit_gib: f64,
 }
@@ -146,6 +148,7 @@ impl Default for SolverInput {
             couette: k.couette,
             linear: Linear::default(),
             pair_function: Complementarity::new().pair(),
+            elastic_coupling: k.elastic_coupling,
             memory_limit_gib: crate::solve::DEFAULT_MEMORY_LIMIT_GIB,
         }
     }

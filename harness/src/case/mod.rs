@@ -53,9 +53,9 @@ pub use issue::{CaseIssue, fmt_number};
 pub(crate) use issue::{escape_controls, two_digit_exponent};
 pub use plugins::{
     AUTO_MULTIGRID_NODES, Asperity, CAVITATED_SHEAR_CHOICES, COUETTE_SCHEMES, Cavitation,
-    F52_CHOICES, FlowFactorModel, Linear, PAIR_FUNCTIONS, Plugin, ROUGH_SURFACE_CHOICES,
-    RoughSurfaces, SURFACE_KEYS, couette_name, pair_function_name, parse_couette,
-    parse_pair_function,
+    ELASTIC_COUPLINGS, F52_CHOICES, FlowFactorModel, Linear, PAIR_FUNCTIONS, Plugin,
+    ROUGH_SURFACE_CHOICES, RoughSurfaces, SURFACE_KEYS, couette_name, elastic_coupling_name,
+    pair_function_name, parse_couette, parse_elastic_coupling, parse_pair_function,
 };
 pub use surface::{FlowFactorInput, GreenwoodTrippInput, LinearInput, SurfaceInput};
 

@@ -10,7 +10,7 @@ use bigend_formulations::multigrid::Multigrid;
 use bigend_formulations::{Complementarity, LinearContact, PTheta};
 use bigend_kernel::KernelError;
 use bigend_kernel::bearing::CavitatedShear;
-use bigend_kernel::film::{CouetteScheme, PairFunction};
+use bigend_kernel::film::{CouetteScheme, ElasticCoupling, PairFunction};
 use bigend_kernel::flow_factors::{FlowFactors, GammaRule, RoughSurface};
 use bigend_kernel::models::{AsperityModel, CavitationModel, NoContact};
 
@@ -143,6 +143,31 @@ pub fn pair_function_name(pair: PairFunction) -> &'static str {
 /// `unknown pair function "foo" (known: min, fischer-burmeister)`.
 pub fn parse_pair_function(name: &str) -> Result<PairFunction, String> {
     parse_named(&PAIR_FUNCTIONS, pair_function_name, "pair function", name)
+}
+
+/// The elastic couplings, in the order their names are listed in messages.
+pub const ELASTIC_COUPLINGS: [ElasticCoupling; 2] =
+    [ElasticCoupling::Monolithic, ElasticCoupling::Partitioned];
+
+/// The name of `coupling` in case files: `"monolithic"` or `"partitioned"`.
+pub fn elastic_coupling_name(coupling: ElasticCoupling) -> &'static str {
+    match coupling {
+        ElasticCoupling::Monolithic => "monolithic",
+        ElasticCoupling::Partitioned => "partitioned",
+    }
+}
+
+/// The elastic coupling called `name`, or the one-line message for an unknown name.
+///
+/// # Errors
+/// `unknown elastic coupling "foo" (known: monolithic, partitioned)`.
+pub fn parse_elastic_coupling(name: &str) -> Result<ElasticCoupling, String> {
+    parse_named(
+        &ELASTIC_COUPLINGS,
+        elastic_coupling_name,
+        "elastic coupling",
+        name,
+    )
 }
 
 /// The asperity contact model (`model.asperity`).

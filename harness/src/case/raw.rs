@@ -177,6 +177,7 @@ pub(super) struct RawSolver {
     pub(super) couette: Option<String>,
     pub(super) linear: Option<String>,
     pub(super) pair_function: Option<String>,
+    pub(super) elastic_coupling: Option<String>,
     pub(super) memory_limit_gib: Option<f64>,
 }
 

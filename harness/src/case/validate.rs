@@ -20,7 +20,8 @@ use super::input::{
 };
 use super::issue::{CaseIssue, fmt_number};
 use super::plugins::{
-    Asperity, Cavitation, FlowFactorModel, Linear, Plugin, parse_couette, parse_pair_function,
+    Asperity, Cavitation, FlowFactorModel, Linear, Plugin, parse_couette, parse_elastic_coupling,
+    parse_pair_function,
 };
 use super::raw::{RawBearing, RawCase, RawSteady, RawSupply};
 use super::surface::validate_surface;
@@ -141,6 +142,10 @@ pub(super) fn validate(
         if let Some(name) = s.pair_function {
             solver.pair_function = parse_pair_function(&name)
                 .map_err(|message| CaseIssue::new("solver.pair_function", message))?;
+        }
+        if let Some(name) = s.elastic_coupling {
+            solver.elastic_coupling = parse_elastic_coupling(&name)
+                .map_err(|message| CaseIssue::new("solver.elastic_coupling", message))?;
         }
         if let Some(m) = s.max_iterations {
             solver.max_iterations = u32::try_from(m).ok().filter(|&m| m >= 1).ok_or_else(|| {

@@ -13,7 +13,7 @@
 //! and the face cache, once per position, not per residual.
 
 use super::{Bearing, FilmState, OperatingPoint};
-use crate::coupled::{BorderedFilm, border_fd_step, norm2};
+use crate::coupled::{BorderedFilm, border_fd_step, norm2, wall_cap};
 use crate::elastic::Elastic;
 use crate::error::{InputField, KernelError};
 use crate::film::{
@@ -37,8 +37,6 @@ pub(crate) struct GapLaw<'a, T, A> {
     asperity: &'a A,
     /// `1/p_ref`, Pa⁻¹: asperity pressure in the film's pressure unit.
     inv_p_ref: T,
-    /// Elastic deflection and offset per node, m ([`crate::elastic`]).
-    elastic: Option<&'a [T]>,
 }
 
 impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
@@ -46,7 +44,7 @@ impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
     /// positive rigid gap (uniform along z, so one node per column), unless
     /// the contact model keeps the film open by itself
     /// ([`AsperityModel::film_gap_floor`]) or an elastic field shapes the
-    /// gap (then [`fill_gap`] checks every node: a deforming bore may take
+    /// gap (`elastic`; then [`fill_gap`] checks every node: a deforming bore may take
     /// the journal past `|x| = 1`). A cylindrical bore also needs `|x| < 1`
     /// (its wall is the clearance circle, between the nodes too); a
     /// profiled one (lemon, crush relief) gives the journal room past
@@ -56,13 +54,13 @@ impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
     /// [`InputField::Eccentricity`] for `|x| ≥ 1` (rigid surfaces, a
     /// cylindrical bore) or a non-finite `x`, [`KernelError::FilmCollapse`]
     /// where the profile cannot keep the gap open.
-    fn check(&self, x: [T; 2]) -> Result<(), KernelError> {
+    fn check(&self, x: [T; 2], elastic: bool) -> Result<(), KernelError> {
         if !(x[0].is_finite() && x[1].is_finite()) {
             return Err(KernelError::InvalidInput {
                 field: InputField::Eccentricity,
             });
         }
-        if self.asperity.film_gap_floor().is_some() || self.elastic.is_some() {
+        if self.asperity.film_gap_floor().is_some() || elastic {
             // The contact keeps the film open wherever the journal is, or
             // the elastic gap is checked node by node.
             return Ok(());
@@ -88,22 +86,24 @@ impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
         Ok(())
     }
 
-    /// Fills the film gap at border `x` into `gap` (and the contact pressure
-    /// into `asperity_pressure`, Pa, when given); returns the asperity force
-    /// on the bore in the film's force unit `p_ref R²`.
-    fn fill(
+    /// Fills the film gap at border `x` with elastic field `elastic` (m per
+    /// node) into `gap` (and the contact pressure into `asperity_pressure`,
+    /// Pa, when given); returns the asperity force on the bore in the film's
+    /// force unit `p_ref R²`.
+    pub(crate) fn fill(
         &self,
         x: [T; 2],
+        elastic: Option<&[T]>,
         gap: &mut [T],
         mut asperity_pressure: Option<&mut [T]>,
     ) -> Result<[T; 2], KernelError> {
-        self.check(x)?;
+        self.check(x, elastic.is_some())?;
         let inputs = GapInputs {
             radius: self.radius,
             clearance: self.clearance,
             displacement: [x[0] * self.clearance, x[1] * self.clearance],
             profile: self.profile,
-            elastic: self.elastic,
+            elastic,
             may_close: self.asperity.film_gap_floor().is_some(),
         };
         fill_gap(self.grid, &inputs, gap)?;
@@ -167,6 +167,10 @@ impl<'a, T: Real, A> FilmContext<'a, T, A> {
 #[derive(Debug)]
 pub(crate) struct FilmSetup<'a, T, A> {
     ctx: FilmContext<'a, T, A>,
+    /// Elastic deflection and offset per node, m ([`crate::elastic`]):
+    /// frozen for a rigid or partitioned solve, moved with the amplitudes by
+    /// the monolithic elastic setup.
+    field: Option<&'a mut [T]>,
     gap: &'a mut [T],
     asperity_pressure: &'a mut [T],
     face_cache: &'a mut [T],
@@ -190,14 +194,13 @@ pub(crate) struct SetupBuffers<'a, T> {
     pub(crate) conditions: &'a [u8],
     /// The fields are the last step's converged film ([`BorderedFilm::warm`]).
     pub(crate) warm: bool,
-    /// Elastic deflection and offset per node, m (frozen for this setup).
-    pub(crate) elastic: Option<&'a [T]>,
+    /// Elastic deflection and offset per node, m.
+    pub(crate) elastic: Option<&'a mut [T]>,
 }
 
 impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
-    /// The gap law of this bearing at operating point `op` with elastic
-    /// field `elastic` (m per node).
-    fn gap_law<'a>(&'a self, op: &OperatingPoint<T>, elastic: Option<&'a [T]>) -> GapLaw<'a, T, A> {
+    /// The gap law of this bearing at operating point `op`.
+    fn gap_law(&self, op: &OperatingPoint<T>) -> GapLaw<'_, T, A> {
         GapLaw {
             grid: &self.grid,
             radius: self.radius,
@@ -205,7 +208,6 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
             profile: &self.spec.profile,
             asperity: &self.asperity,
             inv_p_ref: T::one() / self.pressure_scale(op),
-            elastic,
         }
     }
 
@@ -224,8 +226,12 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
     ) -> Result<(), KernelError> {
         let mut mem = memory.reborrow();
         let field = elastic_field(elastic, film.deflection, &mut mem)?;
-        self.gap_law(op, field.as_deref())
-            .fill(x, film.gap, Some(&mut *film.asperity_pressure))?;
+        self.gap_law(op).fill(
+            x,
+            field.as_deref(),
+            film.gap,
+            Some(&mut *film.asperity_pressure),
+        )?;
         let conditions = mem.take_flags(self.grid.len())?;
         fill_conditions(&self.grid, supplies, conditions)?;
         let problem = FilmProblem {
@@ -280,7 +286,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
         let tolerance = (self.settings.load_tolerance * norm2(target)).max(film_precision);
         let mut setup = FilmSetup {
             ctx: FilmContext {
-                law: self.gap_law(op, buffers.elastic),
+                law: self.gap_law(op),
                 supplies,
                 conditions: buffers.conditions,
                 ambient: self.spec.ambient_pressure / p_ref,
@@ -289,6 +295,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
                 settings: self.settings,
                 average_flow: self.average_flow(),
             },
+            field: buffers.elastic,
             gap: buffers.gap,
             asperity_pressure: buffers.asperity_pressure,
             face_cache: buffers.face_cache,
@@ -299,20 +306,48 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
             target,
             tolerance,
         };
-        setup.set_border(x)?;
+        setup.set_border(&x)?;
         Ok(setup)
     }
 }
 
-impl<T: Real, A: AsperityModel<T>> FilmSetup<'_, T, A> {
+impl<'a, T: Real, A: AsperityModel<T>> FilmSetup<'a, T, A> {
     /// The contact pressure per node, Pa.
     pub(crate) fn asperity_pressure(&self) -> &[T] {
         self.asperity_pressure
     }
 
+    /// The journal position `x = e/c`.
+    pub(crate) fn position(&self) -> [T; 2] {
+        self.x
+    }
+
+    /// The grid.
+    pub(crate) fn grid(&self) -> &'a Grid<T> {
+        self.ctx.law.grid
+    }
+
+    /// The elastic field (m per node) for the monolithic elastic setup to
+    /// move with its amplitudes; `None` for a setup without one.
+    pub(crate) fn field_mut(&mut self) -> Option<&mut [T]> {
+        self.field.as_deref_mut()
+    }
+
+    /// The elastic field, m per node.
+    pub(crate) fn field(&self) -> Option<&[T]> {
+        self.field.as_deref()
+    }
+
     /// One residual sweep on gap `gap`: `out[k] = update(out[k], R_k)` at
     /// the free nodes, 0 elsewhere.
-    fn sweep(&self, gap: &[T], p: &[T], r: &[T], out: &mut [T], update: impl Fn(T, T) -> T) {
+    pub(crate) fn sweep(
+        &self,
+        gap: &[T],
+        p: &[T],
+        r: &[T],
+        out: &mut [T],
+        update: impl Fn(T, T) -> T,
+    ) {
         let g = self.ctx.law.grid;
         let problem = self.ctx.problem(gap, None);
         for i in 0..g.n_theta() {
@@ -326,25 +361,14 @@ impl<T: Real, A: AsperityModel<T>> FilmSetup<'_, T, A> {
             }
         }
     }
-}
 
-impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
-    fn problem(&self) -> FilmProblem<'_, T> {
-        self.ctx.problem(self.gap, Some(self.face_cache))
-    }
-
-    fn border(&self) -> [T; 2] {
-        self.x
-    }
-
-    fn warm(&self) -> bool {
-        self.warm
-    }
-
-    fn room(&self) -> Option<T> {
-        match (self.ctx.law.asperity.film_gap_floor(), self.ctx.law.elastic) {
+    /// How far `|x|` may still grow before the film closes: `1 − |x|` for
+    /// a rigid cylindrical bore, the smallest gap for a profiled or elastic
+    /// one, `None` when a deforming contact keeps it open.
+    pub(crate) fn room(&self) -> Option<T> {
+        match (self.ctx.law.asperity.film_gap_floor(), self.field.is_some()) {
             (Some(_), _) => None,
-            (None, None) if self.ctx.law.profile.is_plain() => Some(T::one() - norm2(self.x)),
+            (None, false) if self.ctx.law.profile.is_plain() => Some(T::one() - norm2(self.x)),
             // A move of the journal by |Δx| closes no gap by more than |Δx|
             // (a profiled or deforming bore: the clearance circle is not
             // its wall).
@@ -352,19 +376,54 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
         }
     }
 
-    fn set_border(&mut self, x: [T; 2]) -> Result<(), KernelError> {
+    /// The base sweep of forward-difference columns: `R` at the current
+    /// border (the setup's own gap, filled there by `set_border`) into every
+    /// column of `columns` (`n` each).
+    pub(crate) fn base_columns(&self, p: &[T], r: &[T], columns: &mut [T]) {
+        let n = self.ctx.law.grid.len();
+        let (first, rest) = columns.split_at_mut(n);
+        self.sweep(self.gap, p, r, first, |_, v| v);
+        for column in rest.chunks_exact_mut(n) {
+            column.copy_from_slice(first);
+        }
+    }
+
+    /// The forward difference `(R(gap) − R) / δ` into `column` (which holds
+    /// `R` at the current border) for the perturbed gap in `self.work`.
+    pub(crate) fn difference_column(&self, p: &[T], r: &[T], inv_delta: T, column: &mut [T]) {
+        self.sweep(self.work, p, r, column, |old, v| (v - old) * inv_delta);
+    }
+
+    /// Fills the perturbed gap `self.work` at position `x` with elastic
+    /// field `field` (the setup's own when `None`), and its contact pressure
+    /// into `asperity_pressure`; returns the asperity force.
+    pub(crate) fn fill_work(
+        &mut self,
+        x: [T; 2],
+        field: Option<&[T]>,
+        asperity_pressure: Option<&mut [T]>,
+    ) -> Result<[T; 2], KernelError> {
+        let field = field.or(self.field.as_deref());
+        self.ctx.law.fill(x, field, self.work, asperity_pressure)
+    }
+
+    /// Moves the position to `x` with the current elastic field.
+    pub(crate) fn move_to(&mut self, x: [T; 2]) -> Result<(), KernelError> {
         // `fill` checks `x` before it writes, so a position at the wall
         // leaves the setup unchanged.
-        self.asperity_force = self
-            .ctx
-            .law
-            .fill(x, self.gap, Some(self.asperity_pressure))?;
+        self.asperity_force = self.ctx.law.fill(
+            x,
+            self.field.as_deref(),
+            self.gap,
+            Some(self.asperity_pressure),
+        )?;
         self.x = x;
         let problem = self.ctx.problem(self.gap, None);
         fill_face_cache(&problem, self.face_cache)
     }
 
-    fn residual(&self, p: &[T]) -> [T; 2] {
+    /// The load balance `F(P, x)` at the current border.
+    pub(crate) fn load_residual(&self, p: &[T]) -> [T; 2] {
         let g = self.ctx.law.grid;
         let mut f = [
             self.asperity_force[0] - self.target[0],
@@ -381,18 +440,14 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
         f
     }
 
-    fn tolerance(&self) -> T {
-        self.tolerance
+    /// The asperity force at the current border, `p_ref R²`.
+    pub(crate) fn asperity_force(&self) -> [T; 2] {
+        self.asperity_force
     }
 
-    fn load_magnitude(&self) -> T {
-        // Never below the tolerance, so a zero load gives finite relative residuals.
-        norm2(self.target).max(self.tolerance)
-    }
-
-    fn load_rows(&self, rows: [&mut [T]; 2]) {
+    /// The load rows `∂F/∂P` into `gx`, `gy`.
+    pub(crate) fn fill_load_rows(&self, gx: &mut [T], gy: &mut [T]) {
         let g = self.ctx.law.grid;
-        let [gx, gy] = rows;
         for i in 0..g.n_theta() {
             let (s, c) = g.theta(i).sin_cos();
             for j in 0..g.n_z() {
@@ -402,33 +457,77 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
             }
         }
     }
+}
+
+impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
+    fn problem(&self) -> FilmProblem<'_, T> {
+        self.ctx.problem(self.gap, Some(self.face_cache))
+    }
+
+    fn border_len(&self) -> usize {
+        2
+    }
+
+    fn border(&self) -> &[T] {
+        &self.x
+    }
+
+    fn step_cap(&self, dx: &[T]) -> T {
+        wall_cap(&self.x, dx, self.room())
+    }
+
+    fn warm(&self) -> bool {
+        self.warm
+    }
+
+    fn set_border(&mut self, x: &[T]) -> Result<(), KernelError> {
+        self.move_to([x[0], x[1]])
+    }
+
+    fn residual(&self, p: &[T], out: &mut [T]) {
+        out[..2].copy_from_slice(&self.load_residual(p));
+    }
+
+    fn tolerance(&self) -> T {
+        self.tolerance
+    }
+
+    fn load_magnitude(&self) -> T {
+        // Never below the tolerance, so a zero load gives finite relative residuals.
+        norm2(self.target).max(self.tolerance)
+    }
+
+    fn extra_residual(&self, _f: &[T]) -> T {
+        T::zero()
+    }
+
+    fn load_rows(&self, rows: &mut [T]) {
+        let n = self.ctx.law.grid.len();
+        let (gx, gy) = rows.split_at_mut(n);
+        self.fill_load_rows(gx, &mut gy[..n]);
+    }
 
     fn jacobian(
         &mut self,
         p: &[T],
         r: &[T],
-        columns: [&mut [T]; 2],
-    ) -> Result<[[T; 2]; 2], KernelError> {
+        columns: &mut [T],
+        e: &mut [T],
+    ) -> Result<(), KernelError> {
+        let n = self.ctx.law.grid.len();
+        self.base_columns(p, r, &mut columns[..2 * n]);
         let delta: T = border_fd_step();
         let inv_delta = T::one() / delta;
-        let n = self.ctx.law.grid.len();
-        let [first, second] = columns;
-        // The base sweep at x (the setup's own gap and contact force, filled
-        // at x by `set_border`) into both columns; each then becomes
-        // (R(x + δ e_c) − R(x)) / δ.
         let base = self.asperity_force;
-        self.sweep(self.gap, p, r, first, |_, v| v);
-        second[..n].copy_from_slice(&first[..n]);
-        let mut dfdx = [[T::zero(); 2]; 2];
-        for (c, col) in [first, second].into_iter().enumerate() {
+        for (c, col) in columns.chunks_exact_mut(n).take(2).enumerate() {
             let mut x = self.x;
             x[c] += delta;
-            let force = self.ctx.law.fill(x, self.work, None)?;
-            dfdx[0][c] = (force[0] - base[0]) * inv_delta;
-            dfdx[1][c] = (force[1] - base[1]) * inv_delta;
-            self.sweep(self.work, p, r, col, |old, v| (v - old) * inv_delta);
+            let force = self.fill_work(x, None, None)?;
+            e[c] = (force[0] - base[0]) * inv_delta;
+            e[2 + c] = (force[1] - base[1]) * inv_delta;
+            self.difference_column(p, r, inv_delta, col);
         }
-        Ok(dfdx)
+        Ok(())
     }
 }
 

@@ -12,6 +12,7 @@
 //! Transient steps are the [`crate::stepper`]'s.
 
 pub(crate) mod film_setup;
+mod monolithic;
 mod partitioned;
 pub mod solution;
 
@@ -21,7 +22,8 @@ use crate::coupled::{BorderedFilm, CoupledReport};
 use crate::elastic::{Elastic, ModalState};
 use crate::error::{InputField, KernelError, check_len};
 use crate::film::{
-    AverageFlow, FACE_CACHE_PER_NODE, FilmFields, SolverSettings, TimeTerm, fill_conditions,
+    AverageFlow, ElasticCoupling, FACE_CACHE_PER_NODE, FilmFields, SolverSettings, TimeTerm,
+    fill_conditions,
 };
 use crate::flow_factors::FlowFactors;
 use crate::gap::{BoreProfile, Clearance};
@@ -31,6 +33,7 @@ use crate::models::{AsperityModel, CavitationModel, NoContact};
 use crate::scalar::{Real, cst};
 use crate::supply::{Supplies, SupplyRegion, SupplyShape, push_supply};
 use film_setup::{SetupBuffers, elastic_field};
+use monolithic::monolithic_memory;
 
 /// Result of the prescribed-load problem.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -365,10 +368,21 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
     /// [`Bearing::memory`] and [`Elastic::memory`].
     pub fn memory_with(&self, elastic: &Elastic<'_, T>) -> MemReq {
         let n = self.grid.len();
-        self.cavitation
-            .coupled_memory(&self.grid)
+        let m = elastic.compliance.modes();
+        let rigid = self
+            .cavitation
+            .coupled_memory(&self.grid, 2)
             .and(setup_memory(n))
-            .and(elastic.memory(n))
+            .and(elastic.memory(n));
+        if C::WIDE_BORDER && m > 0 && self.settings.elastic_coupling == ElasticCoupling::Monolithic
+        {
+            // The saved start stays while the monolithic solve or the
+            // partitioned fallback runs.
+            let wide = self.cavitation.coupled_memory(&self.grid, 2 + m);
+            monolithic_memory(n, m).and(wide.either(rigid))
+        } else {
+            rigid
+        }
     }
 
     /// Solves the steady film for a prescribed journal displacement (m).
@@ -492,7 +506,10 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
             state.deflection.fill(T::zero());
             let mut mem = memory.reborrow();
             let field = elastic_field(elastic, state.deflection, &mut mem)?;
-            return self.solve_frozen(request, field.as_deref(), state, mem);
+            return self.solve_frozen(request, field, state, mem);
+        }
+        if self.is_monolithic(request, elastic) {
+            return self.solve_modal_coupled(request, elastic, modal, state, memory.reborrow());
         }
         self.solve_partitioned(request, elastic, modal, state, memory.reborrow())
     }
@@ -502,7 +519,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
     pub(crate) fn solve_frozen(
         &self,
         request: &FilmRequest<'_, T>,
-        field: Option<&[T]>,
+        field: Option<&mut [T]>,
         state: &mut FilmState<'_, T>,
         mut mem: Memory<'_, T>,
     ) -> Result<Equilibrium<T>, KernelError> {
@@ -543,7 +560,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
         };
         let solution = self.integrate(
             op,
-            self.displacement_of(setup.border()),
+            self.displacement_of(setup.position()),
             &setup.problem(),
             fields.pressure,
             fields.void_fraction,

@@ -111,7 +111,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
     ) -> Result<Equilibrium<T>, KernelError> {
         let n = self.grid.len();
         elastic.gap_field(&state.deflection[..n], scratch.field);
-        let pass = self.solve_frozen(request, Some(scratch.field), state, mem)?;
+        let pass = self.solve_frozen(request, Some(&mut *scratch.field), state, mem)?;
         let p_ref = self.pressure_scale(request.op);
         for ((p, film), contact) in scratch
             .pressure

@@ -1,0 +1,512 @@
+//! A modal compliance inside the film's Newton system: the modal
+//! amplitudes as border unknowns next to the journal position
+//! ([`crate::coupled`], [`crate::elastic`]).
+//!
+//! With `δ = Ψ a` (`m` shapes `ψ_c`, values `λ_c`), the border is
+//! `(x, b)`, `b_c = w_c a_c`, where `w_c = max_k |ψ_ck| / c` is the largest
+//! gap change of a unit amplitude in clearances (so that `b_c` is a gap in
+//! clearances, like `x`), and the border rows after the load balance are
+//! the compliance's
+//!
+//! ```text
+//! f_{2+c} = w_c λ_c Σ_k ψ_ck (p_ref P_k + p_asp,k) A_k R² − b_c = 0,
+//! ```
+//!
+//! `w_c` times the partitioned iteration's modal residual `Λ Ψᵀ f − a`.
+//! Their derivatives:
+//!
+//! * the rows `∂f_{2+c}/∂P_k = w_c λ_c ψ_ck p_ref A_k R²`, exact;
+//! * the columns `∂R/∂b_c` and `∂R/∂x` and the block `∂f/∂(x, b)` (the
+//!   asperity force and contact pressure move with the gap): forward
+//!   differences of the residual in each border unknown, step
+//!   [`crate::coupled::border_fd_step`] (a gap change of `10⁻⁶ c` in
+//!   f64), one residual sweep per unknown, with `∂f_{2+c}/∂b_c` carrying
+//!   the `−1` of the amplitude itself.
+//!
+//! The solve has converged when the film, the load balance and
+//!
+//! ```text
+//! max_k |Σ_c ψ_ck f_{2+c} / w_c| / c ≤ elastic_tolerance,
+//! ```
+//!
+//! the gap the deflection is still off by, meet their tolerances: the same
+//! criterion as the partitioned iteration's, so both find the same
+//! solution to it. One Newton iteration costs the rigid one's plus `m`
+//! residual sweeps, `m` more solves with the factored (or preconditioning)
+//! film Jacobian and an `(m + 2)²` dense Schur complement, instead of a
+//! whole film solve per amplitude update.
+
+use super::film_setup::{FilmSetup, SetupBuffers};
+use super::{Bearing, Equilibrium, FilmRequest, FilmState, setup_memory};
+use crate::coupled::{BorderedFilm, border_fd_step, wall_cap};
+use crate::elastic::{Compliance, Elastic, ModalState};
+use crate::error::{InputField, KernelError};
+use crate::film::{ElasticCoupling, FACE_CACHE_PER_NODE, FilmFields, FilmProblem, fill_conditions};
+use crate::grid::Grid;
+use crate::memory::{MemReq, Memory};
+use crate::models::{AsperityModel, CavitationModel};
+use crate::scalar::Real;
+
+/// The modal compliance `C ≈ Ψ Λ Ψᵀ` on a grid, as the monolithic border
+/// sees it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Modes<'a, T> {
+    /// `Ψ` column-major: mode `c` at `shapes[c N .. (c + 1) N]`.
+    pub(crate) shapes: &'a [T],
+    /// `Λ`, m/N.
+    pub(crate) values: &'a [T],
+    /// `w_c = max_k |ψ_ck| / c`, clearances per unit amplitude.
+    pub(crate) scales: &'a [T],
+    /// The pressure-independent offset of the gap, m per node.
+    pub(crate) offset: Option<&'a [T]>,
+    /// `p_ref`, Pa.
+    pub(crate) p_ref: T,
+    /// `R²`, m².
+    pub(crate) r2: T,
+    /// `c`, m.
+    pub(crate) clearance: T,
+}
+
+impl<T: Real> Modes<'_, T> {
+    fn mode(&self, c: usize, n: usize) -> &[T] {
+        &self.shapes[c * n..(c + 1) * n]
+    }
+
+    /// The elastic field `Ψ a + δ_off` (m per node) of border amplitudes `b`.
+    fn field(&self, b: &[T], out: &mut [T]) {
+        match self.offset {
+            Some(offset) => out.copy_from_slice(offset),
+            None => out.fill(T::zero()),
+        }
+        let n = out.len();
+        for (c, (bc, w)) in b.iter().zip(self.scales).enumerate() {
+            let a = *bc / *w;
+            for (o, v) in out.iter_mut().zip(self.mode(c, n)) {
+                *o += a * *v;
+            }
+        }
+    }
+
+    /// `w_c λ_c R² Σ_k ψ_ck q_k A_k` for nodal pressures `q` (Pa).
+    fn image(&self, grid: &Grid<T>, c: usize, q: impl Fn(usize) -> T) -> T {
+        let n = grid.len();
+        let nz = grid.n_z();
+        let projection = self
+            .mode(c, n)
+            .iter()
+            .enumerate()
+            .fold(T::zero(), |s, (k, v)| s + *v * q(k) * grid.area(k % nz));
+        self.scales[c] * self.values[c] * self.r2 * projection
+    }
+}
+
+/// A film setup bordered by the journal position and the modal amplitudes
+/// (module docs).
+#[derive(Debug)]
+pub(crate) struct ModalSetup<'a, T, A> {
+    film: FilmSetup<'a, T, A>,
+    modes: Modes<'a, T>,
+    /// `(x, b)`.
+    border: &'a mut [T],
+    /// A perturbed elastic field, m per node.
+    perturbed: &'a mut [T],
+    /// The contact pressure at a perturbed border, Pa.
+    perturbed_contact: &'a mut [T],
+}
+
+/// Scratch of a [`ModalSetup`] on `n` nodes and `m` modes.
+#[derive(Debug)]
+pub(crate) struct ModalBuffers<'a, T> {
+    /// `2 + m`.
+    pub(crate) border: &'a mut [T],
+    /// `n` each.
+    pub(crate) perturbed: &'a mut [T],
+    pub(crate) perturbed_contact: &'a mut [T],
+}
+
+impl<'a, T: Real, A: AsperityModel<T>> ModalSetup<'a, T, A> {
+    /// The setup around `film` (whose elastic field is that of the
+    /// amplitudes in `buffers.border[2..]`, and whose position is
+    /// `buffers.border[..2]`).
+    pub(crate) fn new(
+        film: FilmSetup<'a, T, A>,
+        modes: Modes<'a, T>,
+        buffers: ModalBuffers<'a, T>,
+    ) -> Self {
+        Self {
+            film,
+            modes,
+            border: buffers.border,
+            perturbed: buffers.perturbed,
+            perturbed_contact: buffers.perturbed_contact,
+        }
+    }
+
+    /// The film setup.
+    pub(crate) fn film(&self) -> &FilmSetup<'a, T, A> {
+        &self.film
+    }
+
+    fn grid(&self) -> &Grid<T> {
+        self.film.grid()
+    }
+
+    /// The compliance row `f_{2+c}` at film pressure `p` (dimensionless).
+    fn compliance_row(&self, c: usize, p: &[T]) -> T {
+        let contact = self.film.asperity_pressure();
+        let p_ref = self.modes.p_ref;
+        self.modes
+            .image(self.grid(), c, |k| p[k] * p_ref + contact[k])
+            - self.border[2 + c]
+    }
+}
+
+impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
+    fn problem(&self) -> FilmProblem<'_, T> {
+        self.film.problem()
+    }
+
+    fn border_len(&self) -> usize {
+        self.border.len()
+    }
+
+    fn border(&self) -> &[T] {
+        self.border
+    }
+
+    fn step_cap(&self, dx: &[T]) -> T {
+        wall_cap(self.border, dx, self.film.room())
+    }
+
+    fn warm(&self) -> bool {
+        self.film.warm()
+    }
+
+    fn set_border(&mut self, x: &[T]) -> Result<(), KernelError> {
+        let field = self.film.field_mut().ok_or(KernelError::InvalidInput {
+            field: crate::error::InputField::Compliance,
+        })?;
+        self.modes.field(&x[2..], field);
+        match self.film.move_to([x[0], x[1]]) {
+            Ok(()) => {
+                self.border.copy_from_slice(x);
+                Ok(())
+            }
+            Err(e) => {
+                // Back to the field of the unchanged border.
+                if let Some(field) = self.film.field_mut() {
+                    self.modes.field(&self.border[2..], field);
+                }
+                Err(e)
+            }
+        }
+    }
+
+    fn residual(&self, p: &[T], out: &mut [T]) {
+        out[..2].copy_from_slice(&self.film.load_residual(p));
+        for (c, o) in out[2..].iter_mut().enumerate() {
+            *o = self.compliance_row(c, p);
+        }
+    }
+
+    fn tolerance(&self) -> T {
+        self.film.tolerance()
+    }
+
+    fn load_magnitude(&self) -> T {
+        self.film.load_magnitude()
+    }
+
+    fn extra_residual(&self, f: &[T]) -> T {
+        let n = self.grid().len();
+        let modes = &self.modes;
+        let mut worst = T::zero();
+        for k in 0..n {
+            let gap = f[2..].iter().enumerate().fold(T::zero(), |s, (c, fc)| {
+                s + modes.shapes[c * n + k] * *fc / modes.scales[c]
+            });
+            worst = worst.max(gap.abs());
+        }
+        worst / modes.clearance
+    }
+
+    fn load_rows(&self, rows: &mut [T]) {
+        let grid = *self.grid();
+        let n = grid.len();
+        let (position, compliance) = rows.split_at_mut(2 * n);
+        let (gx, gy) = position.split_at_mut(n);
+        self.film.fill_load_rows(gx, gy);
+        let modes = &self.modes;
+        for (c, row) in compliance.chunks_exact_mut(n).enumerate() {
+            let factor = modes.scales[c] * modes.values[c] * modes.r2 * modes.p_ref;
+            for (k, (g, v)) in row.iter_mut().zip(modes.mode(c, n)).enumerate() {
+                *g = factor * *v * grid.area(k % grid.n_z());
+            }
+        }
+    }
+
+    fn jacobian(
+        &mut self,
+        p: &[T],
+        r: &[T],
+        columns: &mut [T],
+        e: &mut [T],
+    ) -> Result<(), KernelError> {
+        let grid = *self.grid();
+        let n = grid.len();
+        let len = self.border.len();
+        self.film.base_columns(p, r, columns);
+        let delta: T = border_fd_step();
+        let inv_delta = T::one() / delta;
+        let base = self.film.asperity_force();
+        let x = self.film.position();
+        for (j, column) in columns.chunks_exact_mut(n).enumerate() {
+            // The border moved by δ in unknown j: the position, or mode j − 2
+            // by a gap change of δ c at its largest.
+            let force = if j < 2 {
+                let mut moved = x;
+                moved[j] += delta;
+                self.film
+                    .fill_work(moved, None, Some(self.perturbed_contact))?
+            } else {
+                let c = j - 2;
+                let step = delta / self.modes.scales[c];
+                let field = self.film.field().unwrap_or(&[]);
+                for ((q, f), v) in self
+                    .perturbed
+                    .iter_mut()
+                    .zip(field)
+                    .zip(self.modes.mode(c, n))
+                {
+                    *q = *f + step * *v;
+                }
+                self.film
+                    .fill_work(x, Some(self.perturbed), Some(self.perturbed_contact))?
+            };
+            e[j] = (force[0] - base[0]) * inv_delta;
+            e[len + j] = (force[1] - base[1]) * inv_delta;
+            self.film.difference_column(p, r, inv_delta, column);
+            // The compliance rows: the contact pressure's change (zero
+            // away from contact, so mostly skipped), and the amplitude's own −1.
+            let mut touched = false;
+            for (d, base) in self
+                .perturbed_contact
+                .iter_mut()
+                .zip(self.film.asperity_pressure())
+            {
+                *d -= *base;
+                touched |= *d != T::zero();
+            }
+            let change = &*self.perturbed_contact;
+            for c in 0..len - 2 {
+                let d = if touched {
+                    self.modes.image(&grid, c, |k| change[k]) * inv_delta
+                } else {
+                    T::zero()
+                };
+                let own = if j == c + 2 { T::one() } else { T::zero() };
+                e[(c + 2) * len + j] = d - own;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Memory of [`Bearing::solve_modal_coupled`] on `n` nodes and `m` modes
+/// besides the cavitation model's and the partitioned fallback's: a fresh
+/// modal state, the saved start (`2 N + m`), the setup's, the elastic
+/// field, a perturbed field and contact pressure, the border and the mode
+/// scales.
+pub(crate) const fn monolithic_memory(n: usize, m: usize) -> MemReq {
+    ModalState::<f64>::memory(m)
+        .and(setup_memory(n))
+        .and(MemReq::reals(5 * n + 2 + 3 * m))
+}
+
+impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
+    /// Solves `request` (a prescribed load) with the modal compliance of
+    /// `elastic` in one bordered Newton system (module docs), starting from
+    /// and updating the amplitudes of `modal`; the deflection `Ψ a` goes
+    /// into `state`. The report's `elastic_iterations` is 1 (one coupled
+    /// solve) and `elastic_residual` the final gap residual.
+    ///
+    /// # Errors
+    /// [`InputField::Compliance`] for a compliance that is not modal or a
+    /// request without load, and the cavitation model's errors.
+    pub(super) fn solve_monolithic(
+        &self,
+        request: &FilmRequest<'_, T>,
+        elastic: &Elastic<'_, T>,
+        modal: &mut ModalState<'_, T>,
+        state: &mut FilmState<'_, T>,
+        mut mem: Memory<'_, T>,
+    ) -> Result<Equilibrium<T>, KernelError> {
+        let not_modal = KernelError::InvalidInput {
+            field: InputField::Compliance,
+        };
+        let (Compliance::Modal { shapes, values }, Some(load)) = (elastic.compliance, request.load)
+        else {
+            return Err(not_modal);
+        };
+        let FilmRequest {
+            op,
+            supplies,
+            time,
+            x,
+            warm,
+            ..
+        } = *request;
+        let n = self.grid.len();
+        let m = values.len();
+        let scales = mem.take_reals(m)?;
+        let inv_c = T::one() / self.clearance;
+        for (w, shape) in scales.iter_mut().zip(shapes.chunks_exact(n)) {
+            *w = shape.iter().fold(T::zero(), |s, v| s.max(v.abs())) * inv_c;
+            if !(*w > T::zero() && w.is_finite()) {
+                return Err(not_modal);
+            }
+        }
+        let modes = Modes {
+            shapes,
+            values,
+            scales,
+            offset: elastic.offset,
+            p_ref: self.pressure_scale(op),
+            r2: self.radius * self.radius,
+            clearance: self.clearance,
+        };
+        let border = mem.take_reals(2 + m)?;
+        border[..2].copy_from_slice(&x);
+        for ((b, a), w) in border[2..]
+            .iter_mut()
+            .zip(modal.amplitudes.iter())
+            .zip(modes.scales)
+        {
+            *b = *a * *w;
+        }
+        let field = mem.take_reals(n)?;
+        modes.field(&border[2..], field);
+        let conditions = mem.take_flags(n)?;
+        fill_conditions(&self.grid, supplies, conditions)?;
+        let buffers = SetupBuffers {
+            gap: &mut *state.gap,
+            asperity_pressure: &mut *state.asperity_pressure,
+            face_cache: mem.take_reals(FACE_CACHE_PER_NODE * n)?,
+            work: mem.take_reals(n)?,
+            conditions,
+            warm,
+            elastic: Some(field),
+        };
+        let film = self.film_setup(op, supplies, time, x, Some(load), buffers)?;
+        let modal_buffers = ModalBuffers {
+            border,
+            perturbed: mem.take_reals(n)?,
+            perturbed_contact: mem.take_reals(n)?,
+        };
+        let mut setup = ModalSetup::new(film, modes, modal_buffers);
+        let mut fields = FilmFields {
+            pressure: &mut *state.pressure,
+            void_fraction: &mut *state.void_fraction,
+        };
+        let mut balance = self
+            .cavitation
+            .solve_coupled(&mut setup, &mut fields, mem.reborrow())?;
+        balance.elastic_iterations = 1;
+        for ((a, b), w) in modal
+            .amplitudes
+            .iter_mut()
+            .zip(&setup.border()[2..])
+            .zip(modes.scales)
+        {
+            *a = *b / *w;
+        }
+        let film = setup.film();
+        let solution = self.integrate(
+            op,
+            self.displacement_of(film.position()),
+            &film.problem(),
+            fields.pressure,
+            fields.void_fraction,
+            film.asperity_pressure(),
+            balance.film,
+        );
+        elastic
+            .compliance
+            .modal_field(modal.amplitudes, &mut state.deflection[..n]);
+        if let Some(quantity) = solution.non_finite() {
+            return Err(KernelError::NotFinite { quantity });
+        }
+        Ok(Equilibrium { solution, balance })
+    }
+}
+
+impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
+    /// Whether `request` with `elastic` is solved monolithically: a modal
+    /// compliance, a prescribed load, a cavitation model that solves wide
+    /// borders, and [`ElasticCoupling::Monolithic`].
+    pub(super) fn is_monolithic(
+        &self,
+        request: &FilmRequest<'_, T>,
+        elastic: &Elastic<'_, T>,
+    ) -> bool {
+        C::WIDE_BORDER
+            && request.load.is_some()
+            && elastic.compliance.modes() > 0
+            && self.settings.elastic_coupling == ElasticCoupling::Monolithic
+    }
+
+    /// [`Bearing::solve_monolithic`] from the amplitudes of `modal` (fresh
+    /// ones on `mem` when `None`), and, where it fails, the partitioned
+    /// iteration from the same start: the monolithic Newton falls back
+    /// where its line search stalls (far from the solution, where the load
+    /// map is strongly nonlinear), the partitioned one re-solves the film at
+    /// every trial and reaches further.
+    pub(super) fn solve_modal_coupled(
+        &self,
+        request: &FilmRequest<'_, T>,
+        elastic: &Elastic<'_, T>,
+        modal: Option<&mut ModalState<'_, T>>,
+        state: &mut FilmState<'_, T>,
+        mut mem: Memory<'_, T>,
+    ) -> Result<Equilibrium<T>, KernelError> {
+        match modal {
+            Some(modal) => self.solve_modal_from(request, elastic, modal, state, mem),
+            None => {
+                let mut fresh = ModalState::new(elastic.compliance.modes(), &mut mem)?;
+                self.solve_modal_from(request, elastic, &mut fresh, state, mem)
+            }
+        }
+    }
+
+    /// [`Bearing::solve_modal_coupled`] from the amplitudes of `modal`.
+    fn solve_modal_from(
+        &self,
+        request: &FilmRequest<'_, T>,
+        elastic: &Elastic<'_, T>,
+        modal: &mut ModalState<'_, T>,
+        state: &mut FilmState<'_, T>,
+        mut mem: Memory<'_, T>,
+    ) -> Result<Equilibrium<T>, KernelError> {
+        let m = elastic.compliance.modes();
+        let n = self.grid.len();
+        let saved_pressure = mem.take_reals(n)?;
+        let saved_void = mem.take_reals(n)?;
+        let saved_amplitudes = mem.take_reals(m)?;
+        saved_pressure.copy_from_slice(&state.pressure[..n]);
+        saved_void.copy_from_slice(&state.void_fraction[..n]);
+        saved_amplitudes.copy_from_slice(modal.amplitudes);
+        match self.solve_monolithic(request, elastic, modal, state, mem.reborrow()) {
+            Err(e @ KernelError::BufferTooSmall { .. }) => Err(e),
+            Err(_) => {
+                state.pressure[..n].copy_from_slice(saved_pressure);
+                state.void_fraction[..n].copy_from_slice(saved_void);
+                modal.amplitudes.copy_from_slice(saved_amplitudes);
+                let mut report =
+                    self.solve_partitioned(request, elastic, Some(modal), state, mem)?;
+                report.balance.elastic_iterations += 1;
+                Ok(report)
+            }
+            ok => ok,
+        }
+    }
+}
