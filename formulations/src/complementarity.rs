@@ -710,6 +710,10 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
     let mut krylov_iterations = 0u32;
     // Whether `lu` holds the Jacobian of an earlier iteration.
     let mut factored = false;
+    // Whether `bb.solved` holds `X` of the columns past the position (modal
+    // amplitudes) from an earlier iteration: kept as the preconditioner's
+    // while GMRES converges with it (module docs).
+    let mut wide_solved = false;
     let converged = |m: &Merit<T>, coupled: bool| {
         m.mass <= tol
             && m.comp <= tol
@@ -851,12 +855,18 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                     factored = true;
                     fresh = true;
                 }
-                // The preconditioner's border: X = J_f⁻¹ B and S = E − G X.
+                // The preconditioner's border: X = J_f⁻¹ B and S = E − G X;
+                // behind GMRES, the columns past the position from an
+                // earlier iteration.
+                let direct = fresh && L::REFRESH != Refresh::Preconditioner;
+                let stale = coupled && wide_solved && !direct && len > 2;
                 if coupled {
-                    bb.solved.copy_from_slice(bb.columns);
-                    for column in bb.solved.chunks_exact_mut(n) {
+                    let solve = if stale { 2 * n } else { len * n };
+                    bb.solved[..solve].copy_from_slice(&bb.columns[..solve]);
+                    for column in bb.solved[..solve].chunks_exact_mut(n) {
                         attempt!('iterate, lu.solve(column));
                     }
+                    wide_solved = true;
                     for q in 0..len {
                         for c in 0..len {
                             let x = &bb.solved[c * n..(c + 1) * n];
@@ -913,11 +923,16 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                     precondition,
                 ));
                 krylov_iterations += report.iterations;
-                if report.converged || fresh {
+                if report.converged || (fresh && !stale) {
                     break;
                 }
-                // The earlier factorisation no longer preconditions well enough.
-                factored = false;
+                if stale {
+                    // The earlier columns no longer precondition well enough.
+                    wide_solved = false;
+                } else {
+                    // The earlier factorisation no longer preconditions well enough.
+                    factored = false;
+                }
             }
             // Recover (δP, δr) in place: rhs ← δP, offset ← δr.
             for (k, &u) in step[..n].iter().enumerate() {

@@ -376,6 +376,16 @@ impl<'a, T: Real, A: AsperityModel<T>> FilmSetup<'a, T, A> {
         }
     }
 
+    /// The residual at the current border into `out`.
+    pub(crate) fn sweep_own(&self, p: &[T], r: &[T], out: &mut [T]) {
+        self.sweep(self.gap, p, r, out, |_, v| v);
+    }
+
+    /// The residual on the perturbed gap `self.work` ([`FilmSetup::fill_work`]) into `out`.
+    pub(crate) fn sweep_work(&self, p: &[T], r: &[T], out: &mut [T]) {
+        self.sweep(self.work, p, r, out, |_, v| v);
+    }
+
     /// The base sweep of forward-difference columns: `R` at the current
     /// border (the setup's own gap, filled there by `set_border`) into every
     /// column of `columns` (`n` each).
@@ -438,11 +448,6 @@ impl<'a, T: Real, A: AsperityModel<T>> FilmSetup<'a, T, A> {
             }
         }
         f
-    }
-
-    /// The asperity force at the current border, `p_ref R²`.
-    pub(crate) fn asperity_force(&self) -> [T; 2] {
-        self.asperity_force
     }
 
     /// The load rows `∂F/∂P` into `gx`, `gy`.

@@ -12,6 +12,7 @@
 //! Transient steps are the [`crate::stepper`]'s.
 
 pub(crate) mod film_setup;
+mod gap_jacobian;
 mod monolithic;
 mod partitioned;
 pub mod solution;
@@ -379,7 +380,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
             // The saved start stays while the monolithic solve or the
             // partitioned fallback runs.
             let wide = self.cavitation.coupled_memory(&self.grid, 2 + m);
-            monolithic_memory(n, m).and(wide.either(rigid))
+            monolithic_memory(&self.grid, m).and(wide.either(rigid))
         } else {
             rigid
         }

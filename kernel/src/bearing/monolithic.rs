@@ -37,6 +37,7 @@
 //! whole film solve per amplitude update.
 
 use super::film_setup::{FilmSetup, SetupBuffers};
+use super::gap_jacobian::GapJacobian;
 use super::{Bearing, Equilibrium, FilmRequest, FilmState, setup_memory};
 use crate::coupled::{BorderedFilm, border_fd_step, wall_cap};
 use crate::elastic::{Compliance, Elastic, ModalState};
@@ -112,6 +113,20 @@ pub(crate) struct ModalSetup<'a, T, A> {
     perturbed: &'a mut [T],
     /// The contact pressure at a perturbed border, Pa.
     perturbed_contact: &'a mut [T],
+    scratch: JacobianScratch<'a, T>,
+}
+
+/// What the coloured Jacobian needs besides the setup's buffers.
+#[derive(Debug)]
+pub(crate) struct JacobianScratch<'a, T> {
+    jacobian: GapJacobian<'a, T>,
+    /// The residual at the border, and at a coloured perturbation.
+    base: &'a mut [T],
+    swept: &'a mut [T],
+    /// `∂p_asp,k/∂h_k`, Pa/m.
+    contact_slope: &'a mut [T],
+    /// `(cos θ_i, sin θ_i)` per grid column.
+    trig: &'a mut [T],
 }
 
 /// Scratch of a [`ModalSetup`] on `n` nodes and `m` modes.
@@ -124,6 +139,35 @@ pub(crate) struct ModalBuffers<'a, T> {
     pub(crate) perturbed_contact: &'a mut [T],
 }
 
+impl<'a, T: Real> JacobianScratch<'a, T> {
+    /// The scratch for `grid` on `memory`.
+    ///
+    /// # Errors
+    /// [`KernelError::BufferTooSmall`] when `memory` is short of [`scratch_memory`].
+    pub(crate) fn new(grid: &Grid<T>, memory: &mut Memory<'a, T>) -> Result<Self, KernelError> {
+        let n = grid.len();
+        let trig = memory.take_reals(2 * grid.n_theta())?;
+        for (i, t) in trig.chunks_exact_mut(2).enumerate() {
+            let (s, c) = grid.theta(i).sin_cos();
+            t[0] = c;
+            t[1] = s;
+        }
+        Ok(Self {
+            jacobian: GapJacobian::new(grid, memory)?,
+            base: memory.take_reals(n)?,
+            swept: memory.take_reals(n)?,
+            contact_slope: memory.take_reals(n)?,
+            trig,
+        })
+    }
+}
+
+/// Memory of a [`ModalSetup`]'s own scratch on `grid`.
+fn scratch_memory<T: Real>(grid: &Grid<T>) -> MemReq {
+    let n = grid.len();
+    GapJacobian::<T>::memory(n).and(MemReq::reals(3 * n + 2 * grid.n_theta()))
+}
+
 impl<'a, T: Real, A: AsperityModel<T>> ModalSetup<'a, T, A> {
     /// The setup around `film` (whose elastic field is that of the
     /// amplitudes in `buffers.border[2..]`, and whose position is
@@ -132,6 +176,7 @@ impl<'a, T: Real, A: AsperityModel<T>> ModalSetup<'a, T, A> {
         film: FilmSetup<'a, T, A>,
         modes: Modes<'a, T>,
         buffers: ModalBuffers<'a, T>,
+        scratch: JacobianScratch<'a, T>,
     ) -> Self {
         Self {
             film,
@@ -139,6 +184,7 @@ impl<'a, T: Real, A: AsperityModel<T>> ModalSetup<'a, T, A> {
             border: buffers.border,
             perturbed: buffers.perturbed,
             perturbed_contact: buffers.perturbed_contact,
+            scratch,
         }
     }
 
@@ -254,58 +300,73 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
     ) -> Result<(), KernelError> {
         let grid = *self.grid();
         let n = grid.len();
+        let nz = grid.n_z();
         let len = self.border.len();
-        self.film.base_columns(p, r, columns);
-        let delta: T = border_fd_step();
-        let inv_delta = T::one() / delta;
-        let base = self.film.asperity_force();
         let x = self.film.position();
-        for (j, column) in columns.chunks_exact_mut(n).enumerate() {
-            // The border moved by δ in unknown j: the position, or mode j − 2
-            // by a gap change of δ c at its largest.
-            let force = if j < 2 {
-                let mut moved = x;
-                moved[j] += delta;
-                self.film
-                    .fill_work(moved, None, Some(self.perturbed_contact))?
-            } else {
-                let c = j - 2;
-                let step = delta / self.modes.scales[c];
-                let field = self.film.field().unwrap_or(&[]);
-                for ((q, f), v) in self
-                    .perturbed
-                    .iter_mut()
-                    .zip(field)
-                    .zip(self.modes.mode(c, n))
-                {
-                    *q = *f + step * *v;
-                }
-                self.film
-                    .fill_work(x, Some(self.perturbed), Some(self.perturbed_contact))?
-            };
-            e[j] = (force[0] - base[0]) * inv_delta;
-            e[len + j] = (force[1] - base[1]) * inv_delta;
-            self.film.difference_column(p, r, inv_delta, column);
-            // The compliance rows: the contact pressure's change (zero
-            // away from contact, so mostly skipped), and the amplitude's own −1.
-            let mut touched = false;
-            for (d, base) in self
-                .perturbed_contact
-                .iter_mut()
-                .zip(self.film.asperity_pressure())
-            {
-                *d -= *base;
-                touched |= *d != T::zero();
-            }
-            let change = &*self.perturbed_contact;
-            for c in 0..len - 2 {
-                let d = if touched {
-                    self.modes.image(&grid, c, |k| change[k]) * inv_delta
+        // D = ∂R/∂h by coloured sweeps, each raising the gap by δ c at the
+        // nodes of one colour, and the contact pressure's slope per node.
+        let delta = border_fd_step::<T>() * self.modes.clearance;
+        let inv_delta = T::one() / delta;
+        let s = &mut self.scratch;
+        self.film.sweep_own(p, r, s.base);
+        for colour in 0..s.jacobian.colours() {
+            let field = self.film.field().unwrap_or(&[]);
+            for (k, (q, f)) in self.perturbed.iter_mut().zip(field).enumerate() {
+                let raise = if s.jacobian.has_colour(k, colour) {
+                    delta
                 } else {
                     T::zero()
                 };
-                let own = if j == c + 2 { T::one() } else { T::zero() };
-                e[(c + 2) * len + j] = d - own;
+                *q = *f + raise;
+            }
+            self.film
+                .fill_work(x, Some(self.perturbed), Some(self.perturbed_contact))?;
+            self.film.sweep_work(p, r, s.swept);
+            s.jacobian
+                .take_colour(&grid, colour, s.base, s.swept, inv_delta);
+            let contact = self.film.asperity_pressure();
+            for (k, slope) in s.contact_slope.iter_mut().enumerate() {
+                if s.jacobian.has_colour(k, colour) {
+                    *slope = (self.perturbed_contact[k] - contact[k]) * inv_delta;
+                }
+            }
+        }
+        // The gap change per unit of border unknown j at node k (m).
+        let modes = &self.modes;
+        let trig = &*s.trig;
+        let c = modes.clearance;
+        let dh = |j: usize, k: usize| match j {
+            0 => -c * trig[2 * (k / nz)],
+            1 => -c * trig[2 * (k / nz) + 1],
+            _ => modes.shapes[(j - 2) * n + k] / modes.scales[j - 2],
+        };
+        for (j, column) in columns.chunks_exact_mut(n).enumerate() {
+            s.jacobian.apply(&grid, |k| dh(j, k), column);
+        }
+        // E: the asperity force and the contact's share of the compliance
+        // rows move with the contact pressure (zero away from contact), and
+        // each amplitude row carries its own −1.
+        e.fill(T::zero());
+        for c in 0..len - 2 {
+            e[(c + 2) * len + c + 2] = -T::one();
+        }
+        let inv_p_ref = T::one() / modes.p_ref;
+        for (k, slope) in s.contact_slope.iter().enumerate() {
+            if *slope == T::zero() {
+                continue;
+            }
+            let i = k / nz;
+            let area = grid.area(k % nz);
+            let force = *slope * inv_p_ref * area;
+            for j in 0..len {
+                let dhk = dh(j, k);
+                e[j] += force * trig[2 * i] * dhk;
+                e[len + j] += force * trig[2 * i + 1] * dhk;
+                for mode in 0..len - 2 {
+                    let row = modes.scales[mode] * modes.values[mode] * modes.r2;
+                    e[(mode + 2) * len + j] +=
+                        row * modes.shapes[mode * n + k] * *slope * area * dhk;
+                }
             }
         }
         Ok(())
@@ -317,9 +378,11 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
 /// modal state, the saved start (`2 N + m`), the setup's, the elastic
 /// field, a perturbed field and contact pressure, the border and the mode
 /// scales.
-pub(crate) const fn monolithic_memory(n: usize, m: usize) -> MemReq {
-    ModalState::<f64>::memory(m)
+pub(crate) fn monolithic_memory<T: Real>(grid: &Grid<T>, m: usize) -> MemReq {
+    let n = grid.len();
+    ModalState::<T>::memory(m)
         .and(setup_memory(n))
+        .and(scratch_memory(grid))
         .and(MemReq::reals(5 * n + 2 + 3 * m))
 }
 
@@ -403,7 +466,8 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
             perturbed: mem.take_reals(n)?,
             perturbed_contact: mem.take_reals(n)?,
         };
-        let mut setup = ModalSetup::new(film, modes, modal_buffers);
+        let scratch = JacobianScratch::new(&self.grid, &mut mem)?;
+        let mut setup = ModalSetup::new(film, modes, modal_buffers, scratch);
         let mut fields = FilmFields {
             pressure: &mut *state.pressure,
             void_fraction: &mut *state.void_fraction,

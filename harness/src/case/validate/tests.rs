@@ -1,4 +1,4 @@
-use bigend_kernel::film::{CouetteScheme, PairFunction};
+use bigend_kernel::film::{CouetteScheme, ElasticCoupling, PairFunction};
 use bigend_kernel::grid::AxialBoundary;
 use bigend_kernel::supply::MAX_SUPPLIES;
 
@@ -71,6 +71,7 @@ load_tolerance = 1e-8
 couette = "upwind"
 linear = "multigrid"
 pair_function = "fischer-burmeister"
+elastic_coupling = "partitioned"
 memory_limit_gib = 20
 [steady]
 speed_rpm = -2000
@@ -104,6 +105,7 @@ angle_deg = 270
             couette: CouetteScheme::Upwind,
             linear: Linear::Multigrid,
             pair_function: PairFunction::FischerBurmeister,
+            elastic_coupling: ElasticCoupling::Partitioned,
             memory_limit_gib: 20.0,
         }
     );
@@ -190,6 +192,14 @@ fn value_errors_name_the_key() {
             with("[model]", "[solver]\npair_function = \"fb\"\n[model]"),
             "solver.pair_function",
             "unknown pair function \"fb\" (known: min, fischer-burmeister)",
+        ),
+        (
+            with(
+                "[model]",
+                "[solver]\nelastic_coupling = \"newton\"\n[model]",
+            ),
+            "solver.elastic_coupling",
+            "unknown elastic coupling \"newton\" (known: monolithic, partitioned)",
         ),
         (
             with("kind = \"steady\"", "kind = \"transient\""),

@@ -1,0 +1,186 @@
+//! The film residual's derivative in the gap, `D = ∂R/∂h`, by coloured
+//! forward differences (Curtis, Powell & Reid 1974).
+//!
+//! The residual of node `k` depends on the gap at `k` and its four grid
+//! neighbours only (the face conductances and Couette fluxes take the two
+//! nodes of a face, the storage term the node itself; [`crate::film`]), so
+//! `D` has five entries per row, one per *slot* (the node, `θ + 1`,
+//! `θ − 1`, `z + 1`, `z − 1`). Nodes are coloured such that no two nodes of
+//! one colour share a neighbourhood (a distance-2 colouring of the 5-point
+//! graph, greedy, periodic in θ: 5 to 7 colours on the grids in use); one
+//! residual sweep with the gap raised by `δ` at every node of a colour
+//! then gives the slot of every row whose neighbour has that colour:
+//!
+//! ```text
+//! D[k, s] = (R_k(h + δ e_colour) − R_k(h)) / δ,   colour = colour(neighbour_s(k)).
+//! ```
+//!
+//! A directional derivative `∂R/∂u = D ∂h/∂u` is then five products per
+//! node, for any number of directions (the journal position, the modal
+//! amplitudes): the residual sweeps per Newton iteration are the colours,
+//! not the border unknowns.
+
+use crate::error::KernelError;
+use crate::grid::Grid;
+use crate::memory::{MemReq, Memory};
+use crate::scalar::Real;
+
+/// The stencil slots of a node: itself, `θ + 1`, `θ − 1`, `z + 1`, `z − 1`.
+pub(crate) const SLOTS: usize = 5;
+
+/// No node (an axial neighbour past the edge).
+const NONE: usize = usize::MAX;
+
+/// The neighbours of node `(i, j)` in slot order ([`NONE`] past an edge).
+fn neighbours<T: Real>(grid: &Grid<T>, i: usize, j: usize) -> [usize; SLOTS] {
+    let nz = grid.n_z();
+    [
+        grid.index(i, j),
+        grid.index(grid.next(i), j),
+        grid.index(grid.prev(i), j),
+        if j + 1 < nz {
+            grid.index(i, j + 1)
+        } else {
+            NONE
+        },
+        if j > 0 { grid.index(i, j - 1) } else { NONE },
+    ]
+}
+
+/// `D = ∂R/∂h` on caller memory, with the node colouring.
+#[derive(Debug)]
+pub(crate) struct GapJacobian<'a, T> {
+    /// Colour per node.
+    colours: &'a mut [u8],
+    /// Number of colours.
+    count: u8,
+    /// `D[k, s]` at `k SLOTS + s`, per metre of gap.
+    entries: &'a mut [T],
+}
+
+impl<'a, T: Real> GapJacobian<'a, T> {
+    /// Memory on `n` nodes.
+    pub(crate) const fn memory(n: usize) -> MemReq {
+        MemReq::reals(SLOTS * n).and(MemReq::flags(n))
+    }
+
+    /// The colouring of `grid` (greedy: each node takes the smallest colour
+    /// not used within grid distance 2) and zero entries.
+    ///
+    /// # Errors
+    /// [`KernelError::BufferTooSmall`] when `memory` is short of [`GapJacobian::memory`].
+    pub(crate) fn new(grid: &Grid<T>, memory: &mut Memory<'a, T>) -> Result<Self, KernelError> {
+        let n = grid.len();
+        let colours = memory.take_flags(n)?;
+        let entries = memory.take_reals(SLOTS * n)?;
+        entries.fill(T::zero());
+        colours.fill(u8::MAX);
+        let mut count = 0u8;
+        for i in 0..grid.n_theta() {
+            for j in 0..grid.n_z() {
+                // Colours used within distance 2: the neighbours' neighbours.
+                let mut used = 0u32;
+                for a in neighbours(grid, i, j).into_iter().filter(|a| *a != NONE) {
+                    let (ai, aj) = (a / grid.n_z(), a % grid.n_z());
+                    for b in neighbours(grid, ai, aj).into_iter().filter(|b| *b != NONE) {
+                        if colours[b] != u8::MAX {
+                            used |= 1 << colours[b];
+                        }
+                    }
+                }
+                // At most 12 other nodes within distance 2: a colour < 13 is free.
+                let colour = (!used).trailing_zeros() as u8;
+                colours[grid.index(i, j)] = colour;
+                count = count.max(colour + 1);
+            }
+        }
+        Ok(Self {
+            colours,
+            count,
+            entries,
+        })
+    }
+
+    /// The number of colours (residual sweeps per evaluation).
+    pub(crate) fn colours(&self) -> u8 {
+        self.count
+    }
+
+    /// Whether node `k` has colour `colour`.
+    pub(crate) fn has_colour(&self, k: usize, colour: u8) -> bool {
+        self.colours[k] == colour
+    }
+
+    /// Takes the slots of colour `colour` from the forward difference
+    /// `(perturbed − base) / δ` of one coloured sweep.
+    pub(crate) fn take_colour(
+        &mut self,
+        grid: &Grid<T>,
+        colour: u8,
+        base: &[T],
+        perturbed: &[T],
+        inv_delta: T,
+    ) {
+        for i in 0..grid.n_theta() {
+            for j in 0..grid.n_z() {
+                let k = grid.index(i, j);
+                for (s, nb) in neighbours(grid, i, j).into_iter().enumerate() {
+                    if nb != NONE && self.colours[nb] == colour {
+                        self.entries[k * SLOTS + s] = (perturbed[k] - base[k]) * inv_delta;
+                    }
+                }
+            }
+        }
+    }
+
+    /// `out = D dh`: the residual's change per unit of a border unknown
+    /// that moves the gap by `dh(k)` (m) at node `k`.
+    pub(crate) fn apply(&self, grid: &Grid<T>, dh: impl Fn(usize) -> T, out: &mut [T]) {
+        for i in 0..grid.n_theta() {
+            for j in 0..grid.n_z() {
+                let k = grid.index(i, j);
+                let row = &self.entries[k * SLOTS..(k + 1) * SLOTS];
+                out[k] = neighbours(grid, i, j)
+                    .into_iter()
+                    .zip(row)
+                    .filter(|(nb, _)| *nb != NONE)
+                    .fold(T::zero(), |s, (nb, d)| s + *d * dh(nb));
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::AxialBoundary;
+
+    /// No two nodes within grid distance 2 share a colour, on grids whose
+    /// θ count is and is not a multiple of 5, and few colours are used.
+    #[test]
+    fn colouring_separates_every_neighbourhood() {
+        for (nt, nz) in [(96, 24), (48, 8), (17, 5), (9, 3), (8, 3)] {
+            let grid = Grid::new(nt, nz, 1.0, AxialBoundary::Ambient).unwrap();
+            let mut reals = vec![0.0; GapJacobian::<f64>::memory(grid.len()).reals];
+            let mut flags = vec![0u8; grid.len()];
+            let mut memory = Memory::new(&mut reals, &mut [], &mut flags);
+            let jac = GapJacobian::new(&grid, &mut memory).unwrap();
+            for i in 0..nt {
+                for j in 0..nz {
+                    let around = neighbours(&grid, i, j);
+                    for (a, &x) in around.iter().enumerate() {
+                        for &y in &around[a + 1..] {
+                            if x != NONE && y != NONE && x != y {
+                                assert_ne!(
+                                    jac.colours[x], jac.colours[y],
+                                    "{nt}×{nz} at ({i}, {j})"
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+            assert!(jac.colours() <= 8, "{nt}×{nz}: {} colours", jac.colours());
+        }
+    }
+}
