@@ -112,7 +112,7 @@ use bigend_kernel::film::{
     node_residual, prepare_fields, residual_norms,
 };
 use bigend_kernel::grid::Grid;
-use bigend_kernel::krylov::{dot, gmres, gmres_memory, norm};
+use bigend_kernel::krylov::{dot, dot_lanes, gmres, gmres_memory, norm};
 use bigend_kernel::linalg::{lu_factor_in_place, lu_solve_in_place};
 use bigend_kernel::memory::{MemReq, Memory};
 use bigend_kernel::models::CavitationModel;
@@ -870,7 +870,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                     for q in 0..len {
                         for c in 0..len {
                             let x = &bb.solved[c * n..(c + 1) * n];
-                            bb.schur[q * len + c] = bb.e[q * len + c] - dot(bb.row(q), x);
+                            bb.schur[q * len + c] = bb.e[q * len + c] - dot_lanes(bb.row(q), x);
                         }
                     }
                     attempt!(

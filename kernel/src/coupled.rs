@@ -1,4 +1,5 @@
-//! The film bordered by the journal position: the prescribed-load problem.
+//! The film bordered by the journal position (and modal amplitudes): the
+//! prescribed-load problem.
 //!
 //! Unknowns: the film fields `(P, r)` of the free nodes and the border
 //! `x = e/c` (journal displacement over the clearance). Equations: the
@@ -16,11 +17,18 @@
 //! derivatives, and a way to move the border (which refills the gap, the
 //! contact pressure and the face cache).
 //!
+//! The border may be wider than the position: an elastic bore with a modal
+//! compliance adds its `m` amplitudes and their compliance rows
+//! (`crate::bearing`'s monolithic module,
+//! [`crate::film::ElasticCoupling::Monolithic`]), so that film, contact,
+//! load balance and deflection are one Newton system.
+//!
 //! * Newton-type models (complementarity) solve film and border as one
 //!   system: the film Jacobian `J` is bordered by the columns `∂R/∂x` and
-//!   the rows `∂F/∂P`; per iteration `J` is factored once, solved for the
-//!   residual and the two border columns, and the border increment follows
-//!   from the 2×2 Schur complement `∂F/∂x − (∂F/∂P) J⁻¹ (∂R/∂x)`
+//!   the rows `∂f/∂P`; per iteration `J` is factored once, solved for the
+//!   residual and the border columns, and the border increment follows
+//!   from the dense Schur complement `∂f/∂x − (∂f/∂P) J⁻¹ (∂R/∂x)` (2×2
+//!   for the position, `(m + 2)²` with modal amplitudes)
 //!   ([`crate::film::LoadBalance::Monolithic`]).
 //! * Models without a Jacobian (p-θ) use [`solve_outer`]: Newton on `x`
 //!   around whole film solves with a finite-difference Jacobian, each

@@ -19,6 +19,18 @@
 //!   that the caller supplies per solve (m): the rod's distributed inertia
 //!   deformation at the step's crank angle, an imported bore shape, or both.
 //!
+//! ## Monolithic or partitioned
+//!
+//! A modal compliance in a prescribed-load solve of a cavitation model with
+//! a Newton system ([`crate::models::CavitationModel::WIDE_BORDER`]) is
+//! solved in that Newton system: its amplitudes are border unknowns next to
+//! the journal position (`crate::bearing`'s monolithic module,
+//! [`crate::film::ElasticCoupling::Monolithic`], the default). Everything
+//! else (p-θ, Winkler and full compliances, prescribed positions, a
+//! monolithic solve whose line search stalls, and
+//! [`crate::film::ElasticCoupling::Partitioned`]) takes the partitioned
+//! iteration below. Both stop at the same tolerances.
+//!
 //! ## The partitioned iteration
 //!
 //! The film, the contact and the load balance are solved at a frozen

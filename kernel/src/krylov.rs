@@ -174,6 +174,24 @@ pub fn dot<T: Real>(a: &[T], b: &[T]) -> T {
     a.iter().zip(b).fold(T::zero(), |s, (x, y)| s + *x * *y)
 }
 
+/// `a · b` with four interleaved partial sums, which the compiler can keep
+/// in vector lanes (the plain [`dot`] is one sequential chain): about three
+/// times faster on long vectors, rounded differently. For the many dense
+/// products of a wide bordered system (its Schur complement).
+pub fn dot_lanes<T: Real>(a: &[T], b: &[T]) -> T {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut lanes = [T::zero(); 4];
+    let (head, tail) = (n / 4 * 4, n % 4);
+    for (x, y) in a[..head].chunks_exact(4).zip(b[..head].chunks_exact(4)) {
+        for l in 0..4 {
+            lanes[l] += x[l] * y[l];
+        }
+    }
+    let rest = (0..tail).fold(T::zero(), |s, l| s + a[head + l] * b[head + l]);
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + rest
+}
+
 /// `‖a‖₂`.
 pub fn norm<T: Real>(a: &[T]) -> T {
     dot(a, a).sqrt()

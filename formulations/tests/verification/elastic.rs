@@ -13,14 +13,17 @@
 //! * A soft liner (Winkler) and a soft ring-like modal compliance converge
 //!   with the load balance and the elastic residual within their
 //!   tolerances, and lower the peak pressure.
+//! * The modal amplitudes in the complementarity Newton system (monolithic,
+//!   the default) agree with the partitioned iteration.
 
 use bigend_kernel::bearing::{Bearing, Equilibrium, OperatingPoint, SupplySpec};
 use bigend_kernel::elastic::{Compliance, Elastic};
+use bigend_kernel::film::{ElasticCoupling, SolverSettings};
 use bigend_kernel::grid::AxialBoundary;
-use bigend_kernel::models::CavitationModel;
+use bigend_kernel::models::{CavitationModel, NoContact};
 use bigend_kernel::workspace::Workspace;
 
-use super::common::{CLEARANCE, DIAMETER, OMEGA, bearing, rel};
+use super::common::{CLEARANCE, DIAMETER, OMEGA, bearing, rel, spec};
 use bigend_formulations::{Complementarity, PTheta};
 
 const LOAD: [f64; 2] = [2583.0, 0.0];
@@ -225,4 +228,62 @@ fn complementarity_soft_compliance_converges() {
 #[test]
 fn p_theta_soft_compliance_converges() {
     soft_converges_and_lowers_the_peak(PTheta::default());
+}
+
+/// The soft ring in one Newton system (the default for complementarity)
+/// and by the partitioned iteration: both stop at the same tolerances, so
+/// they agree to them (position and peak pressure within 1e-6 relative, as
+/// the modal and full solves above), and the monolithic solve is a single
+/// coupled Newton solve (no fallback) in fewer Newton iterations.
+#[test]
+fn complementarity_monolithic_equals_partitioned() {
+    let (nt, nz) = (48, 16);
+    let (shapes, values) = ring_modes(nt, nz, 3e-9);
+    let elastic = Elastic {
+        compliance: Compliance::Modal {
+            shapes: &shapes,
+            values: &values,
+        },
+        offset: None,
+    };
+    let run = |coupling| {
+        let groove = [SupplySpec::AxialGroove {
+            angle: core::f64::consts::PI,
+            pressure: 0.0,
+        }];
+        let settings = SolverSettings {
+            elastic_coupling: coupling,
+            ..SolverSettings::default()
+        };
+        let b = Bearing::new(
+            spec(DIAMETER),
+            nt,
+            nz,
+            AxialBoundary::Ambient,
+            &groove,
+            settings,
+            Complementarity::new(),
+            NoContact,
+        )
+        .expect("valid bearing");
+        solve(&b, &elastic)
+    };
+    let monolithic = run(ElasticCoupling::Monolithic);
+    let partitioned = run(ElasticCoupling::Partitioned);
+    let (m, p) = (monolithic.solution, partitioned.solution);
+    let de = (m.displacement[0] - p.displacement[0]).hypot(m.displacement[1] - p.displacement[1])
+        / p.displacement[0].hypot(p.displacement[1]);
+    let dp = rel(m.max_pressure, p.max_pressure);
+    println!(
+        "monolithic: {} Newton iterations, residual {:.1e}; partitioned: {} passes, {} Newton iterations; |Δe|/|e| = {de:.1e}, Δp_max = {dp:.1e}",
+        monolithic.balance.film_iterations,
+        monolithic.balance.elastic_residual,
+        partitioned.balance.elastic_iterations,
+        partitioned.balance.film_iterations,
+    );
+    assert_eq!(monolithic.balance.elastic_iterations, 1, "fell back");
+    assert!(monolithic.balance.elastic_residual <= 1e-8);
+    assert!(monolithic.balance.load_residual <= 1e-9);
+    assert!(monolithic.balance.film_iterations < partitioned.balance.film_iterations);
+    assert!(de <= 1e-6 && dp <= 1e-6, "{de:e} {dp:e}");
 }

@@ -7,7 +7,8 @@
 //! `D` has five entries per row, one per *slot* (the node, `θ + 1`,
 //! `θ − 1`, `z + 1`, `z − 1`). Nodes are coloured such that no two nodes of
 //! one colour share a neighbourhood (a distance-2 colouring of the 5-point
-//! graph, greedy, periodic in θ: 5 to 7 colours on the grids in use); one
+//! graph: the optimal pattern `(i + 2j) mod 5`, with greedy repairs at the
+//! periodic θ seam when 5 does not divide `Nθ`: 5 colours, or up to 10); one
 //! residual sweep with the gap raised by `δ` at every node of a colour
 //! then gives the slot of every row whose neighbour has that colour:
 //!
@@ -88,8 +89,16 @@ impl<'a, T: Real> GapJacobian<'a, T> {
                         }
                     }
                 }
-                // At most 12 other nodes within distance 2: a colour < 13 is free.
-                let colour = (!used).trailing_zeros() as u8;
+                // The 5-colour pattern where it is free (everywhere but at a
+                // θ seam that 5 does not divide), else the smallest free
+                // one: at most 12 other nodes lie within distance 2, so a
+                // colour below 13 is.
+                let pattern = ((i + 2 * j) % 5) as u8;
+                let colour = if used & (1 << pattern) == 0 {
+                    pattern
+                } else {
+                    (!used).trailing_zeros() as u8
+                };
                 colours[grid.index(i, j)] = colour;
                 count = count.max(colour + 1);
             }
@@ -134,17 +143,22 @@ impl<'a, T: Real> GapJacobian<'a, T> {
     }
 
     /// `out = D dh`: the residual's change per unit of a border unknown
-    /// that moves the gap by `dh(k)` (m) at node `k`.
-    pub(crate) fn apply(&self, grid: &Grid<T>, dh: impl Fn(usize) -> T, out: &mut [T]) {
+    /// that moves the gap by `dh[k]` (m) at node `k`.
+    pub(crate) fn apply(&self, grid: &Grid<T>, dh: &[T], out: &mut [T]) {
+        let nz = grid.n_z();
         for i in 0..grid.n_theta() {
-            for j in 0..grid.n_z() {
-                let k = grid.index(i, j);
-                let row = &self.entries[k * SLOTS..(k + 1) * SLOTS];
-                out[k] = neighbours(grid, i, j)
-                    .into_iter()
-                    .zip(row)
-                    .filter(|(nb, _)| *nb != NONE)
-                    .fold(T::zero(), |s, (nb, d)| s + *d * dh(nb));
+            let (next, prev) = (grid.next(i) * nz, grid.prev(i) * nz);
+            for j in 0..nz {
+                let k = i * nz + j;
+                let d = &self.entries[k * SLOTS..(k + 1) * SLOTS];
+                let mut v = d[0] * dh[k] + d[1] * dh[next + j] + d[2] * dh[prev + j];
+                if j + 1 < nz {
+                    v += d[3] * dh[k + 1];
+                }
+                if j > 0 {
+                    v += d[4] * dh[k - 1];
+                }
+                out[k] = v;
             }
         }
     }
@@ -152,8 +166,10 @@ impl<'a, T: Real> GapJacobian<'a, T> {
 
 #[cfg(test)]
 mod tests {
+    extern crate alloc;
     use super::*;
     use crate::grid::AxialBoundary;
+    use alloc::vec;
 
     /// No two nodes within grid distance 2 share a colour, on grids whose
     /// θ count is and is not a multiple of 5, and few colours are used.
@@ -180,7 +196,13 @@ mod tests {
                     }
                 }
             }
-            assert!(jac.colours() <= 8, "{nt}×{nz}: {} colours", jac.colours());
+            // The pattern's 5 where 5 divides Nθ, a few more for the seam.
+            let most = if nt % 5 == 0 { 5 } else { 10 };
+            assert!(
+                jac.colours() <= most,
+                "{nt}×{nz}: {} colours",
+                jac.colours()
+            );
         }
     }
 }

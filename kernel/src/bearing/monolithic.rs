@@ -44,6 +44,7 @@ use crate::elastic::{Compliance, Elastic, ModalState};
 use crate::error::{InputField, KernelError};
 use crate::film::{ElasticCoupling, FACE_CACHE_PER_NODE, FilmFields, FilmProblem, fill_conditions};
 use crate::grid::Grid;
+use crate::krylov::dot_lanes;
 use crate::memory::{MemReq, Memory};
 use crate::models::{AsperityModel, CavitationModel};
 use crate::scalar::Real;
@@ -66,7 +67,13 @@ pub(crate) struct Modes<'a, T> {
     pub(crate) r2: T,
     /// `c`, m.
     pub(crate) clearance: T,
+    /// The compliance rows' weights `w_c λ_c R² ψ_ck A_k` (m per Pa), mode
+    /// `c` at `weighted[c N .. (c + 1) N]`.
+    pub(crate) weighted: &'a [T],
 }
+
+/// Nodes per block of the blocked gap residual.
+const BLOCK: usize = 64;
 
 impl<T: Real> Modes<'_, T> {
     fn mode(&self, c: usize, n: usize) -> &[T] {
@@ -88,16 +95,40 @@ impl<T: Real> Modes<'_, T> {
         }
     }
 
-    /// `w_c λ_c R² Σ_k ψ_ck q_k A_k` for nodal pressures `q` (Pa).
-    fn image(&self, grid: &Grid<T>, c: usize, q: impl Fn(usize) -> T) -> T {
+    /// Fills [`Modes::weighted`] into `out` for `grid`.
+    fn fill_weights(&self, grid: &Grid<T>, out: &mut [T]) {
         let n = grid.len();
-        let nz = grid.n_z();
-        let projection = self
-            .mode(c, n)
-            .iter()
-            .enumerate()
-            .fold(T::zero(), |s, (k, v)| s + *v * q(k) * grid.area(k % nz));
-        self.scales[c] * self.values[c] * self.r2 * projection
+        for (c, row) in out.chunks_exact_mut(n).enumerate() {
+            let factor = self.scales[c] * self.values[c] * self.r2;
+            for (k, (g, v)) in row.iter_mut().zip(self.mode(c, n)).enumerate() {
+                *g = factor * *v * grid.area(k % grid.n_z());
+            }
+        }
+    }
+
+    /// The weights of mode `c`.
+    fn weights(&self, c: usize, n: usize) -> &[T] {
+        &self.weighted[c * n..(c + 1) * n]
+    }
+
+    /// `max_k |Σ_c ψ_ck r_c / w_c| / c` for scaled rows `r`, in blocks of
+    /// nodes (each shape read in order).
+    fn gap_residual(&self, r: &[T], n: usize) -> T {
+        let mut worst = T::zero();
+        let mut start = 0;
+        while start < n {
+            let end = (start + BLOCK).min(n);
+            let mut gap = [T::zero(); BLOCK];
+            for (c, rc) in r.iter().enumerate() {
+                let a = *rc / self.scales[c];
+                for (g, v) in gap.iter_mut().zip(&self.mode(c, n)[start..end]) {
+                    *g += a * *v;
+                }
+            }
+            worst = gap[..end - start].iter().fold(worst, |w, g| w.max(g.abs()));
+            start = end;
+        }
+        worst / self.clearance
     }
 }
 
@@ -199,10 +230,8 @@ impl<'a, T: Real, A: AsperityModel<T>> ModalSetup<'a, T, A> {
 
     /// The compliance row `f_{2+c}` at film pressure `p` (dimensionless).
     fn compliance_row(&self, c: usize, p: &[T]) -> T {
-        let contact = self.film.asperity_pressure();
-        let p_ref = self.modes.p_ref;
-        self.modes
-            .image(self.grid(), c, |k| p[k] * p_ref + contact[k])
+        let weights = self.modes.weights(c, p.len());
+        self.modes.p_ref * dot_lanes(weights, p) + dot_lanes(weights, self.film.asperity_pressure())
             - self.border[2 + c]
     }
 }
@@ -264,16 +293,7 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
     }
 
     fn extra_residual(&self, f: &[T]) -> T {
-        let n = self.grid().len();
-        let modes = &self.modes;
-        let mut worst = T::zero();
-        for k in 0..n {
-            let gap = f[2..].iter().enumerate().fold(T::zero(), |s, (c, fc)| {
-                s + modes.shapes[c * n + k] * *fc / modes.scales[c]
-            });
-            worst = worst.max(gap.abs());
-        }
-        worst / modes.clearance
+        self.modes.gap_residual(&f[2..], self.grid().len())
     }
 
     fn load_rows(&self, rows: &mut [T]) {
@@ -282,11 +302,12 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
         let (position, compliance) = rows.split_at_mut(2 * n);
         let (gx, gy) = position.split_at_mut(n);
         self.film.fill_load_rows(gx, gy);
-        let modes = &self.modes;
-        for (c, row) in compliance.chunks_exact_mut(n).enumerate() {
-            let factor = modes.scales[c] * modes.values[c] * modes.r2 * modes.p_ref;
-            for (k, (g, v)) in row.iter_mut().zip(modes.mode(c, n)).enumerate() {
-                *g = factor * *v * grid.area(k % grid.n_z());
+        for (row, weights) in compliance
+            .chunks_exact_mut(n)
+            .zip(self.modes.weighted.chunks_exact(n))
+        {
+            for (g, w) in row.iter_mut().zip(weights) {
+                *g = *w * self.modes.p_ref;
             }
         }
     }
@@ -341,7 +362,17 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
             _ => modes.shapes[(j - 2) * n + k] / modes.scales[j - 2],
         };
         for (j, column) in columns.chunks_exact_mut(n).enumerate() {
-            s.jacobian.apply(&grid, |k| dh(j, k), column);
+            if j < 2 {
+                for (k, d) in s.swept.iter_mut().enumerate() {
+                    *d = dh(j, k);
+                }
+            } else {
+                let unit = T::one() / modes.scales[j - 2];
+                for (d, v) in s.swept.iter_mut().zip(modes.mode(j - 2, n)) {
+                    *d = *v * unit;
+                }
+            }
+            s.jacobian.apply(&grid, s.swept, column);
         }
         // E: the asperity force and the contact's share of the compliance
         // rows move with the contact pressure (zero away from contact), and
@@ -363,9 +394,7 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
                 e[j] += force * trig[2 * i] * dhk;
                 e[len + j] += force * trig[2 * i + 1] * dhk;
                 for mode in 0..len - 2 {
-                    let row = modes.scales[mode] * modes.values[mode] * modes.r2;
-                    e[(mode + 2) * len + j] +=
-                        row * modes.shapes[mode * n + k] * *slope * area * dhk;
+                    e[(mode + 2) * len + j] += modes.weighted[mode * n + k] * *slope * dhk;
                 }
             }
         }
@@ -376,14 +405,14 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
 /// Memory of [`Bearing::solve_modal_coupled`] on `n` nodes and `m` modes
 /// besides the cavitation model's and the partitioned fallback's: a fresh
 /// modal state, the saved start (`2 N + m`), the setup's, the elastic
-/// field, a perturbed field and contact pressure, the border and the mode
-/// scales.
+/// field, a perturbed field and contact pressure, the border, the mode
+/// scales and the compliance rows' weights (`m N`).
 pub(crate) fn monolithic_memory<T: Real>(grid: &Grid<T>, m: usize) -> MemReq {
     let n = grid.len();
     ModalState::<T>::memory(m)
         .and(setup_memory(n))
         .and(scratch_memory(grid))
-        .and(MemReq::reals(5 * n + 2 + 3 * m))
+        .and(MemReq::reals(5 * n + 2 + 3 * m + m * n))
 }
 
 impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
@@ -437,7 +466,11 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
             p_ref: self.pressure_scale(op),
             r2: self.radius * self.radius,
             clearance: self.clearance,
+            weighted: &[],
         };
+        let weighted = mem.take_reals(m * n)?;
+        modes.fill_weights(&self.grid, weighted);
+        let modes = Modes { weighted, ..modes };
         let border = mem.take_reals(2 + m)?;
         border[..2].copy_from_slice(&x);
         for ((b, a), w) in border[2..]
