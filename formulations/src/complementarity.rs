@@ -635,7 +635,7 @@ fn bordered_solve<T: Real, F: Factorization<T>>(
     lu.solve(u)?;
     if let Some(bb) = border {
         for (q, xq) in x.iter_mut().enumerate() {
-            *xq -= dot(bb.row(q), u);
+            *xq -= dot_lanes(bb.row(q), u);
         }
         lu_solve_in_place(bb.schur, len, bb.pivots, x);
         BorderBuffers::add_columns(u, bb.solved, x, -T::one());
@@ -905,7 +905,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                         BorderBuffers::add_columns(&mut y[..n], bb.columns, vx, T::one());
                         for q in 0..len {
                             let e = &bb.e[q * len..(q + 1) * len];
-                            y[n + q] = dot(bb.row(q), vu) + dot(e, vx);
+                            y[n + q] = dot_lanes(bb.row(q), vu) + dot(e, vx);
                         }
                     }
                     for (k, yk) in y.iter_mut().enumerate() {

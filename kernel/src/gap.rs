@@ -178,6 +178,19 @@ pub struct GapInputs<'a, T> {
     pub may_close: bool,
 }
 
+impl<T: Real> GapInputs<'_, T> {
+    /// The rigid gap `1 + (h_prof(θ) − e_x cos θ − e_y sin θ)/c_op` of the
+    /// grid column at angle `theta` with `(sin θ, cos θ)` = `trig`, before
+    /// the elastic field: the same along z.
+    #[inline]
+    pub fn column_gap(&self, theta: T, trig: (T, T)) -> T {
+        let (s, c) = trig;
+        let [ex, ey] = self.displacement;
+        let inv_c = T::one() / self.clearance;
+        T::one() + (self.profile.extra_gap(theta, self.radius) - ex * c - ey * s) * inv_c
+    }
+}
+
 /// Fills `out` with the dimensionless gap `H = h/c_op` at every node.
 ///
 /// # Errors
@@ -195,12 +208,9 @@ pub fn fill_gap<T: Real>(
         check_len("elastic displacement", el, n)?;
     }
     let inv_c = T::one() / inputs.clearance;
-    let [ex, ey] = inputs.displacement;
     for i in 0..grid.n_theta() {
         let th = grid.theta(i);
-        let (s, c) = th.sin_cos();
-        let rigid =
-            T::one() + (inputs.profile.extra_gap(th, inputs.radius) - ex * c - ey * s) * inv_c;
+        let rigid = inputs.column_gap(th, th.sin_cos());
         for j in 0..grid.n_z() {
             let k = grid.index(i, j);
             let el = inputs.elastic.map_or(T::zero(), |e| e[k] * inv_c);

@@ -86,6 +86,29 @@ impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
         Ok(())
     }
 
+    /// The inputs of [`fill_gap`] at border `x` with elastic field `elastic`.
+    fn inputs<'e>(&'e self, x: [T; 2], elastic: Option<&'e [T]>) -> GapInputs<'e, T> {
+        GapInputs {
+            radius: self.radius,
+            clearance: self.clearance,
+            displacement: [x[0] * self.clearance, x[1] * self.clearance],
+            profile: self.profile,
+            elastic,
+            may_close: self.asperity.film_gap_floor().is_some(),
+        }
+    }
+
+    /// The film gap and the contact pressure (Pa) of a node whose gap
+    /// before contact is `h` (clearances).
+    #[inline]
+    fn node(&self, h: T) -> (T, T) {
+        let rigid = h * self.clearance;
+        (
+            self.asperity.deformed_gap(rigid) / self.clearance,
+            self.asperity.pressure(rigid),
+        )
+    }
+
     /// Fills the film gap at border `x` with elastic field `elastic` (m per
     /// node) into `gap` (and the contact pressure into `asperity_pressure`,
     /// Pa, when given); returns the asperity force on the bore in the film's
@@ -98,24 +121,15 @@ impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
         mut asperity_pressure: Option<&mut [T]>,
     ) -> Result<[T; 2], KernelError> {
         self.check(x, elastic.is_some())?;
-        let inputs = GapInputs {
-            radius: self.radius,
-            clearance: self.clearance,
-            displacement: [x[0] * self.clearance, x[1] * self.clearance],
-            profile: self.profile,
-            elastic,
-            may_close: self.asperity.film_gap_floor().is_some(),
-        };
-        fill_gap(self.grid, &inputs, gap)?;
+        fill_gap(self.grid, &self.inputs(x, elastic), gap)?;
         let g = self.grid;
         let mut force = [T::zero(); 2];
         for i in 0..g.n_theta() {
             let (s, c) = g.theta(i).sin_cos();
             for j in 0..g.n_z() {
                 let k = g.index(i, j);
-                let rigid = gap[k] * self.clearance;
-                let pa = self.asperity.pressure(rigid);
-                gap[k] = self.asperity.deformed_gap(rigid) / self.clearance;
+                let (film, pa) = self.node(gap[k]);
+                gap[k] = film;
                 if let Some(out) = asperity_pressure.as_deref_mut() {
                     out[k] = pa;
                 }
@@ -333,11 +347,6 @@ impl<'a, T: Real, A: AsperityModel<T>> FilmSetup<'a, T, A> {
         self.field.as_deref_mut()
     }
 
-    /// The elastic field, m per node.
-    pub(crate) fn field(&self) -> Option<&[T]> {
-        self.field.as_deref()
-    }
-
     /// One residual sweep on gap `gap`: `out[k] = update(out[k], R_k)` at
     /// the free nodes, 0 elsewhere.
     pub(crate) fn sweep(
@@ -381,9 +390,18 @@ impl<'a, T: Real, A: AsperityModel<T>> FilmSetup<'a, T, A> {
         self.sweep(self.gap, p, r, out, |_, v| v);
     }
 
-    /// The residual on the perturbed gap `self.work` ([`FilmSetup::fill_work`]) into `out`.
-    pub(crate) fn sweep_work(&self, p: &[T], r: &[T], out: &mut [T]) {
-        self.sweep(self.work, p, r, out, |_, v| v);
+    /// The residual of a node on the perturbed gap `self.work`
+    /// ([`FilmSetup::fill_raised`]): 0 at fixed nodes.
+    pub(crate) fn work_residual<'s>(&'s self, p: &'s [T], r: &'s [T]) -> impl Fn(usize) -> T + 's {
+        let problem = self.ctx.problem(self.work, None);
+        let (conditions, nz) = (self.ctx.conditions, self.ctx.law.grid.n_z());
+        move |k| {
+            if conditions[k] == NODE_FREE {
+                node_residual(&problem, p, r, k / nz, k % nz)
+            } else {
+                T::zero()
+            }
+        }
     }
 
     /// The base sweep of forward-difference columns: `R` at the current
@@ -404,17 +422,44 @@ impl<'a, T: Real, A: AsperityModel<T>> FilmSetup<'a, T, A> {
         self.sweep(self.work, p, r, column, |old, v| (v - old) * inv_delta);
     }
 
-    /// Fills the perturbed gap `self.work` at position `x` with elastic
-    /// field `field` (the setup's own when `None`), and its contact pressure
-    /// into `asperity_pressure`; returns the asperity force.
-    pub(crate) fn fill_work(
+    /// Fills the perturbed gap `self.work` at position `x` with the
+    /// setup's elastic field; returns the asperity force.
+    fn fill_work(&mut self, x: [T; 2]) -> Result<[T; 2], KernelError> {
+        self.ctx.law.fill(x, self.field.as_deref(), self.work, None)
+    }
+
+    /// Fills the perturbed gap `self.work` with the setup's film gap, but
+    /// with the gap before contact raised by `delta` (m) at the nodes where
+    /// `raised` holds, and their contact pressure (Pa) into `contact` (the
+    /// other nodes of `contact` are left alone): one sweep of a coloured
+    /// difference ([`super::gap_jacobian`]), without refilling the rest.
+    pub(crate) fn fill_raised(
         &mut self,
-        x: [T; 2],
-        field: Option<&[T]>,
-        asperity_pressure: Option<&mut [T]>,
-    ) -> Result<[T; 2], KernelError> {
-        let field = field.or(self.field.as_deref());
-        self.ctx.law.fill(x, field, self.work, asperity_pressure)
+        raised: impl Fn(usize) -> bool,
+        delta: T,
+        contact: &mut [T],
+    ) {
+        let law = &self.ctx.law;
+        let g = law.grid;
+        let field = self.field.as_deref();
+        let inputs = law.inputs(self.x, field);
+        let inv_c = T::one() / law.clearance;
+        self.work.copy_from_slice(self.gap);
+        for i in 0..g.n_theta() {
+            let th = g.theta(i);
+            let mut column = None;
+            for j in 0..g.n_z() {
+                let k = g.index(i, j);
+                if !raised(k) {
+                    continue;
+                }
+                let rigid = *column.get_or_insert_with(|| inputs.column_gap(th, th.sin_cos()));
+                let elastic = field.map_or(T::zero(), |f| f[k]);
+                let (film, pa) = law.node(rigid + (elastic + delta) * inv_c);
+                self.work[k] = film;
+                contact[k] = pa;
+            }
+        }
     }
 
     /// Moves the position to `x` with the current elastic field.
@@ -527,7 +572,7 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
         for (c, col) in columns.chunks_exact_mut(n).take(2).enumerate() {
             let mut x = self.x;
             x[c] += delta;
-            let force = self.fill_work(x, None, None)?;
+            let force = self.fill_work(x)?;
             e[c] = (force[0] - base[0]) * inv_delta;
             e[2 + c] = (force[1] - base[1]) * inv_delta;
             self.difference_column(p, r, inv_delta, col);

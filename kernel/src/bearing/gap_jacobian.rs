@@ -8,9 +8,10 @@
 //! `θ − 1`, `z + 1`, `z − 1`). Nodes are coloured such that no two nodes of
 //! one colour share a neighbourhood (a distance-2 colouring of the 5-point
 //! graph: the optimal pattern `(i + 2j) mod 5`, with greedy repairs at the
-//! periodic θ seam when 5 does not divide `Nθ`: 5 colours, or up to 10); one
-//! residual sweep with the gap raised by `δ` at every node of a colour
-//! then gives the slot of every row whose neighbour has that colour:
+//! periodic θ seam when 5 does not divide `Nθ`: 5 colours, or up to 10); the
+//! residual of the rows next to a colour, with the gap raised by `δ` at
+//! every node of that colour, then gives the slot of every such row (a
+//! whole sweep for a pattern colour, a few columns for a seam colour):
 //!
 //! ```text
 //! D[k, s] = (R_k(h + δ e_colour) − R_k(h)) / δ,   colour = colour(neighbour_s(k)).
@@ -121,21 +122,38 @@ impl<'a, T: Real> GapJacobian<'a, T> {
     }
 
     /// Takes the slots of colour `colour` from the forward difference
-    /// `(perturbed − base) / δ` of one coloured sweep.
+    /// `(perturbed(k) − base[k]) / δ` of one coloured perturbation, where
+    /// `perturbed(k)` is the residual of row `k` on the perturbed gap: each
+    /// node of the colour is the neighbour of at most five rows, one slot
+    /// each, and each row has at most one neighbour of a colour, so every
+    /// row next to the colour is evaluated once and no other (the colours
+    /// of a θ seam touch a few columns only).
     pub(crate) fn take_colour(
         &mut self,
         grid: &Grid<T>,
         colour: u8,
         base: &[T],
-        perturbed: &[T],
+        perturbed: impl Fn(usize) -> T,
         inv_delta: T,
     ) {
+        let nz = grid.n_z();
         for i in 0..grid.n_theta() {
-            for j in 0..grid.n_z() {
-                let k = grid.index(i, j);
-                for (s, nb) in neighbours(grid, i, j).into_iter().enumerate() {
-                    if nb != NONE && self.colours[nb] == colour {
-                        self.entries[k * SLOTS + s] = (perturbed[k] - base[k]) * inv_delta;
+            for j in 0..nz {
+                if self.colours[i * nz + j] != colour {
+                    continue;
+                }
+                // The rows around node (i, j), and the slot in which each
+                // sees it: itself, the row at θ − 1 sees it at θ + 1, …
+                let rows = [
+                    (i * nz + j, 0),
+                    (grid.prev(i) * nz + j, 1),
+                    (grid.next(i) * nz + j, 2),
+                    (if j > 0 { i * nz + j - 1 } else { NONE }, 3),
+                    (if j + 1 < nz { i * nz + j + 1 } else { NONE }, 4),
+                ];
+                for (k, slot) in rows {
+                    if k != NONE {
+                        self.entries[k * SLOTS + slot] = (perturbed(k) - base[k]) * inv_delta;
                     }
                 }
             }

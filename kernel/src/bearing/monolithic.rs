@@ -140,8 +140,6 @@ pub(crate) struct ModalSetup<'a, T, A> {
     modes: Modes<'a, T>,
     /// `(x, b)`.
     border: &'a mut [T],
-    /// A perturbed elastic field, m per node.
-    perturbed: &'a mut [T],
     /// The contact pressure at a perturbed border, Pa.
     perturbed_contact: &'a mut [T],
     scratch: JacobianScratch<'a, T>,
@@ -151,9 +149,10 @@ pub(crate) struct ModalSetup<'a, T, A> {
 #[derive(Debug)]
 pub(crate) struct JacobianScratch<'a, T> {
     jacobian: GapJacobian<'a, T>,
-    /// The residual at the border, and at a coloured perturbation.
+    /// The residual at the border.
     base: &'a mut [T],
-    swept: &'a mut [T],
+    /// The gap change of one border unknown per node (m).
+    direction: &'a mut [T],
     /// `∂p_asp,k/∂h_k`, Pa/m.
     contact_slope: &'a mut [T],
     /// `(cos θ_i, sin θ_i)` per grid column.
@@ -165,8 +164,7 @@ pub(crate) struct JacobianScratch<'a, T> {
 pub(crate) struct ModalBuffers<'a, T> {
     /// `2 + m`.
     pub(crate) border: &'a mut [T],
-    /// `n` each.
-    pub(crate) perturbed: &'a mut [T],
+    /// `n`.
     pub(crate) perturbed_contact: &'a mut [T],
 }
 
@@ -186,7 +184,7 @@ impl<'a, T: Real> JacobianScratch<'a, T> {
         Ok(Self {
             jacobian: GapJacobian::new(grid, memory)?,
             base: memory.take_reals(n)?,
-            swept: memory.take_reals(n)?,
+            direction: memory.take_reals(n)?,
             contact_slope: memory.take_reals(n)?,
             trig,
         })
@@ -213,7 +211,6 @@ impl<'a, T: Real, A: AsperityModel<T>> ModalSetup<'a, T, A> {
             film,
             modes,
             border: buffers.border,
-            perturbed: buffers.perturbed,
             perturbed_contact: buffers.perturbed_contact,
             scratch,
         }
@@ -323,7 +320,6 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
         let n = grid.len();
         let nz = grid.n_z();
         let len = self.border.len();
-        let x = self.film.position();
         // D = ∂R/∂h by coloured sweeps, each raising the gap by δ c at the
         // nodes of one colour, and the contact pressure's slope per node.
         let delta = border_fd_step::<T>() * self.modes.clearance;
@@ -331,20 +327,15 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
         let s = &mut self.scratch;
         self.film.sweep_own(p, r, s.base);
         for colour in 0..s.jacobian.colours() {
-            let field = self.film.field().unwrap_or(&[]);
-            for (k, (q, f)) in self.perturbed.iter_mut().zip(field).enumerate() {
-                let raise = if s.jacobian.has_colour(k, colour) {
-                    delta
-                } else {
-                    T::zero()
-                };
-                *q = *f + raise;
-            }
-            self.film
-                .fill_work(x, Some(self.perturbed), Some(self.perturbed_contact))?;
-            self.film.sweep_work(p, r, s.swept);
+            let jacobian = &s.jacobian;
+            self.film.fill_raised(
+                |k| jacobian.has_colour(k, colour),
+                delta,
+                self.perturbed_contact,
+            );
+            let perturbed = self.film.work_residual(p, r);
             s.jacobian
-                .take_colour(&grid, colour, s.base, s.swept, inv_delta);
+                .take_colour(&grid, colour, s.base, perturbed, inv_delta);
             let contact = self.film.asperity_pressure();
             for (k, slope) in s.contact_slope.iter_mut().enumerate() {
                 if s.jacobian.has_colour(k, colour) {
@@ -363,16 +354,16 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
         };
         for (j, column) in columns.chunks_exact_mut(n).enumerate() {
             if j < 2 {
-                for (k, d) in s.swept.iter_mut().enumerate() {
+                for (k, d) in s.direction.iter_mut().enumerate() {
                     *d = dh(j, k);
                 }
             } else {
                 let unit = T::one() / modes.scales[j - 2];
-                for (d, v) in s.swept.iter_mut().zip(modes.mode(j - 2, n)) {
+                for (d, v) in s.direction.iter_mut().zip(modes.mode(j - 2, n)) {
                     *d = *v * unit;
                 }
             }
-            s.jacobian.apply(&grid, s.swept, column);
+            s.jacobian.apply(&grid, s.direction, column);
         }
         // E: the asperity force and the contact's share of the compliance
         // rows move with the contact pressure (zero away from contact), and
@@ -405,14 +396,14 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
 /// Memory of [`Bearing::solve_modal_coupled`] on `n` nodes and `m` modes
 /// besides the cavitation model's and the partitioned fallback's: a fresh
 /// modal state, the saved start (`2 N + m`), the setup's, the elastic
-/// field, a perturbed field and contact pressure, the border, the mode
+/// field, a perturbed contact pressure, the border, the mode
 /// scales and the compliance rows' weights (`m N`).
 pub(crate) fn monolithic_memory<T: Real>(grid: &Grid<T>, m: usize) -> MemReq {
     let n = grid.len();
     ModalState::<T>::memory(m)
         .and(setup_memory(n))
         .and(scratch_memory(grid))
-        .and(MemReq::reals(5 * n + 2 + 3 * m + m * n))
+        .and(MemReq::reals(4 * n + 2 + 3 * m + m * n))
 }
 
 impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
@@ -496,7 +487,6 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
         let film = self.film_setup(op, supplies, time, x, Some(load), buffers)?;
         let modal_buffers = ModalBuffers {
             border,
-            perturbed: mem.take_reals(n)?,
             perturbed_contact: mem.take_reals(n)?,
         };
         let scratch = JacobianScratch::new(&self.grid, &mut mem)?;
