@@ -232,15 +232,17 @@ struct Buffers<'s, T> {
 /// The border of a coupled Newton step with `len` border unknowns: the
 /// columns `B = ∂R/∂x` and `X = J_f⁻¹ B` for the factored `J_f`, the border
 /// rows `G` through the elimination (column or row `c` at `c n`), the block
-/// `E = ∂f/∂x` and the factored Schur complement `S = E − G X` (row-major
-/// `len × len`), the border residual and the border at the start of the
-/// line search and of the solve.
+/// `E = ∂f/∂x` and the Schur complement `S = E − G X`, kept and factored
+/// (row-major `len × len`), the border residual and the border at the
+/// start of the line search and of the solve.
 struct BorderBuffers<'s, T> {
     len: usize,
     columns: &'s mut [T],
     solved: &'s mut [T],
     rows: &'s mut [T],
     e: &'s mut [T],
+    /// `S` before its factorisation.
+    kept: &'s mut [T],
     schur: &'s mut [T],
     pivots: &'s mut [usize],
     residual: &'s mut [T],
@@ -252,7 +254,7 @@ struct BorderBuffers<'s, T> {
 
 /// Memory of the border buffers of `len` unknowns on `n` nodes.
 const fn border_memory(n: usize, len: usize) -> MemReq {
-    MemReq::reals(3 * n * len + 2 * len * len + 4 * len).and(MemReq::indices(len))
+    MemReq::reals(3 * n * len + 3 * len * len + 4 * len).and(MemReq::indices(len))
 }
 
 /// Memory of the film Newton on `grid` with the linear solver `linear` and
@@ -310,6 +312,7 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
             solved: mem.take_reals(n * len)?,
             rows: mem.take_reals(n * len)?,
             e: mem.take_reals(len * len)?,
+            kept: mem.take_reals(len * len)?,
             schur: mem.take_reals(len * len)?,
             pivots: mem.take_indices(len)?,
             residual: mem.take_reals(len)?,
@@ -867,12 +870,18 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                         attempt!('iterate, lu.solve(column));
                     }
                     wide_solved = true;
+                    // With kept columns, the Schur block between the wide
+                    // unknowns is kept too: it is a preconditioner's then.
                     for q in 0..len {
                         for c in 0..len {
-                            let x = &bb.solved[c * n..(c + 1) * n];
-                            bb.schur[q * len + c] = bb.e[q * len + c] - dot_lanes(bb.row(q), x);
+                            let entry = q * len + c;
+                            if !(stale && q >= 2 && c >= 2) {
+                                let x = &bb.solved[c * n..(c + 1) * n];
+                                bb.kept[entry] = bb.e[entry] - dot_lanes(bb.row(q), x);
+                            }
                         }
                     }
+                    bb.schur.copy_from_slice(bb.kept);
                     attempt!(
                         'iterate,
                         lu_factor_in_place(bb.schur, len, bb.pivots).map_err(|_| {
