@@ -153,29 +153,69 @@ impl<'w, T: Real> Level<'w, T> {
 
     /// One Gauss–Seidel sweep on `A x = b`, forward (increasing θ, then z)
     /// or backward (the reverse order).
+    ///
+    /// Column by column: first the terms of each row of the column that do
+    /// not wait for the column's own updates (its circumferential
+    /// neighbours, and in a forward sweep the axial neighbour not yet
+    /// updated) as one branch-free pass into `r` (scratch here: the cycle
+    /// reads a level's residual only between its two sweeps), then the
+    /// sequential pass along z. Every row subtracts its terms in the same
+    /// order as a node-by-node sweep, so the result is the same.
     fn sweep(&mut self, forward: bool) {
         let (nt, nz) = (self.n_theta, self.n_z);
         let [_, zn, zp, tn, tp] = &self.a;
-        let (x, b, inv) = (&mut *self.x, &*self.b, &*self.inv_centre);
+        let (x, b, inv, t) = (&mut *self.x, &*self.b, &*self.inv_centre, &mut *self.r);
         for step in 0..nt {
             let i = if forward { step } else { nt - 1 - step };
             let row = i * nz;
             let next = if i + 1 == nt { 0 } else { row + nz };
             let prev = if i == 0 { (nt - 1) * nz } else { row - nz };
-            for jj in 0..nz {
-                let j = if forward { jj } else { nz - 1 - jj };
-                let k = row + j;
-                if inv[k] == T::zero() {
-                    continue;
+            let range = row..row + nz;
+            let (b, inv, t) = (
+                &b[range.clone()],
+                &inv[range.clone()],
+                &mut t[range.clone()],
+            );
+            let (zn, zp, tn, tp) = (
+                &zn[range.clone()],
+                &zp[range.clone()],
+                &tn[range.clone()],
+                &tp[range.clone()],
+            );
+            {
+                let (xn, xp) = (&x[next..next + nz], &x[prev..prev + nz]);
+                for j in 0..nz {
+                    t[j] = b[j] - tn[j] * xn[j] - tp[j] * xp[j];
                 }
-                let mut v = b[k] - tn[k] * x[next + j] - tp[k] * x[prev + j];
-                if j + 1 < nz {
-                    v -= zn[k] * x[k + 1];
+            }
+            let xc = &mut x[range];
+            if forward {
+                for j in 0..nz.saturating_sub(1) {
+                    t[j] -= zn[j] * xc[j + 1];
                 }
-                if j > 0 {
-                    v -= zp[k] * x[k - 1];
+                let mut last = T::zero();
+                for j in 0..nz {
+                    if inv[j] != T::zero() {
+                        let v = if j > 0 { t[j] - zp[j] * last } else { t[j] };
+                        xc[j] = v * inv[j];
+                    }
+                    last = xc[j];
                 }
-                x[k] = v * inv[k];
+            } else {
+                let mut last = T::zero();
+                for j in (0..nz).rev() {
+                    if inv[j] != T::zero() {
+                        let mut v = t[j];
+                        if j + 1 < nz {
+                            v -= zn[j] * last;
+                        }
+                        if j > 0 {
+                            v -= zp[j] * xc[j - 1];
+                        }
+                        xc[j] = v * inv[j];
+                    }
+                    last = xc[j];
+                }
             }
         }
     }

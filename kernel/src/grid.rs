@@ -37,6 +37,10 @@ pub struct Grid<T> {
     n_z: usize,
     half_width: T,
     axial: AxialBoundary,
+    /// `Δθ`, computed once (residual sweeps read it at every node).
+    d_theta: T,
+    /// `Δζ`, computed once.
+    d_zeta: T,
 }
 
 impl<T: Real> Grid<T> {
@@ -79,11 +83,14 @@ impl<T: Real> Grid<T> {
                 field: InputField::Length,
             });
         }
+        let half_width = length_over_radius * cst(0.5);
         Ok(Self {
             n_theta,
             n_z,
-            half_width: length_over_radius * cst(0.5),
+            half_width,
             axial,
+            d_theta: T::two_pi() / from_usize(n_theta),
+            d_zeta: (half_width + half_width) / from_usize(n_z - 1),
         })
     }
 
@@ -118,13 +125,15 @@ impl<T: Real> Grid<T> {
     }
 
     /// Circumferential spacing `Δθ = 2π/Nθ`.
+    #[inline]
     pub fn d_theta(&self) -> T {
-        T::two_pi() / from_usize(self.n_theta)
+        self.d_theta
     }
 
     /// Axial spacing `Δζ = (L/R)/(Nz − 1)`.
+    #[inline]
     pub fn d_zeta(&self) -> T {
-        (self.half_width + self.half_width) / from_usize(self.n_z - 1)
+        self.d_zeta
     }
 
     /// Angle `θ_i` of circumferential index `i`.
