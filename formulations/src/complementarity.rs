@@ -109,7 +109,7 @@ use bigend_kernel::error::{InputField, KernelError, Solver};
 pub use bigend_kernel::film::PairFunction;
 use bigend_kernel::film::{
     FilmFields, FilmProblem, FilmReport, LoadBalance, apply_dirichlet, for_each_face,
-    node_residual, prepare_fields, residual_norms,
+    prepare_fields, residual_norms_into,
 };
 use bigend_kernel::grid::Grid;
 use bigend_kernel::krylov::{dot, gmres, gmres_memory, norm};
@@ -226,6 +226,9 @@ struct Buffers<'s, T> {
     elliptic: &'s mut [u8],
     trial_p: &'s mut [T],
     trial_r: &'s mut [T],
+    /// The mass residual `R_k` of the state the merit was last taken at
+    /// (0 at fixed nodes): the right-hand side of the next Newton step.
+    residual: &'s mut [T],
 }
 
 /// The border of a coupled Newton step: `B = ∂R/∂x`, `X = J_f⁻¹ B` for the
@@ -242,9 +245,10 @@ fn film_memory<T: Real, L: LinearSolver<T>>(linear: &L, grid: &Grid<T>, bordered
     let n = grid.len();
     let border = if bordered { 6 * n } else { 0 };
     let unknowns = n + 2;
-    // 13 per node: the reduced Jacobian, weights, elimination, trials, and
-    // the start kept for a restart with Fischer–Burmeister.
-    MemReq::reals(13 * n + border + unknowns * 2)
+    // 14 per node: the reduced Jacobian, weights, elimination, trials, the
+    // residual of the merit, and the start kept for a restart with
+    // Fischer–Burmeister.
+    MemReq::reals(14 * n + border + unknowns * 2)
         .and(MemReq::flags(2 * n))
         .and(linear.memory(grid))
         .and(gmres_memory(unknowns, L::KRYLOV_MAX))
@@ -266,6 +270,7 @@ impl<'s, T: Real> Buffers<'s, T> {
             elliptic: mem.take_flags(n)?,
             trial_p: mem.take_reals(n)?,
             trial_r: mem.take_reals(n)?,
+            residual: mem.take_reals(n)?,
         })
     }
 
@@ -347,15 +352,17 @@ struct Merit<T> {
 
 /// The merit at `(p, r)` and the border's current position (`weight`
 /// scales the load residual; 0 for an unbordered solve), with the pair
-/// conditions written by `pair`.
+/// conditions written by `pair`; the mass residual per node goes to
+/// `residual` (the right-hand side of a Newton step from this state).
 fn merit<T: Real, B: BorderedFilm<T>>(
     border: &B,
     p: &[T],
     r: &[T],
     weight: T,
     pair: PairFunction,
+    residual: &mut [T],
 ) -> Merit<T> {
-    let norms = residual_norms(&border.problem(), p, r, pair);
+    let norms = residual_norms_into(&border.problem(), p, r, pair, residual);
     let f = border.residual(p);
     let load = (f[0] * f[0] + f[1] * f[1]).sqrt();
     let wf = weight * load;
@@ -384,7 +391,8 @@ fn fill_row_weights<T: Real>(problem: &FilmProblem<'_, T>, weight: &mut [T]) {
 }
 
 /// Assembles the reduced Newton system `A u = b` at `(p, r)` into `buf`,
-/// with the pair conditions written by `pair`.
+/// with the pair conditions written by `pair`; `buf.residual` must hold the
+/// mass residual at `(p, r)` ([`merit`]).
 fn assemble<T: Real>(
     problem: &FilmProblem<'_, T>,
     p: &[T],
@@ -403,42 +411,41 @@ fn assemble<T: Real>(
         a.fill(T::zero());
     }
     // Elimination coefficients of every node first (a row needs its neighbours').
-    for i in 0..nt {
-        for j in 0..nz {
-            let k = grid.index(i, j);
-            if problem.condition(i, j) != NodeCondition::Free {
-                buf.offset[k] = T::zero();
-                buf.slope[k] = T::zero();
-                buf.primary_is_void[k] = 0;
-                buf.elliptic[k] = 0;
-                continue;
-            }
-            let phi = pair.value(p[k], r[k]);
-            let (a, b) = pair.gradient(p[k], r[k]);
-            if b.abs() >= a.abs() {
-                // Primary δP, δr = (−Φ − a δP)/b.
-                buf.primary_is_void[k] = 0;
-                buf.elliptic[k] = 1;
-                buf.offset[k] = -phi / b;
-                buf.slope[k] = -a / b;
-            } else {
-                // Primary δr, δP = (−Φ − b δr)/a.
-                buf.primary_is_void[k] = 1;
-                buf.elliptic[k] = 0;
-                buf.offset[k] = -phi / a;
-                buf.slope[k] = -b / a;
-            }
+    for k in 0..nt * nz {
+        if !problem.is_free(k) {
+            buf.offset[k] = T::zero();
+            buf.slope[k] = T::zero();
+            buf.primary_is_void[k] = 0;
+            buf.elliptic[k] = 0;
+            continue;
+        }
+        let phi = pair.value(p[k], r[k]);
+        let (a, b) = pair.gradient(p[k], r[k]);
+        if b.abs() >= a.abs() {
+            // Primary δP, δr = (−Φ − a δP)/b.
+            buf.primary_is_void[k] = 0;
+            buf.elliptic[k] = 1;
+            buf.offset[k] = -phi / b;
+            buf.slope[k] = -a / b;
+        } else {
+            // Primary δr, δP = (−Φ − b δr)/a.
+            buf.primary_is_void[k] = 1;
+            buf.elliptic[k] = 0;
+            buf.offset[k] = -phi / a;
+            buf.slope[k] = -b / a;
         }
     }
     for i in 0..nt {
+        let next = grid.index(grid.next(i), 0);
+        let prev = grid.index(grid.prev(i), 0);
         for j in 0..nz {
             let k = grid.index(i, j);
-            if problem.condition(i, j) != NodeCondition::Free {
+            if !problem.is_free(k) {
                 buf.centre[k] = T::one();
                 buf.rhs[k] = T::zero();
                 continue;
             }
-            let mut rhs = -node_residual(problem, p, r, i, j);
+            let mut rhs = -buf.residual[k];
             // Raw Jacobian entries of the mass row: self, then each face.
             let mut jp_self = T::zero();
             // ∂R/∂r_k of the storage term s_new θ_k − s_old.
@@ -454,16 +461,14 @@ fn assemble<T: Real>(
                     jp + jr * slope[m]
                 }
             };
-            let next = grid.index(grid.next(i), j);
-            let prev = grid.index(grid.prev(i), j);
+            let (next, prev) = (next + j, prev + j);
             for_each_face(problem, i, j, |f| {
                 jp_self += f.conductance;
                 if f.node_is_upwind() {
                     jr_self -= f.couette;
                 }
                 let m = f.neighbour;
-                let (mi, mj) = (m / nz, m % nz);
-                if problem.condition(mi, mj) != NodeCondition::Free {
+                if !problem.is_free(m) {
                     return;
                 }
                 let jr_nb = if f.node_is_upwind() {
@@ -472,11 +477,12 @@ fn assemble<T: Real>(
                     -f.couette
                 };
                 let coef = fold(-f.conductance, jr_nb, m, &mut rhs);
+                // The axial neighbours are k ± 1.
                 if m == next {
                     buf.theta_next[k] += coef;
                 } else if m == prev {
                     buf.theta_prev[k] += coef;
-                } else if mj > j {
+                } else if m > k {
                     buf.z_next[k] += coef;
                 } else {
                     buf.z_prev[k] += coef;
@@ -674,7 +680,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
         // has settled. A warm start (the last converged step): coupled at once.
         coupled = bordered && border.warm();
         weight = if coupled { load_weight } else { T::zero() };
-        now = merit(border, p, r, weight, pair);
+        now = merit(border, p, r, weight, pair, buf.residual);
         // The min steps give up by leaving `'iterate` unconverged. An error
         // of a min step's linear algebra (a singular Jacobian or Schur
         // complement) gives them up too; the restart with Fischer–Burmeister
@@ -713,7 +719,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
             if bordered && !coupled && now.mass.max(now.comp) <= cst::<T>(COUPLING_THRESHOLD) {
                 coupled = true;
                 weight = load_weight;
-                now = merit(border, p, r, weight, pair);
+                now = merit(border, p, r, weight, pair, buf.residual);
                 if converged(&now, coupled) {
                     break;
                 }
@@ -894,7 +900,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                         buf.trial_p[k] = p[k] + lambda * buf.rhs[k];
                         buf.trial_r[k] = r[k] + lambda * buf.offset[k];
                     }
-                    let trial = merit(border, buf.trial_p, buf.trial_r, weight, pair);
+                    let trial = merit(border, buf.trial_p, buf.trial_r, weight, pair, buf.residual);
                     let armijo = trial.psi <= (T::one() - cst::<T>(2e-4) * lambda) * now.psi;
                     if (armijo && trial.psi.is_finite()) || halvings >= MAX_STEP_HALVINGS {
                         p.copy_from_slice(buf.trial_p);

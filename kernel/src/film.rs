@@ -333,6 +333,19 @@ impl<T: Real> FilmProblem<'_, T> {
         }
     }
 
+    /// Whether flat node `k` is free (an unknown): from the node mask when
+    /// it is set, else by scanning the supplies.
+    #[inline]
+    pub fn is_free(&self, k: usize) -> bool {
+        match self.conditions {
+            Some(mask) => mask[k] == NODE_FREE,
+            None => {
+                let nz = self.grid.n_z();
+                self.condition(k / nz, k % nz) == NodeCondition::Free
+            }
+        }
+    }
+
     /// The storage term of node `k` (axial row `j`) as `(s_new, s_old)`:
     /// `12 A_k (a₀ θ_k H_T,k − m_hist,k)/Δτ = s_new θ_k − s_old` ([`TimeTerm`]);
     /// `(0, 0)` when steady.
@@ -648,6 +661,35 @@ pub fn residual_norms<T: Real>(
     r: &[T],
     pair: PairFunction,
 ) -> ResidualNorms<T> {
+    norms_sweep(problem, p, r, pair, |_, _| {})
+}
+
+/// [`residual_norms`], also writing the residual `R_k` of every node into
+/// `residual` (0 at the fixed nodes), so that a Newton step can assemble
+/// its right-hand side from the sweep that measured the state.
+///
+/// # Panics
+/// If `residual` is shorter than the grid.
+pub fn residual_norms_into<T: Real>(
+    problem: &FilmProblem<'_, T>,
+    p: &[T],
+    r: &[T],
+    pair: PairFunction,
+    residual: &mut [T],
+) -> ResidualNorms<T> {
+    let residual = &mut residual[..problem.grid.len()];
+    norms_sweep(problem, p, r, pair, |k, v| residual[k] = v)
+}
+
+/// The sweep of [`residual_norms`], handing `store(k, R_k)` every node's
+/// residual (0 at the fixed nodes).
+fn norms_sweep<T: Real>(
+    problem: &FilmProblem<'_, T>,
+    p: &[T],
+    r: &[T],
+    pair: PairFunction,
+    mut store: impl FnMut(usize, T),
+) -> ResidualNorms<T> {
     let grid = problem.grid;
     let twelve: T = cst(12.0);
     let mut norms = ResidualNorms {
@@ -657,11 +699,14 @@ pub fn residual_norms<T: Real>(
     };
     for i in 0..grid.n_theta() {
         for j in 0..grid.n_z() {
-            if problem.condition(i, j) != NodeCondition::Free {
+            let k = grid.index(i, j);
+            if !problem.is_free(k) {
+                store(k, T::zero());
                 continue;
             }
-            let k = grid.index(i, j);
-            let m = node_residual(problem, p, r, i, j) / (twelve * grid.area(j));
+            let res = node_residual(problem, p, r, i, j);
+            store(k, res);
+            let m = res / (twelve * grid.area(j));
             let c = pair.value(p[k], r[k]);
             norms.mass = norms.mass.max(m.abs());
             norms.complementarity = norms.complementarity.max(c.abs());
