@@ -482,49 +482,100 @@ pub fn for_each_face<T: Real>(
 /// module docs for the scheme), written to `out`; absent axial faces get 0.
 pub fn face_coefficients<T: Real>(problem: &FilmProblem<'_, T>, i: usize, j: usize, out: &mut [T]) {
     let grid = problem.grid;
-    let gap = problem.gap;
     let k = grid.index(i, j);
-    let half: T = cst(0.5);
-    let d_theta = grid.d_theta();
-    let d_zeta = grid.d_zeta();
-    let circ_len = d_zeta * grid.row_weight(j);
-    let six_omega: T = cst::<T>(6.0) * problem.speed;
-    let avg = problem.average_flow.as_ref();
-    for (slot, nb_i, sign) in [(0, grid.next(i), T::one()), (2, grid.prev(i), -T::one())] {
-        let nb = grid.index(nb_i, j);
-        let hf = (gap[k] + gap[nb]) * half;
-        let outflow = sign * six_omega;
-        let h_couette = match problem.settings.couette {
-            CouetteScheme::Centred => hf,
-            CouetteScheme::Upwind if outflow > T::zero() => gap[k],
-            CouetteScheme::Upwind => gap[nb],
-        };
-        let (phi, carried) = match avg {
-            None => (T::one(), h_couette),
-            Some(a) => (
-                a.factors.phi_x(hf / a.sigma),
-                a.content_gap(h_couette) + a.sigma * a.factors.phi_s(hf / a.sigma),
-            ),
-        };
-        out[slot] = phi * hf * hf * hf * circ_len / d_theta;
-        out[slot + 1] = outflow * carried * circ_len;
+    let faces = FaceLaw::new(problem);
+    for (slot, nb, sign) in [
+        (0, grid.index(grid.next(i), j), T::one()),
+        (2, grid.index(grid.prev(i), j), -T::one()),
+    ] {
+        let (c, hf) = faces.circumferential(k, nb, j);
+        out[slot] = c;
+        out[slot + 1] = faces.couette(k, nb, j, hf, sign);
     }
-    let axial = |nb: usize| {
-        let hf = (gap[k] + gap[nb]) * half;
-        let phi = avg.map_or(T::one(), |a| a.factors.phi_z(hf / a.sigma));
-        phi * hf * hf * hf * d_theta / d_zeta
+    out[4] = if j > 0 {
+        faces.axial(k, k - 1)
+    } else {
+        T::zero()
     };
-    out[4] = if j > 0 { axial(k - 1) } else { T::zero() };
     out[5] = if j + 1 < grid.n_z() {
-        axial(k + 1)
+        faces.axial(k, k + 1)
     } else {
         T::zero()
     };
 }
 
+/// The face coefficients of a problem, one face at a time: every face is
+/// shared by two nodes, and both take its conductance from one call.
+struct FaceLaw<'p, 'a, T> {
+    problem: &'p FilmProblem<'a, T>,
+    d_theta: T,
+    d_zeta: T,
+    six_omega: T,
+}
+
+impl<'p, 'a, T: Real> FaceLaw<'p, 'a, T> {
+    fn new(problem: &'p FilmProblem<'a, T>) -> Self {
+        Self {
+            problem,
+            d_theta: problem.grid.d_theta(),
+            d_zeta: problem.grid.d_zeta(),
+            six_omega: cst::<T>(6.0) * problem.speed,
+        }
+    }
+
+    /// The conductance `C_f` of the circumferential face between nodes `a`
+    /// and `b` of axial row `j`, and the face gap `H_f`.
+    #[inline]
+    fn circumferential(&self, a: usize, b: usize, j: usize) -> (T, T) {
+        let problem = self.problem;
+        let hf = (problem.gap[a] + problem.gap[b]) * cst::<T>(0.5);
+        let circ_len = self.d_zeta * problem.grid.row_weight(j);
+        let phi = problem
+            .average_flow
+            .as_ref()
+            .map_or(T::one(), |f| f.factors.phi_x(hf / f.sigma));
+        (phi * hf * hf * hf * circ_len / self.d_theta, hf)
+    }
+
+    /// The Couette coefficient `Q_f` of that face seen from node `k`, whose
+    /// neighbour across it is `nb`, signed as an outflow from `k`: `sign`
+    /// is 1 when `nb` is the `i + 1` neighbour, −1 for `i − 1`.
+    #[inline]
+    fn couette(&self, k: usize, nb: usize, j: usize, hf: T, sign: T) -> T {
+        let problem = self.problem;
+        let gap = problem.gap;
+        let circ_len = self.d_zeta * problem.grid.row_weight(j);
+        let outflow = sign * self.six_omega;
+        let h_couette = match problem.settings.couette {
+            CouetteScheme::Centred => hf,
+            CouetteScheme::Upwind if outflow > T::zero() => gap[k],
+            CouetteScheme::Upwind => gap[nb],
+        };
+        let carried = match problem.average_flow.as_ref() {
+            None => h_couette,
+            Some(f) => f.content_gap(h_couette) + f.sigma * f.factors.phi_s(hf / f.sigma),
+        };
+        outflow * carried * circ_len
+    }
+
+    /// The conductance of the axial face between nodes `a` and `b`.
+    #[inline]
+    fn axial(&self, a: usize, b: usize) -> T {
+        let problem = self.problem;
+        let hf = (problem.gap[a] + problem.gap[b]) * cst::<T>(0.5);
+        let phi = problem
+            .average_flow
+            .as_ref()
+            .map_or(T::one(), |f| f.factors.phi_z(hf / f.sigma));
+        phi * hf * hf * hf * self.d_theta / self.d_zeta
+    }
+}
+
 /// Fills a face cache (`FACE_CACHE_PER_NODE` scalars per node) for `problem`,
 /// to be set as its `face_cache`: the coefficients depend only on the gap,
-/// speed and settings, so one pass serves a whole film solve.
+/// speed and settings, so one pass serves a whole film solve. Each face is
+/// computed once for both of its nodes (the values are those of
+/// [`face_coefficients`]).
 ///
 /// # Errors
 /// [`KernelError::BufferTooSmall`] if `out` is short.
@@ -533,17 +584,28 @@ pub fn fill_face_cache<T: Real>(
     out: &mut [T],
 ) -> Result<(), KernelError> {
     let grid = problem.grid;
+    let (nt, nz) = (grid.n_theta(), grid.n_z());
     check_len("face cache", out, FACE_CACHE_PER_NODE * grid.len())?;
-    for i in 0..grid.n_theta() {
-        for j in 0..grid.n_z() {
-            let k = grid.index(i, j);
-            face_coefficients(
-                problem,
-                i,
-                j,
-                &mut out[k * FACE_CACHE_PER_NODE..(k + 1) * FACE_CACHE_PER_NODE],
-            );
+    let faces = FaceLaw::new(problem);
+    let slot = |k: usize, s: usize| k * FACE_CACHE_PER_NODE + s;
+    for i in 0..nt {
+        let next = grid.index(grid.next(i), 0);
+        for j in 0..nz {
+            let (k, nb) = (grid.index(i, j), next + j);
+            let (c, hf) = faces.circumferential(k, nb, j);
+            out[slot(k, 0)] = c;
+            out[slot(k, 1)] = faces.couette(k, nb, j, hf, T::one());
+            out[slot(nb, 2)] = c;
+            out[slot(nb, 3)] = faces.couette(nb, k, j, hf, -T::one());
+            if j + 1 < nz {
+                let c = faces.axial(k, k + 1);
+                out[slot(k, 5)] = c;
+                out[slot(k + 1, 4)] = c;
+            } else {
+                out[slot(k, 5)] = T::zero();
+            }
         }
+        out[slot(grid.index(i, 0), 4)] = T::zero();
     }
     Ok(())
 }

@@ -310,11 +310,18 @@ impl<T: Real, A: AsperityModel<T>> FilmSetup<'_, T, A> {
         self.asperity_pressure
     }
 
-    /// One residual sweep on gap `gap`: `out[k] = update(out[k], R_k)` at
-    /// the free nodes, 0 elsewhere.
-    fn sweep(&self, gap: &[T], p: &[T], r: &[T], out: &mut [T], update: impl Fn(T, T) -> T) {
+    /// One residual sweep on gap `gap` (with its face cache, if given):
+    /// `out[k] = update(out[k], R_k)` at the free nodes, 0 elsewhere.
+    fn sweep(
+        &self,
+        (gap, face_cache): (&[T], Option<&[T]>),
+        p: &[T],
+        r: &[T],
+        out: &mut [T],
+        update: impl Fn(T, T) -> T,
+    ) {
         let g = self.ctx.law.grid;
-        let problem = self.ctx.problem(gap, None);
+        let problem = self.ctx.problem(gap, face_cache);
         for i in 0..g.n_theta() {
             for j in 0..g.n_z() {
                 let k = g.index(i, j);
@@ -417,7 +424,7 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
         // at x by `set_border`) into both columns; each then becomes
         // (R(x + δ e_c) − R(x)) / δ.
         let base = self.asperity_force;
-        self.sweep(self.gap, p, r, first, |_, v| v);
+        self.sweep((self.gap, Some(self.face_cache)), p, r, first, |_, v| v);
         second[..n].copy_from_slice(&first[..n]);
         let mut dfdx = [[T::zero(); 2]; 2];
         for (c, col) in [first, second].into_iter().enumerate() {
@@ -426,7 +433,7 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
             let force = self.ctx.law.fill(x, self.work, None)?;
             dfdx[0][c] = (force[0] - base[0]) * inv_delta;
             dfdx[1][c] = (force[1] - base[1]) * inv_delta;
-            self.sweep(self.work, p, r, col, |old, v| (v - old) * inv_delta);
+            self.sweep((self.work, None), p, r, col, |old, v| (v - old) * inv_delta);
         }
         Ok(dfdx)
     }
