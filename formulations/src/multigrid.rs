@@ -250,13 +250,6 @@ fn stencil_of<'a, T>(n_theta: usize, n_z: usize, a: &'a [&mut [T]; 5]) -> Stenci
     }
 }
 
-/// The aggregate (coarse node) of fine node `k` of a level with `fine_nz`
-/// nodes across, on the coarse level with `coarse_nz`.
-#[inline]
-fn aggregate(k: usize, fine_nz: usize, coarse_nz: usize) -> usize {
-    (k / fine_nz / 2) * coarse_nz + (k % fine_nz) / 2
-}
-
 /// Calls `f(k, K)` for every coupled node `k` of a level of `n_θ × n_z`
 /// nodes and its aggregate `K` on a coarse level with `coarse_nz` nodes
 /// across (the action of `P` and `Pᵀ`).
@@ -277,7 +270,8 @@ fn for_each_aggregated(
     }
 }
 
-/// `coarse.a = Pᵀ fine.a P` (module docs).
+/// `coarse.a = Pᵀ fine.a P` (module docs). The aggregates come from the
+/// grid indices (halved), not from divisions of flat indices.
 fn galerkin<T: Real>(fine: &Level<'_, T>, coarse: &mut Level<'_, T>) {
     let (nt, nz) = (fine.n_theta, fine.n_z);
     let (ntc, nzc) = (coarse.n_theta, coarse.n_z);
@@ -285,37 +279,40 @@ fn galerkin<T: Real>(fine: &Level<'_, T>, coarse: &mut Level<'_, T>) {
         c.fill(T::zero());
     }
     coarse.coupled.fill(0);
-    for k in 0..nt * nz {
-        if fine.coupled[k] == 0 {
-            continue;
-        }
-        let (i, j) = (k / nz, k % nz);
-        let kc = aggregate(k, nz, nzc);
-        let (ic, jc) = (kc / nzc, kc % nzc);
-        coarse.coupled[kc] = 1;
-        coarse.a[0][kc] += fine.a[0][k];
-        let neighbours = [
-            (1, (j + 1 < nz).then(|| k + 1)),
-            (2, (j > 0).then(|| k - 1)),
-            (3, Some(((i + 1) % nt) * nz + j)),
-            (4, Some(((i + nt - 1) % nt) * nz + j)),
-        ];
-        for (c, m) in neighbours {
-            let Some(m) = m.filter(|&m| fine.coupled[m] != 0) else {
+    for i in 0..nt {
+        let (ic, row) = (i / 2, i * nz);
+        let (i_next, i_prev) = ((i + 1) % nt, (i + nt - 1) % nt);
+        for j in 0..nz {
+            let k = row + j;
+            if fine.coupled[k] == 0 {
                 continue;
-            };
-            let mc = aggregate(m, nz, nzc);
-            let (mi, mj) = (mc / nzc, mc % nzc);
-            let slot = if mc == kc {
-                0
-            } else if mi == ic {
-                if mj > jc { 1 } else { 2 }
-            } else if mi == (ic + 1) % ntc {
-                3
-            } else {
-                4
-            };
-            coarse.a[slot][kc] += fine.a[c][k];
+            }
+            let jc = j / 2;
+            let kc = ic * nzc + jc;
+            coarse.coupled[kc] = 1;
+            coarse.a[0][kc] += fine.a[0][k];
+            // Each neighbour as (coefficient, flat index, its aggregate's grid indices).
+            let neighbours = [
+                (1, (j + 1 < nz).then(|| (k + 1, ic, j.div_ceil(2)))),
+                (2, (j > 0).then(|| (k - 1, ic, (j - 1) / 2))),
+                (3, Some((i_next * nz + j, i_next / 2, jc))),
+                (4, Some((i_prev * nz + j, i_prev / 2, jc))),
+            ];
+            for (c, m) in neighbours {
+                let Some((_, mi, mj)) = m.filter(|&(m, _, _)| fine.coupled[m] != 0) else {
+                    continue;
+                };
+                let slot = if mi == ic && mj == jc {
+                    0
+                } else if mi == ic {
+                    if mj > jc { 1 } else { 2 }
+                } else if mi == (ic + 1) % ntc {
+                    3
+                } else {
+                    4
+                };
+                coarse.a[slot][kc] += fine.a[c][k];
+            }
         }
     }
     for kc in 0..ntc * nzc {

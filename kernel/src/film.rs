@@ -440,10 +440,9 @@ pub fn for_each_face<T: Real>(
     problem: &FilmProblem<'_, T>,
     i: usize,
     j: usize,
-    mut f: impl FnMut(Face<T>),
+    f: impl FnMut(Face<T>),
 ) {
-    let grid = problem.grid;
-    let k = grid.index(i, j);
+    let k = problem.grid.index(i, j);
     let mut local = [T::zero(); FACE_CACHE_PER_NODE];
     let c = match problem.face_cache {
         Some(cache) => &cache[k * FACE_CACHE_PER_NODE..(k + 1) * FACE_CACHE_PER_NODE],
@@ -452,6 +451,15 @@ pub fn for_each_face<T: Real>(
             &local[..]
         }
     };
+    faces_of(problem.grid, i, j, c, f);
+}
+
+/// Calls `f` for each face of node `(i, j)` with its coefficients `c`
+/// (the [`FACE_CACHE_PER_NODE`] of a face cache), in the order of
+/// [`for_each_face`].
+#[inline]
+fn faces_of<T: Real>(grid: &Grid<T>, i: usize, j: usize, c: &[T], mut f: impl FnMut(Face<T>)) {
+    let k = grid.index(i, j);
     f(Face {
         neighbour: grid.index(grid.next(i), j),
         conductance: c[0],
@@ -688,6 +696,105 @@ pub fn node_residual<T: Real>(
     });
     let (s_new, s_old) = problem.storage(k, j);
     res + s_new * theta_k - s_old
+}
+
+/// [`node_residual`] from the node's face coefficients `c` (the
+/// [`FACE_CACHE_PER_NODE`] of a face cache).
+#[inline]
+fn residual_from_faces<T: Real>(
+    problem: &FilmProblem<'_, T>,
+    p: &[T],
+    r: &[T],
+    (i, j): (usize, usize),
+    c: &[T],
+) -> T {
+    let k = problem.grid.index(i, j);
+    let theta_k = T::one() - r[k];
+    let mut res = T::zero();
+    faces_of(problem.grid, i, j, c, |f| {
+        let nb = f.neighbour;
+        res += f.outflow(p[k], p[nb], theta_k, T::one() - r[nb]);
+    });
+    let (s_new, s_old) = problem.storage(k, j);
+    res + s_new * theta_k - s_old
+}
+
+/// Axial rows a [`for_each_residual`] sweep without a face cache keeps the
+/// faces of (on the stack).
+const RESIDUAL_ROWS: usize = 32;
+
+/// Calls `f(k, R_k)` for every free node `k` of `problem` with the values
+/// of [`node_residual`]. Without a face cache each face is computed once
+/// for both of its nodes (the order of the nodes is then by blocks of
+/// [`RESIDUAL_ROWS`] axial rows, each block column by column); with one,
+/// the nodes come in flat order.
+pub fn for_each_residual<T: Real>(
+    problem: &FilmProblem<'_, T>,
+    p: &[T],
+    r: &[T],
+    mut f: impl FnMut(usize, T),
+) {
+    let grid = problem.grid;
+    let (nt, nz) = (grid.n_theta(), grid.n_z());
+    if problem.face_cache.is_some() {
+        for i in 0..nt {
+            for j in 0..nz {
+                let k = grid.index(i, j);
+                if problem.is_free(k) {
+                    f(k, node_residual(problem, p, r, i, j));
+                }
+            }
+        }
+        return;
+    }
+    let faces = FaceLaw::new(problem);
+    for j0 in (0..nz).step_by(RESIDUAL_ROWS) {
+        let rows = RESIDUAL_ROWS.min(nz - j0);
+        // The `i − 1` face of each node of the current column (conductance
+        // and Couette coefficient from the node), and the `i + 1` face of
+        // the last column (the first column's `i − 1` face, from the other side).
+        let mut prev = [(T::zero(), T::zero()); RESIDUAL_ROWS];
+        let mut wrap = [(T::zero(), T::zero()); RESIDUAL_ROWS];
+        for (jj, (pv, wr)) in prev.iter_mut().zip(&mut wrap).take(rows).enumerate() {
+            let j = j0 + jj;
+            let (first, last) = (grid.index(0, j), grid.index(nt - 1, j));
+            let (c, hf) = faces.circumferential(last, first, j);
+            *pv = (c, faces.couette(first, last, j, hf, -T::one()));
+            *wr = (c, faces.couette(last, first, j, hf, T::one()));
+        }
+        for i in 0..nt {
+            let next = grid.index(grid.next(i), 0);
+            let start = grid.index(i, j0);
+            let mut below = if j0 > 0 {
+                faces.axial(start, start - 1)
+            } else {
+                T::zero()
+            };
+            for jj in 0..rows {
+                let (j, k) = (j0 + jj, start + jj);
+                let (ahead, from_nb) = if i + 1 == nt {
+                    (wrap[jj], T::zero())
+                } else {
+                    let (c, hf) = faces.circumferential(k, next + j, j);
+                    (
+                        (c, faces.couette(k, next + j, j, hf, T::one())),
+                        faces.couette(next + j, k, j, hf, -T::one()),
+                    )
+                };
+                let above = if j + 1 < nz {
+                    faces.axial(k, k + 1)
+                } else {
+                    T::zero()
+                };
+                if problem.is_free(k) {
+                    let c = [ahead.0, ahead.1, prev[jj].0, prev[jj].1, below, above];
+                    f(k, residual_from_faces(problem, p, r, (i, j), &c));
+                }
+                prev[jj] = (ahead.0, from_nb);
+                below = above;
+            }
+        }
+    }
 }
 
 /// Writes the Dirichlet values (`P` fixed, `r = 0`) into the fields.

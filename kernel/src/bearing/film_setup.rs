@@ -18,7 +18,7 @@ use crate::elastic::Elastic;
 use crate::error::{InputField, KernelError};
 use crate::film::{
     AverageFlow, FilmProblem, NODE_FREE, SolverSettings, TimeTerm, apply_dirichlet,
-    fill_conditions, fill_face_cache, node_residual,
+    fill_conditions, fill_face_cache, for_each_residual,
 };
 use crate::gap::{BoreProfile, GapInputs, fill_gap};
 use crate::grid::Grid;
@@ -320,18 +320,13 @@ impl<T: Real, A: AsperityModel<T>> FilmSetup<'_, T, A> {
         out: &mut [T],
         update: impl Fn(T, T) -> T,
     ) {
-        let g = self.ctx.law.grid;
         let problem = self.ctx.problem(gap, face_cache);
-        for i in 0..g.n_theta() {
-            for j in 0..g.n_z() {
-                let k = g.index(i, j);
-                out[k] = if self.ctx.conditions[k] == NODE_FREE {
-                    update(out[k], node_residual(&problem, p, r, i, j))
-                } else {
-                    T::zero()
-                };
+        for (o, &c) in out.iter_mut().zip(self.ctx.conditions) {
+            if c != NODE_FREE {
+                *o = T::zero();
             }
         }
+        for_each_residual(&problem, p, r, |k, v| out[k] = update(out[k], v));
     }
 }
 
