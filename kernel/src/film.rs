@@ -351,6 +351,19 @@ impl<T: Real> FilmProblem<'_, T> {
         }
     }
 
+    /// Whether flat node `k` is free (an unknown): from the node mask when
+    /// it is set, else by scanning the supplies.
+    #[inline]
+    pub fn is_free(&self, k: usize) -> bool {
+        match self.conditions {
+            Some(mask) => mask[k] == NODE_FREE,
+            None => {
+                let nz = self.grid.n_z();
+                self.condition(k / nz, k % nz) == NodeCondition::Free
+            }
+        }
+    }
+
     /// The storage term of node `k` (axial row `j`) as `(s_new, s_old)`:
     /// `12 A_k (a₀ θ_k H_T,k − m_hist,k)/Δτ = s_new θ_k − s_old` ([`TimeTerm`]);
     /// `(0, 0)` when steady.
@@ -445,10 +458,9 @@ pub fn for_each_face<T: Real>(
     problem: &FilmProblem<'_, T>,
     i: usize,
     j: usize,
-    mut f: impl FnMut(Face<T>),
+    f: impl FnMut(Face<T>),
 ) {
-    let grid = problem.grid;
-    let k = grid.index(i, j);
+    let k = problem.grid.index(i, j);
     let mut local = [T::zero(); FACE_CACHE_PER_NODE];
     let c = match problem.face_cache {
         Some(cache) => &cache[k * FACE_CACHE_PER_NODE..(k + 1) * FACE_CACHE_PER_NODE],
@@ -457,6 +469,15 @@ pub fn for_each_face<T: Real>(
             &local[..]
         }
     };
+    faces_of(problem.grid, i, j, c, f);
+}
+
+/// Calls `f` for each face of node `(i, j)` with its coefficients `c`
+/// (the [`FACE_CACHE_PER_NODE`] of a face cache), in the order of
+/// [`for_each_face`].
+#[inline]
+fn faces_of<T: Real>(grid: &Grid<T>, i: usize, j: usize, c: &[T], mut f: impl FnMut(Face<T>)) {
+    let k = grid.index(i, j);
     f(Face {
         neighbour: grid.index(grid.next(i), j),
         conductance: c[0],
@@ -487,49 +508,100 @@ pub fn for_each_face<T: Real>(
 /// module docs for the scheme), written to `out`; absent axial faces get 0.
 pub fn face_coefficients<T: Real>(problem: &FilmProblem<'_, T>, i: usize, j: usize, out: &mut [T]) {
     let grid = problem.grid;
-    let gap = problem.gap;
     let k = grid.index(i, j);
-    let half: T = cst(0.5);
-    let d_theta = grid.d_theta();
-    let d_zeta = grid.d_zeta();
-    let circ_len = d_zeta * grid.row_weight(j);
-    let six_omega: T = cst::<T>(6.0) * problem.speed;
-    let avg = problem.average_flow.as_ref();
-    for (slot, nb_i, sign) in [(0, grid.next(i), T::one()), (2, grid.prev(i), -T::one())] {
-        let nb = grid.index(nb_i, j);
-        let hf = (gap[k] + gap[nb]) * half;
-        let outflow = sign * six_omega;
-        let h_couette = match problem.settings.couette {
-            CouetteScheme::Centred => hf,
-            CouetteScheme::Upwind if outflow > T::zero() => gap[k],
-            CouetteScheme::Upwind => gap[nb],
-        };
-        let (phi, carried) = match avg {
-            None => (T::one(), h_couette),
-            Some(a) => (
-                a.factors.phi_x(hf / a.sigma),
-                a.content_gap(h_couette) + a.sigma * a.factors.phi_s(hf / a.sigma),
-            ),
-        };
-        out[slot] = phi * hf * hf * hf * circ_len / d_theta;
-        out[slot + 1] = outflow * carried * circ_len;
+    let faces = FaceLaw::new(problem);
+    for (slot, nb, sign) in [
+        (0, grid.index(grid.next(i), j), T::one()),
+        (2, grid.index(grid.prev(i), j), -T::one()),
+    ] {
+        let (c, hf) = faces.circumferential(k, nb, j);
+        out[slot] = c;
+        out[slot + 1] = faces.couette(k, nb, j, hf, sign);
     }
-    let axial = |nb: usize| {
-        let hf = (gap[k] + gap[nb]) * half;
-        let phi = avg.map_or(T::one(), |a| a.factors.phi_z(hf / a.sigma));
-        phi * hf * hf * hf * d_theta / d_zeta
+    out[4] = if j > 0 {
+        faces.axial(k, k - 1)
+    } else {
+        T::zero()
     };
-    out[4] = if j > 0 { axial(k - 1) } else { T::zero() };
     out[5] = if j + 1 < grid.n_z() {
-        axial(k + 1)
+        faces.axial(k, k + 1)
     } else {
         T::zero()
     };
 }
 
+/// The face coefficients of a problem, one face at a time: every face is
+/// shared by two nodes, and both take its conductance from one call.
+struct FaceLaw<'p, 'a, T> {
+    problem: &'p FilmProblem<'a, T>,
+    d_theta: T,
+    d_zeta: T,
+    six_omega: T,
+}
+
+impl<'p, 'a, T: Real> FaceLaw<'p, 'a, T> {
+    fn new(problem: &'p FilmProblem<'a, T>) -> Self {
+        Self {
+            problem,
+            d_theta: problem.grid.d_theta(),
+            d_zeta: problem.grid.d_zeta(),
+            six_omega: cst::<T>(6.0) * problem.speed,
+        }
+    }
+
+    /// The conductance `C_f` of the circumferential face between nodes `a`
+    /// and `b` of axial row `j`, and the face gap `H_f`.
+    #[inline]
+    fn circumferential(&self, a: usize, b: usize, j: usize) -> (T, T) {
+        let problem = self.problem;
+        let hf = (problem.gap[a] + problem.gap[b]) * cst::<T>(0.5);
+        let circ_len = self.d_zeta * problem.grid.row_weight(j);
+        let phi = problem
+            .average_flow
+            .as_ref()
+            .map_or(T::one(), |f| f.factors.phi_x(hf / f.sigma));
+        (phi * hf * hf * hf * circ_len / self.d_theta, hf)
+    }
+
+    /// The Couette coefficient `Q_f` of that face seen from node `k`, whose
+    /// neighbour across it is `nb`, signed as an outflow from `k`: `sign`
+    /// is 1 when `nb` is the `i + 1` neighbour, −1 for `i − 1`.
+    #[inline]
+    fn couette(&self, k: usize, nb: usize, j: usize, hf: T, sign: T) -> T {
+        let problem = self.problem;
+        let gap = problem.gap;
+        let circ_len = self.d_zeta * problem.grid.row_weight(j);
+        let outflow = sign * self.six_omega;
+        let h_couette = match problem.settings.couette {
+            CouetteScheme::Centred => hf,
+            CouetteScheme::Upwind if outflow > T::zero() => gap[k],
+            CouetteScheme::Upwind => gap[nb],
+        };
+        let carried = match problem.average_flow.as_ref() {
+            None => h_couette,
+            Some(f) => f.content_gap(h_couette) + f.sigma * f.factors.phi_s(hf / f.sigma),
+        };
+        outflow * carried * circ_len
+    }
+
+    /// The conductance of the axial face between nodes `a` and `b`.
+    #[inline]
+    fn axial(&self, a: usize, b: usize) -> T {
+        let problem = self.problem;
+        let hf = (problem.gap[a] + problem.gap[b]) * cst::<T>(0.5);
+        let phi = problem
+            .average_flow
+            .as_ref()
+            .map_or(T::one(), |f| f.factors.phi_z(hf / f.sigma));
+        phi * hf * hf * hf * self.d_theta / self.d_zeta
+    }
+}
+
 /// Fills a face cache (`FACE_CACHE_PER_NODE` scalars per node) for `problem`,
 /// to be set as its `face_cache`: the coefficients depend only on the gap,
-/// speed and settings, so one pass serves a whole film solve.
+/// speed and settings, so one pass serves a whole film solve. Each face is
+/// computed once for both of its nodes (the values are those of
+/// [`face_coefficients`]).
 ///
 /// # Errors
 /// [`KernelError::BufferTooSmall`] if `out` is short.
@@ -538,17 +610,28 @@ pub fn fill_face_cache<T: Real>(
     out: &mut [T],
 ) -> Result<(), KernelError> {
     let grid = problem.grid;
+    let (nt, nz) = (grid.n_theta(), grid.n_z());
     check_len("face cache", out, FACE_CACHE_PER_NODE * grid.len())?;
-    for i in 0..grid.n_theta() {
-        for j in 0..grid.n_z() {
-            let k = grid.index(i, j);
-            face_coefficients(
-                problem,
-                i,
-                j,
-                &mut out[k * FACE_CACHE_PER_NODE..(k + 1) * FACE_CACHE_PER_NODE],
-            );
+    let faces = FaceLaw::new(problem);
+    let slot = |k: usize, s: usize| k * FACE_CACHE_PER_NODE + s;
+    for i in 0..nt {
+        let next = grid.index(grid.next(i), 0);
+        for j in 0..nz {
+            let (k, nb) = (grid.index(i, j), next + j);
+            let (c, hf) = faces.circumferential(k, nb, j);
+            out[slot(k, 0)] = c;
+            out[slot(k, 1)] = faces.couette(k, nb, j, hf, T::one());
+            out[slot(nb, 2)] = c;
+            out[slot(nb, 3)] = faces.couette(nb, k, j, hf, -T::one());
+            if j + 1 < nz {
+                let c = faces.axial(k, k + 1);
+                out[slot(k, 5)] = c;
+                out[slot(k + 1, 4)] = c;
+            } else {
+                out[slot(k, 5)] = T::zero();
+            }
         }
+        out[slot(grid.index(i, 0), 4)] = T::zero();
     }
     Ok(())
 }
@@ -633,6 +716,105 @@ pub fn node_residual<T: Real>(
     res + s_new * theta_k - s_old
 }
 
+/// [`node_residual`] from the node's face coefficients `c` (the
+/// [`FACE_CACHE_PER_NODE`] of a face cache).
+#[inline]
+fn residual_from_faces<T: Real>(
+    problem: &FilmProblem<'_, T>,
+    p: &[T],
+    r: &[T],
+    (i, j): (usize, usize),
+    c: &[T],
+) -> T {
+    let k = problem.grid.index(i, j);
+    let theta_k = T::one() - r[k];
+    let mut res = T::zero();
+    faces_of(problem.grid, i, j, c, |f| {
+        let nb = f.neighbour;
+        res += f.outflow(p[k], p[nb], theta_k, T::one() - r[nb]);
+    });
+    let (s_new, s_old) = problem.storage(k, j);
+    res + s_new * theta_k - s_old
+}
+
+/// Axial rows a [`for_each_residual`] sweep without a face cache keeps the
+/// faces of (on the stack).
+const RESIDUAL_ROWS: usize = 32;
+
+/// Calls `f(k, R_k)` for every free node `k` of `problem` with the values
+/// of [`node_residual`]. Without a face cache each face is computed once
+/// for both of its nodes (the order of the nodes is then by blocks of
+/// [`RESIDUAL_ROWS`] axial rows, each block column by column); with one,
+/// the nodes come in flat order.
+pub fn for_each_residual<T: Real>(
+    problem: &FilmProblem<'_, T>,
+    p: &[T],
+    r: &[T],
+    mut f: impl FnMut(usize, T),
+) {
+    let grid = problem.grid;
+    let (nt, nz) = (grid.n_theta(), grid.n_z());
+    if problem.face_cache.is_some() {
+        for i in 0..nt {
+            for j in 0..nz {
+                let k = grid.index(i, j);
+                if problem.is_free(k) {
+                    f(k, node_residual(problem, p, r, i, j));
+                }
+            }
+        }
+        return;
+    }
+    let faces = FaceLaw::new(problem);
+    for j0 in (0..nz).step_by(RESIDUAL_ROWS) {
+        let rows = RESIDUAL_ROWS.min(nz - j0);
+        // The `i − 1` face of each node of the current column (conductance
+        // and Couette coefficient from the node), and the `i + 1` face of
+        // the last column (the first column's `i − 1` face, from the other side).
+        let mut prev = [(T::zero(), T::zero()); RESIDUAL_ROWS];
+        let mut wrap = [(T::zero(), T::zero()); RESIDUAL_ROWS];
+        for (jj, (pv, wr)) in prev.iter_mut().zip(&mut wrap).take(rows).enumerate() {
+            let j = j0 + jj;
+            let (first, last) = (grid.index(0, j), grid.index(nt - 1, j));
+            let (c, hf) = faces.circumferential(last, first, j);
+            *pv = (c, faces.couette(first, last, j, hf, -T::one()));
+            *wr = (c, faces.couette(last, first, j, hf, T::one()));
+        }
+        for i in 0..nt {
+            let next = grid.index(grid.next(i), 0);
+            let start = grid.index(i, j0);
+            let mut below = if j0 > 0 {
+                faces.axial(start, start - 1)
+            } else {
+                T::zero()
+            };
+            for jj in 0..rows {
+                let (j, k) = (j0 + jj, start + jj);
+                let (ahead, from_nb) = if i + 1 == nt {
+                    (wrap[jj], T::zero())
+                } else {
+                    let (c, hf) = faces.circumferential(k, next + j, j);
+                    (
+                        (c, faces.couette(k, next + j, j, hf, T::one())),
+                        faces.couette(next + j, k, j, hf, -T::one()),
+                    )
+                };
+                let above = if j + 1 < nz {
+                    faces.axial(k, k + 1)
+                } else {
+                    T::zero()
+                };
+                if problem.is_free(k) {
+                    let c = [ahead.0, ahead.1, prev[jj].0, prev[jj].1, below, above];
+                    f(k, residual_from_faces(problem, p, r, (i, j), &c));
+                }
+                prev[jj] = (ahead.0, from_nb);
+                below = above;
+            }
+        }
+    }
+}
+
 /// Writes the Dirichlet values (`P` fixed, `r = 0`) into the fields.
 pub fn apply_dirichlet<T: Real>(problem: &FilmProblem<'_, T>, p: &mut [T], r: &mut [T]) {
     let grid = problem.grid;
@@ -666,6 +848,35 @@ pub fn residual_norms<T: Real>(
     r: &[T],
     pair: PairFunction,
 ) -> ResidualNorms<T> {
+    norms_sweep(problem, p, r, pair, |_, _| {})
+}
+
+/// [`residual_norms`], also writing the residual `R_k` of every node into
+/// `residual` (0 at the fixed nodes), so that a Newton step can assemble
+/// its right-hand side from the sweep that measured the state.
+///
+/// # Panics
+/// If `residual` is shorter than the grid.
+pub fn residual_norms_into<T: Real>(
+    problem: &FilmProblem<'_, T>,
+    p: &[T],
+    r: &[T],
+    pair: PairFunction,
+    residual: &mut [T],
+) -> ResidualNorms<T> {
+    let residual = &mut residual[..problem.grid.len()];
+    norms_sweep(problem, p, r, pair, |k, v| residual[k] = v)
+}
+
+/// The sweep of [`residual_norms`], handing `store(k, R_k)` every node's
+/// residual (0 at the fixed nodes).
+fn norms_sweep<T: Real>(
+    problem: &FilmProblem<'_, T>,
+    p: &[T],
+    r: &[T],
+    pair: PairFunction,
+    mut store: impl FnMut(usize, T),
+) -> ResidualNorms<T> {
     let grid = problem.grid;
     let twelve: T = cst(12.0);
     let mut norms = ResidualNorms {
@@ -675,11 +886,14 @@ pub fn residual_norms<T: Real>(
     };
     for i in 0..grid.n_theta() {
         for j in 0..grid.n_z() {
-            if problem.condition(i, j) != NodeCondition::Free {
+            let k = grid.index(i, j);
+            if !problem.is_free(k) {
+                store(k, T::zero());
                 continue;
             }
-            let k = grid.index(i, j);
-            let m = node_residual(problem, p, r, i, j) / (twelve * grid.area(j));
+            let res = node_residual(problem, p, r, i, j);
+            store(k, res);
+            let m = res / (twelve * grid.area(j));
             let c = pair.value(p[k], r[k]);
             norms.mass = norms.mass.max(m.abs());
             norms.complementarity = norms.complementarity.max(c.abs());

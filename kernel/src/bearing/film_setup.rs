@@ -18,7 +18,7 @@ use crate::elastic::Elastic;
 use crate::error::{InputField, KernelError};
 use crate::film::{
     AverageFlow, FilmProblem, NODE_FREE, SolverSettings, TimeTerm, apply_dirichlet,
-    fill_conditions, fill_face_cache, node_residual,
+    fill_conditions, fill_face_cache, for_each_residual, node_residual,
 };
 use crate::gap::{BoreProfile, GapInputs, fill_gap};
 use crate::grid::Grid;
@@ -347,28 +347,23 @@ impl<'a, T: Real, A: AsperityModel<T>> FilmSetup<'a, T, A> {
         self.field.as_deref_mut()
     }
 
-    /// One residual sweep on gap `gap`: `out[k] = update(out[k], R_k)` at
-    /// the free nodes, 0 elsewhere.
-    pub(crate) fn sweep(
+    /// One residual sweep on gap `gap` (with its face cache, if given):
+    /// `out[k] = update(out[k], R_k)` at the free nodes, 0 elsewhere.
+    fn sweep(
         &self,
-        gap: &[T],
+        (gap, face_cache): (&[T], Option<&[T]>),
         p: &[T],
         r: &[T],
         out: &mut [T],
         update: impl Fn(T, T) -> T,
     ) {
-        let g = self.ctx.law.grid;
-        let problem = self.ctx.problem(gap, None);
-        for i in 0..g.n_theta() {
-            for j in 0..g.n_z() {
-                let k = g.index(i, j);
-                out[k] = if self.ctx.conditions[k] == NODE_FREE {
-                    update(out[k], node_residual(&problem, p, r, i, j))
-                } else {
-                    T::zero()
-                };
+        let problem = self.ctx.problem(gap, face_cache);
+        for (o, &c) in out.iter_mut().zip(self.ctx.conditions) {
+            if c != NODE_FREE {
+                *o = T::zero();
             }
         }
+        for_each_residual(&problem, p, r, |k, v| out[k] = update(out[k], v));
     }
 
     /// How far `|x|` may still grow before the film closes: `1 − |x|` for
@@ -387,7 +382,7 @@ impl<'a, T: Real, A: AsperityModel<T>> FilmSetup<'a, T, A> {
 
     /// The residual at the current border into `out`.
     pub(crate) fn sweep_own(&self, p: &[T], r: &[T], out: &mut [T]) {
-        self.sweep(self.gap, p, r, out, |_, v| v);
+        self.sweep((self.gap, Some(self.face_cache)), p, r, out, |_, v| v);
     }
 
     /// The residual of a node on the perturbed gap `self.work`
@@ -410,7 +405,7 @@ impl<'a, T: Real, A: AsperityModel<T>> FilmSetup<'a, T, A> {
     pub(crate) fn base_columns(&self, p: &[T], r: &[T], columns: &mut [T]) {
         let n = self.ctx.law.grid.len();
         let (first, rest) = columns.split_at_mut(n);
-        self.sweep(self.gap, p, r, first, |_, v| v);
+        self.sweep((self.gap, Some(self.face_cache)), p, r, first, |_, v| v);
         for column in rest.chunks_exact_mut(n) {
             column.copy_from_slice(first);
         }
@@ -419,7 +414,9 @@ impl<'a, T: Real, A: AsperityModel<T>> FilmSetup<'a, T, A> {
     /// The forward difference `(R(gap) − R) / δ` into `column` (which holds
     /// `R` at the current border) for the perturbed gap in `self.work`.
     pub(crate) fn difference_column(&self, p: &[T], r: &[T], inv_delta: T, column: &mut [T]) {
-        self.sweep(self.work, p, r, column, |old, v| (v - old) * inv_delta);
+        self.sweep((self.work, None), p, r, column, |old, v| {
+            (v - old) * inv_delta
+        });
     }
 
     /// Fills the perturbed gap `self.work` at position `x` with the
