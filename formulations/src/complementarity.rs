@@ -63,7 +63,15 @@
 //! the step a descent direction of `ψ` and the convergence superlinear
 //! (quadratic forcing). Measured on the default bearing, `ETA_MAX` = 0.1
 //! took 53/82/147 GMRES iterations at 96×24/192×48/384×96 for the same
-//! Newton counts as 10⁻² (65/115/171).
+//! Newton counts as 10⁻² (65/115/171). One exception: a min step without
+//! border whose start already satisfies every pair condition exactly
+//! (`Φ = 0`, a consistent active set) solves its system to `EXACT_SHARE`
+//! of the tolerance at once (`‖b − A u‖ ≤ ½ tol`): with the gap fixed that
+//! system is the mass balance itself, linear in `(P, r)`, so its solution
+//! is the film unless the set changes, and the Eisenstat–Walker sequence
+//! would only spread the same GMRES work over more Newton iterations (the
+//! nested start of a cold position solve, [`bigend_kernel::bearing::nested`]:
+//! 3 instead of 5 fine iterations at 96 × 24).
 //!
 //! **Load balance in the same Newton system** ([`bigend_kernel::coupled`]).
 //! For a prescribed load the journal position `x = e/c` joins the unknowns
@@ -205,6 +213,10 @@ const MIN_ITERATIONS: u32 = 12;
 /// solve of a Newton step; the forcing term is `min(ETA_MAX, ‖F‖)`.
 const ETA_MAX: f64 = 1e-1;
 
+/// Share of the tolerance a min step on a consistent active set solves its
+/// linear system to (module docs, "Inexact Newton").
+const EXACT_SHARE: f64 = 0.5;
+
 /// Per-node arrays, carved out of the caller's memory.
 struct Buffers<'s, T> {
     /// The reduced Jacobian.
@@ -293,12 +305,16 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
     }
 }
 
-/// A film problem with no border, for [`CavitationModel::solve`].
-struct Unbordered<'p, T>(FilmProblem<'p, T>);
+/// A film problem with no border, for [`CavitationModel::solve`] (and,
+/// warm, [`CavitationModel::solve_warm`]).
+struct Unbordered<'p, T> {
+    problem: FilmProblem<'p, T>,
+    warm: bool,
+}
 
 impl<T: Real> BorderedFilm<T> for Unbordered<'_, T> {
     fn problem(&self) -> FilmProblem<'_, T> {
-        self.0
+        self.problem
     }
     fn border(&self) -> [T; 2] {
         [T::zero(); 2]
@@ -307,7 +323,7 @@ impl<T: Real> BorderedFilm<T> for Unbordered<'_, T> {
         None
     }
     fn warm(&self) -> bool {
-        false
+        self.warm
     }
     fn set_border(&mut self, _x: [T; 2]) -> Result<(), KernelError> {
         Ok(())
@@ -488,7 +504,7 @@ fn assemble<T: Real>(
     }
 }
 
-impl<T: Real, L: LinearSolver<T>> CavitationModel<T> for Complementarity<L> {
+impl<T: Real, L: LinearSolver<T> + Clone> CavitationModel<T> for Complementarity<L> {
     const NAME: &'static str = "complementarity";
 
     fn memory(&self, grid: &Grid<T>) -> MemReq {
@@ -501,22 +517,18 @@ impl<T: Real, L: LinearSolver<T>> CavitationModel<T> for Complementarity<L> {
         fields: &mut FilmFields<'_, T>,
         memory: Memory<'_, T>,
     ) -> Result<FilmReport<T>, KernelError> {
-        match newton(
-            &self.linear,
-            self.pair,
-            &mut Unbordered(*problem),
-            false,
-            fields,
-            memory,
-        )? {
-            Newton::Converged(report) => Ok(report.film),
-            // Only a bordered line search stalls; kept total for the type.
-            Newton::Stalled { iterations, .. } => Err(KernelError::NotConverged {
-                solver: Solver::Film,
-                iterations,
-                residual: f64::NAN,
-            }),
-        }
+        self.solve_unbordered(problem, false, fields, memory)
+    }
+
+    /// Min steps first (with the Fischer–Burmeister restart), as on a warm
+    /// start of a bordered solve (module docs).
+    fn solve_warm(
+        &self,
+        problem: &FilmProblem<'_, T>,
+        fields: &mut FilmFields<'_, T>,
+        memory: Memory<'_, T>,
+    ) -> Result<FilmReport<T>, KernelError> {
+        self.solve_unbordered(problem, true, fields, memory)
     }
 
     fn coupled_memory(&self, grid: &Grid<T>) -> MemReq {
@@ -558,6 +570,35 @@ impl<T: Real, L: LinearSolver<T>> CavitationModel<T> for Complementarity<L> {
                 report.krylov_iterations += krylov_iterations;
                 Ok(report)
             }
+        }
+    }
+}
+
+impl<L> Complementarity<L> {
+    /// Newton on `problem` without border, from a start that is `warm`
+    /// ([`BorderedFilm::warm`]) or not.
+    fn solve_unbordered<T: Real>(
+        &self,
+        problem: &FilmProblem<'_, T>,
+        warm: bool,
+        fields: &mut FilmFields<'_, T>,
+        memory: Memory<'_, T>,
+    ) -> Result<FilmReport<T>, KernelError>
+    where
+        L: LinearSolver<T>,
+    {
+        let mut film = Unbordered {
+            problem: *problem,
+            warm,
+        };
+        match newton(&self.linear, self.pair, &mut film, false, fields, memory)? {
+            Newton::Converged(report) => Ok(report.film),
+            // Only a bordered line search stalls; kept total for the type.
+            Newton::Stalled { iterations, .. } => Err(KernelError::NotConverged {
+                solver: Solver::Film,
+                iterations,
+                residual: f64::NAN,
+            }),
         }
     }
 }
@@ -780,8 +821,18 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
             // norm ‖F‖ = √(2ψ); GMRES measures it relative to ‖b‖.
             let merit_norm = (now.psi + now.psi).sqrt();
             let b_norm = norm(&system_rhs[..dim]);
+            // Min steps on a consistent active set (every pair condition
+            // exact) with no border: the Newton system is the linear mass
+            // balance itself, whose solution is the film if the set holds, so
+            // it is solved to the tolerance at once (`EXACT_SHARE` of it in
+            // the merit's norm, which bounds the max-norm of the mass rows).
+            let target = if pair == PairFunction::Minimum && !bordered && now.comp == T::zero() {
+                (cst::<T>(EXACT_SHARE) * tol).min(cst::<T>(ETA_MAX).min(merit_norm) * merit_norm)
+            } else {
+                cst::<T>(ETA_MAX).min(merit_norm) * merit_norm
+            };
             let forcing = if b_norm > T::zero() {
-                cst::<T>(ETA_MAX).min(merit_norm) * merit_norm / b_norm
+                target / b_norm
             } else {
                 T::one()
             };

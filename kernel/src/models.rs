@@ -21,7 +21,11 @@ use crate::memory::{MemReq, Memory};
 use crate::scalar::Real;
 
 /// A cavitation formulation: solves the mass-conserving film problem.
-pub trait CavitationModel<T: Real> {
+///
+/// `Clone` because a cold steady solve clones its bearing onto a coarser
+/// grid ([`crate::bearing`]'s nested iteration); the models are small
+/// parameter sets.
+pub trait CavitationModel<T: Real>: Clone {
     /// Name as used in case files (`cavitation = "…"`).
     const NAME: &'static str;
 
@@ -45,6 +49,24 @@ pub trait CavitationModel<T: Real> {
         fields: &mut FilmFields<'_, T>,
         memory: Memory<'_, T>,
     ) -> Result<FilmReport<T>, KernelError>;
+
+    /// [`CavitationModel::solve`] from fields that are already close to the
+    /// solution: a coarser grid's solution interpolated onto this one (the
+    /// nested iteration of a cold steady solve, [`crate::bearing`]). The
+    /// default is [`CavitationModel::solve`]; a Newton model may then take
+    /// active-set steps first, as on a warm start of a bordered solve
+    /// ([`BorderedFilm::warm`]).
+    ///
+    /// # Errors
+    /// As [`CavitationModel::solve`].
+    fn solve_warm(
+        &self,
+        problem: &FilmProblem<'_, T>,
+        fields: &mut FilmFields<'_, T>,
+        memory: Memory<'_, T>,
+    ) -> Result<FilmReport<T>, KernelError> {
+        self.solve(problem, fields, memory)
+    }
 
     /// Memory [`CavitationModel::solve_coupled`] needs on `grid`.
     fn coupled_memory(&self, grid: &Grid<T>) -> MemReq
@@ -88,8 +110,9 @@ pub trait CavitationModel<T: Real> {
 ///   local, so the model returns its exact solution, and
 ///   [`AsperityModel::deformed_gap`] tells the film the deformed gap.
 ///
-/// The smooth-surface default is [`NoContact`].
-pub trait AsperityModel<T: Real> {
+/// The smooth-surface default is [`NoContact`]. `Clone` for the same reason
+/// as [`CavitationModel`].
+pub trait AsperityModel<T: Real>: Clone {
     /// Name as used in case files (`asperity = "…"`).
     const NAME: &'static str;
 

@@ -332,6 +332,7 @@ impl<'m, T: Real> Stepper<'m, T> {
             load,
             // From the second step on the fields are the last converged step's.
             warm: self.levels >= 2,
+            interpolated: false,
         };
         if inputs.elastic.compliance.modes()
             != self.modal.as_ref().map_or(0, |m| m.amplitudes().len())

@@ -4,6 +4,8 @@
 //! * [`solution`]: the film integrals engineers look at ([`SteadySolution`]).
 //! * `film_setup`: one solve's data on caller memory, and the journal
 //!   position as the border of a prescribed load ([`crate::coupled`]).
+//! * [`nested`]: the cold start of a steady solve from a coarser grid's
+//!   solution (nested iteration).
 //!
 //! A solve fills the gap (rigid gap, then the asperity model's contact
 //! pressure and deformed gap), builds the dimensionless [`crate::film::FilmProblem`] with
@@ -12,6 +14,7 @@
 //! Transient steps are the [`crate::stepper`]'s.
 
 pub(crate) mod film_setup;
+pub mod nested;
 mod partitioned;
 pub mod solution;
 
@@ -369,6 +372,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
             .coupled_memory(&self.grid)
             .and(setup_memory(n))
             .and(elastic.memory(n))
+            .either(self.nested_memory(elastic))
     }
 
     /// Solves the steady film for a prescribed journal displacement (m).
@@ -462,15 +466,33 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
         op.validate()?;
         let x = self.border_of(displacement);
         let supplies = self.supplies(op);
-        let request = FilmRequest {
+        let cold = FilmRequest {
             op,
             supplies: &supplies,
             time: TimeTerm::Steady,
             x,
             load,
             warm: false,
+            interpolated: false,
         };
-        self.solve_film(&request, elastic, None, state, memory)
+        // A cold start begins on a coarser grid ([`nested`]); should the
+        // fine solve fail from there, it is solved cold after all.
+        if let Some(start) = self.nested_start(op, x, load, elastic, state, memory)? {
+            let request = FilmRequest {
+                x: start,
+                interpolated: true,
+                ..cold
+            };
+            match self.solve_film(&request, elastic, None, state, memory) {
+                Ok(eq) => return Ok(eq),
+                Err(e @ KernelError::BufferTooSmall { .. }) => return Err(e),
+                Err(_) => {
+                    state.pressure.fill(T::zero());
+                    state.void_fraction.fill(T::zero());
+                }
+            }
+        }
+        self.solve_film(&cold, elastic, None, state, memory)
     }
 
     /// One film solve (steady or one transient step) of `request` with
@@ -513,6 +535,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
             x,
             load,
             warm,
+            interpolated,
         } = *request;
         let n = self.grid.len();
         let conditions = mem.take_flags(n)?;
@@ -523,7 +546,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
             face_cache: mem.take_reals(FACE_CACHE_PER_NODE * n)?,
             work: mem.take_reals(n)?,
             conditions,
-            warm,
+            warm: warm || interpolated,
             elastic: field,
         };
         let mut setup = self.film_setup(op, supplies, time, x, load, buffers)?;
@@ -532,6 +555,11 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
             void_fraction: &mut *state.void_fraction,
         };
         let balance = match load {
+            None if interpolated => CoupledReport::single(self.cavitation.solve_warm(
+                &setup.problem(),
+                &mut fields,
+                mem.reborrow(),
+            )?),
             None => CoupledReport::single(self.cavitation.solve(
                 &setup.problem(),
                 &mut fields,
@@ -608,7 +636,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
 /// One film solve's request: operating point, supplies (dimensionless),
 /// time term, border start `x = e/c`, prescribed load (N; `None`: the
 /// position `x` is prescribed) and whether the fields are the last step's
-/// converged film.
+/// converged film (or an interpolated coarser solution).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct FilmRequest<'a, T> {
     pub(crate) op: &'a OperatingPoint<T>,
@@ -617,6 +645,10 @@ pub(crate) struct FilmRequest<'a, T> {
     pub(crate) x: [T; 2],
     pub(crate) load: Option<[T; 2]>,
     pub(crate) warm: bool,
+    /// The fields are a coarser grid's solution interpolated onto this one
+    /// (the nested iteration of a cold steady solve, [`nested`]): solved as
+    /// a warm start ([`CavitationModel::solve_warm`]).
+    pub(crate) interpolated: bool,
 }
 
 /// Memory of a film setup on `n` nodes besides the cavitation model's: face
