@@ -116,8 +116,8 @@ use bigend_kernel::coupled::{BorderedFilm, CoupledReport, solve_outer, solve2, w
 use bigend_kernel::error::{InputField, KernelError, Solver};
 pub use bigend_kernel::film::PairFunction;
 use bigend_kernel::film::{
-    FilmFields, FilmProblem, FilmReport, LoadBalance, apply_dirichlet, for_each_face,
-    node_residual, prepare_fields, residual_norms,
+    FACE_CACHE_PER_NODE, FilmFields, FilmProblem, FilmReport, LoadBalance, NODE_FREE,
+    apply_dirichlet, face_coefficients, prepare_fields, residual_norms,
 };
 use bigend_kernel::grid::Grid;
 use bigend_kernel::krylov::{dot, gmres, gmres_memory, norm};
@@ -399,8 +399,22 @@ fn fill_row_weights<T: Real>(problem: &FilmProblem<'_, T>, weight: &mut [T]) {
     }
 }
 
+/// Whether node `k` = `(i, j)` of `problem` is free (from the node mask
+/// when it is set).
+#[inline]
+fn is_free<T: Real>(problem: &FilmProblem<'_, T>, k: usize, i: usize, j: usize) -> bool {
+    match problem.conditions {
+        Some(mask) => mask[k] == NODE_FREE,
+        None => problem.condition(i, j) == NodeCondition::Free,
+    }
+}
+
 /// Assembles the reduced Newton system `A u = b` at `(p, r)` into `buf`,
 /// with the pair conditions written by `pair`.
+///
+/// One pass over each free node's four faces (read from the face cache)
+/// gives both its residual `R_k` and its Jacobian row, in the order of
+/// `bigend_kernel::film::node_residual` (the same sums, term by term).
 fn assemble<T: Real>(
     problem: &FilmProblem<'_, T>,
     p: &[T],
@@ -410,19 +424,11 @@ fn assemble<T: Real>(
 ) {
     let grid = problem.grid;
     let (nt, nz) = (grid.n_theta(), grid.n_z());
-    for a in [
-        &mut *buf.z_next,
-        &mut *buf.z_prev,
-        &mut *buf.theta_next,
-        &mut *buf.theta_prev,
-    ] {
-        a.fill(T::zero());
-    }
     // Elimination coefficients of every node first (a row needs its neighbours').
     for i in 0..nt {
         for j in 0..nz {
             let k = grid.index(i, j);
-            if problem.condition(i, j) != NodeCondition::Free {
+            if !is_free(problem, k, i, j) {
                 buf.offset[k] = T::zero();
                 buf.slope[k] = T::zero();
                 buf.primary_is_void[k] = 0;
@@ -446,20 +452,58 @@ fn assemble<T: Real>(
             }
         }
     }
+    let mut local = [T::zero(); FACE_CACHE_PER_NODE];
     for i in 0..nt {
+        let (next, prev) = (grid.index(grid.next(i), 0), grid.index(grid.prev(i), 0));
         for j in 0..nz {
             let k = grid.index(i, j);
-            if problem.condition(i, j) != NodeCondition::Free {
+            buf.theta_next[k] = T::zero();
+            buf.theta_prev[k] = T::zero();
+            buf.z_next[k] = T::zero();
+            buf.z_prev[k] = T::zero();
+            // Free nodes have exactly one primary flag set (above).
+            if buf.primary_is_void[k] | buf.elliptic[k] == 0 {
                 buf.centre[k] = T::one();
                 buf.rhs[k] = T::zero();
                 continue;
             }
-            let mut rhs = -node_residual(problem, p, r, i, j);
+            let c: &[T] = match problem.face_cache {
+                Some(cache) => &cache[k * FACE_CACHE_PER_NODE..(k + 1) * FACE_CACHE_PER_NODE],
+                None => {
+                    face_coefficients(problem, i, j, &mut local);
+                    &local
+                }
+            };
+            let theta_k = T::one() - r[k];
+            let (offset, slope, void_primary) = (&*buf.offset, &*buf.slope, &*buf.primary_is_void);
+            let elliptic = &*buf.elliptic;
+            // Faces: (neighbour, conductance, Couette outflow), as in `for_each_face`.
+            let faces = [
+                (next + j, c[0], c[1], true),
+                (prev + j, c[2], c[3], true),
+                (k.wrapping_sub(1), c[4], T::zero(), j > 0),
+                (k + 1, c[5], T::zero(), j + 1 < nz),
+            ];
+            let mut res = T::zero();
+            for &(m, cf, qf, _) in &faces[..2] {
+                let up = if qf > T::zero() {
+                    theta_k
+                } else {
+                    T::one() - r[m]
+                };
+                res += cf * (p[k] - p[m]) + qf * up;
+            }
+            for &(m, cf, _, present) in &faces[2..] {
+                if present {
+                    res += cf * (p[k] - p[m]) + T::zero() * (T::one() - r[m]);
+                }
+            }
+            let (s_new, s_old) = problem.storage(k, j);
+            let mut rhs = -(res + s_new * theta_k - s_old);
             // Raw Jacobian entries of the mass row: self, then each face.
             let mut jp_self = T::zero();
             // ∂R/∂r_k of the storage term s_new θ_k − s_old.
-            let mut jr_self = -problem.storage(k, j).0;
-            let (offset, slope, void_primary) = (&*buf.offset, &*buf.slope, &*buf.primary_is_void);
+            let mut jr_self = -s_new;
             // Coefficient of node m's primary unknown given raw ∂R/∂P_m, ∂R/∂r_m; constants go to rhs.
             let fold = |jp: T, jr: T, m: usize, rhs: &mut T| -> T {
                 if void_primary[m] != 0 {
@@ -470,34 +514,26 @@ fn assemble<T: Real>(
                     jp + jr * slope[m]
                 }
             };
-            let next = grid.index(grid.next(i), j);
-            let prev = grid.index(grid.prev(i), j);
-            for_each_face(problem, i, j, |f| {
-                jp_self += f.conductance;
-                if f.node_is_upwind() {
-                    jr_self -= f.couette;
+            let mut coefs = [T::zero(); 4];
+            for (slot, &(m, cf, qf, present)) in faces.iter().enumerate() {
+                if !present {
+                    continue;
                 }
-                let m = f.neighbour;
-                let (mi, mj) = (m / nz, m % nz);
-                if problem.condition(mi, mj) != NodeCondition::Free {
-                    return;
+                jp_self += cf;
+                let upwind = qf > T::zero();
+                if upwind {
+                    jr_self -= qf;
                 }
-                let jr_nb = if f.node_is_upwind() {
-                    T::zero()
-                } else {
-                    -f.couette
-                };
-                let coef = fold(-f.conductance, jr_nb, m, &mut rhs);
-                if m == next {
-                    buf.theta_next[k] += coef;
-                } else if m == prev {
-                    buf.theta_prev[k] += coef;
-                } else if mj > j {
-                    buf.z_next[k] += coef;
-                } else {
-                    buf.z_prev[k] += coef;
+                if void_primary[m] | elliptic[m] == 0 {
+                    continue;
                 }
-            });
+                let jr_nb = if upwind { T::zero() } else { -qf };
+                coefs[slot] = fold(-cf, jr_nb, m, &mut rhs);
+            }
+            buf.theta_next[k] = coefs[0];
+            buf.theta_prev[k] = coefs[1];
+            buf.z_prev[k] = coefs[2];
+            buf.z_next[k] = coefs[3];
             buf.centre[k] = fold(jp_self, jr_self, k, &mut rhs);
             buf.rhs[k] = rhs;
         }

@@ -1167,6 +1167,10 @@ fn nested_start<T: Real>(
 
 impl<T: Real> CavitationModel<T> for PTheta {
     const NAME: &'static str = "p-theta";
+    // A cold solve builds its own coarser films (module docs): the bearing's
+    // nested start would only repeat that at a prescribed position (3 more
+    // fine sweeps at 96 × 24, +4 % instructions).
+    const NESTED_POSITION_START: bool = false;
 
     fn memory(&self, grid: &Grid<T>) -> MemReq {
         let (nt, nz) = (grid.n_theta(), grid.n_z());

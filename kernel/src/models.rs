@@ -29,6 +29,13 @@ pub trait CavitationModel<T: Real>: Clone {
     /// Name as used in case files (`cavitation = "…"`).
     const NAME: &'static str;
 
+    /// Whether a cold steady solve at a prescribed position starts from a
+    /// coarser grid's solution ([`crate::bearing::nested`]). A model that
+    /// builds its own coarse start of the film (p-θ) says no; a prescribed
+    /// load starts on the coarser grid regardless, which finds the position
+    /// there.
+    const NESTED_POSITION_START: bool = true;
+
     /// Memory [`CavitationModel::solve`] needs on `grid`.
     fn memory(&self, grid: &Grid<T>) -> MemReq;
 

@@ -45,9 +45,11 @@
 //! fails, or the fine solve from its interpolant does, the fine grid is
 //! solved cold from the zero guess, as without nesting.
 //!
-//! The reports count the fine grid's iterations only; the coarse solves
-//! cost about a third of a fine solve's work between them (measured in
-//! `docs/performance.md`).
+//! A model that builds its own coarse start of the film
+//! ([`crate::models::CavitationModel::NESTED_POSITION_START`]: p-θ) skips
+//! the nested start at a prescribed position. The reports count the fine
+//! grid's iterations only; the coarse solves cost a fifth to a quarter of
+//! the whole (instruction counts in `docs/performance.md`).
 
 use super::{Bearing, FilmState, OperatingPoint};
 use crate::elastic::{Compliance, Elastic};
@@ -154,6 +156,8 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
     /// unless the bore is rigid): the coarse fields and the coarse solve's
     /// memory, recursively. It is released before the fine solve.
     pub(super) fn nested_memory(&self, elastic: &Elastic<'_, T>) -> MemReq {
+        // (Also for a model without a nested start at a prescribed position:
+        // the memory serves both kinds of solve.)
         if !elastic.compliance.is_rigid() {
             return MemReq::default();
         }
@@ -180,8 +184,8 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
     /// start border `x = e/c` of the fine solve (the coarse equilibrium for
     /// a prescribed `load`, `x` otherwise), or `None` (and `state`
     /// untouched) where there is no nested start: an elastic bore, a guess
-    /// that is not the zero one, the coarsest grid, or a coarse solve that
-    /// failed.
+    /// that is not the zero one, the coarsest grid, a model without one at
+    /// a prescribed position, or a coarse solve that failed.
     ///
     /// # Errors
     /// Short state or memory, and bad elastic inputs: the errors the fine
@@ -200,7 +204,12 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
         memory.check(self.memory_with(elastic))?;
         let n = self.grid.len();
         let zero = |v: &[T]| v[..n].iter().all(|p| *p == T::zero());
-        if !elastic.compliance.is_rigid() || !zero(state.pressure) || !zero(state.void_fraction) {
+        let wanted = load.is_some() || C::NESTED_POSITION_START;
+        if !wanted
+            || !elastic.compliance.is_rigid()
+            || !zero(state.pressure)
+            || !zero(state.void_fraction)
+        {
             return Ok(None);
         }
         let Some(coarse) = self.coarse() else {
