@@ -16,6 +16,7 @@ mod friction;
 mod inverse;
 mod linear_solvers;
 mod mass_balance;
+mod nested;
 mod no_alloc;
 mod ocvirk;
 mod oscillating_squeeze;
