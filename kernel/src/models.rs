@@ -21,9 +21,20 @@ use crate::memory::{MemReq, Memory};
 use crate::scalar::Real;
 
 /// A cavitation formulation: solves the mass-conserving film problem.
-pub trait CavitationModel<T: Real> {
+///
+/// `Clone` because a cold steady solve clones its bearing onto a coarser
+/// grid ([`crate::bearing`]'s nested iteration); the models are small
+/// parameter sets.
+pub trait CavitationModel<T: Real>: Clone {
     /// Name as used in case files (`cavitation = "…"`).
     const NAME: &'static str;
+
+    /// Whether a cold steady solve at a prescribed position starts from a
+    /// coarser grid's solution ([`crate::bearing::nested`]). A model that
+    /// builds its own coarse start of the film (p-θ) says no; a prescribed
+    /// load starts on the coarser grid regardless, which finds the position
+    /// there.
+    const NESTED_POSITION_START: bool = true;
 
     /// Memory [`CavitationModel::solve`] needs on `grid`.
     fn memory(&self, grid: &Grid<T>) -> MemReq;
@@ -45,6 +56,24 @@ pub trait CavitationModel<T: Real> {
         fields: &mut FilmFields<'_, T>,
         memory: Memory<'_, T>,
     ) -> Result<FilmReport<T>, KernelError>;
+
+    /// [`CavitationModel::solve`] from fields that are already close to the
+    /// solution: a coarser grid's solution interpolated onto this one (the
+    /// nested iteration of a cold steady solve, [`crate::bearing`]). The
+    /// default is [`CavitationModel::solve`]; a Newton model may then take
+    /// active-set steps first, as on a warm start of a bordered solve
+    /// ([`BorderedFilm::warm`]).
+    ///
+    /// # Errors
+    /// As [`CavitationModel::solve`].
+    fn solve_warm(
+        &self,
+        problem: &FilmProblem<'_, T>,
+        fields: &mut FilmFields<'_, T>,
+        memory: Memory<'_, T>,
+    ) -> Result<FilmReport<T>, KernelError> {
+        self.solve(problem, fields, memory)
+    }
 
     /// Whether [`CavitationModel::solve_coupled`] solves borders wider than
     /// the journal position (the modal amplitudes of an elastic bore in the
@@ -96,8 +125,9 @@ pub trait CavitationModel<T: Real> {
 ///   local, so the model returns its exact solution, and
 ///   [`AsperityModel::deformed_gap`] tells the film the deformed gap.
 ///
-/// The smooth-surface default is [`NoContact`].
-pub trait AsperityModel<T: Real> {
+/// The smooth-surface default is [`NoContact`]. `Clone` for the same reason
+/// as [`CavitationModel`].
+pub trait AsperityModel<T: Real>: Clone {
     /// Name as used in case files (`asperity = "…"`).
     const NAME: &'static str;
 
