@@ -380,11 +380,6 @@ impl<'a, T: Real, A: AsperityModel<T>> FilmSetup<'a, T, A> {
         }
     }
 
-    /// The residual at the current border into `out`.
-    pub(crate) fn sweep_own(&self, p: &[T], r: &[T], out: &mut [T]) {
-        self.sweep((self.gap, Some(self.face_cache)), p, r, out, |_, v| v);
-    }
-
     /// The residual of a node on the perturbed gap `self.work`
     /// ([`FilmSetup::fill_raised`]): 0 at fixed nodes.
     pub(crate) fn work_residual<'s>(&'s self, p: &'s [T], r: &'s [T]) -> impl Fn(usize) -> T + 's {
@@ -399,15 +394,12 @@ impl<'a, T: Real, A: AsperityModel<T>> FilmSetup<'a, T, A> {
         }
     }
 
-    /// The base sweep of forward-difference columns: `R` at the current
-    /// border (the setup's own gap, filled there by `set_border`) into every
-    /// column of `columns` (`n` each).
-    pub(crate) fn base_columns(&self, p: &[T], r: &[T], columns: &mut [T]) {
-        let n = self.ctx.law.grid.len();
-        let (first, rest) = columns.split_at_mut(n);
-        self.sweep((self.gap, Some(self.face_cache)), p, r, first, |_, v| v);
-        for column in rest.chunks_exact_mut(n) {
-            column.copy_from_slice(first);
+    /// The base of forward-difference columns: the residual `residual` at
+    /// the current border into every column of `columns` (`n` each).
+    pub(crate) fn base_columns(residual: &[T], columns: &mut [T]) {
+        let n = residual.len();
+        for column in columns.chunks_exact_mut(n) {
+            column.copy_from_slice(residual);
         }
     }
 
@@ -558,11 +550,12 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
         &mut self,
         p: &[T],
         r: &[T],
+        residual: &[T],
         columns: &mut [T],
         e: &mut [T],
     ) -> Result<(), KernelError> {
         let n = self.ctx.law.grid.len();
-        self.base_columns(p, r, &mut columns[..2 * n]);
+        Self::base_columns(&residual[..n], &mut columns[..2 * n]);
         let delta: T = border_fd_step();
         let inv_delta = T::one() / delta;
         let base = self.asperity_force;

@@ -149,8 +149,6 @@ pub(crate) struct ModalSetup<'a, T, A> {
 #[derive(Debug)]
 pub(crate) struct JacobianScratch<'a, T> {
     jacobian: GapJacobian<'a, T>,
-    /// The residual at the border.
-    base: &'a mut [T],
     /// The gap change of one border unknown per node (m).
     direction: &'a mut [T],
     /// `∂p_asp,k/∂h_k`, Pa/m.
@@ -183,7 +181,6 @@ impl<'a, T: Real> JacobianScratch<'a, T> {
         }
         Ok(Self {
             jacobian: GapJacobian::new(grid, memory)?,
-            base: memory.take_reals(n)?,
             direction: memory.take_reals(n)?,
             contact_slope: memory.take_reals(n)?,
             trig,
@@ -194,7 +191,7 @@ impl<'a, T: Real> JacobianScratch<'a, T> {
 /// Memory of a [`ModalSetup`]'s own scratch on `grid`.
 fn scratch_memory<T: Real>(grid: &Grid<T>) -> MemReq {
     let n = grid.len();
-    GapJacobian::<T>::memory(n).and(MemReq::reals(3 * n + 2 * grid.n_theta()))
+    GapJacobian::<T>::memory(n).and(MemReq::reals(2 * n + 2 * grid.n_theta()))
 }
 
 impl<'a, T: Real, A: AsperityModel<T>> ModalSetup<'a, T, A> {
@@ -313,6 +310,7 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
         &mut self,
         p: &[T],
         r: &[T],
+        residual: &[T],
         columns: &mut [T],
         e: &mut [T],
     ) -> Result<(), KernelError> {
@@ -325,7 +323,6 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
         let delta = border_fd_step::<T>() * self.modes.clearance;
         let inv_delta = T::one() / delta;
         let s = &mut self.scratch;
-        self.film.sweep_own(p, r, s.base);
         for colour in 0..s.jacobian.colours() {
             let jacobian = &s.jacobian;
             self.film.fill_raised(
@@ -335,7 +332,7 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
             );
             let perturbed = self.film.work_residual(p, r);
             s.jacobian
-                .take_colour(&grid, colour, s.base, perturbed, inv_delta);
+                .take_colour(&grid, colour, residual, perturbed, inv_delta);
             let contact = self.film.asperity_pressure();
             for (k, slope) in s.contact_slope.iter_mut().enumerate() {
                 if s.jacobian.has_colour(k, colour) {
