@@ -380,6 +380,11 @@ impl<'a, T: Real, A: AsperityModel<T>> FilmSetup<'a, T, A> {
         }
     }
 
+    /// The residual on the perturbed gap `self.work` ([`FilmSetup::fill_raised`]) into `out`.
+    pub(crate) fn sweep_work(&self, p: &[T], r: &[T], out: &mut [T]) {
+        self.sweep((self.work, None), p, r, out, |_, v| v);
+    }
+
     /// The residual of a node on the perturbed gap `self.work`
     /// ([`FilmSetup::fill_raised`]): 0 at fixed nodes.
     pub(crate) fn work_residual<'s>(&'s self, p: &'s [T], r: &'s [T]) -> impl Fn(usize) -> T + 's {

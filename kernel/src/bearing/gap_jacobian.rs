@@ -30,6 +30,10 @@ use crate::scalar::Real;
 /// The stencil slots of a node: itself, `θ + 1`, `θ − 1`, `z + 1`, `z − 1`.
 pub(crate) const SLOTS: usize = 5;
 
+/// Most colours of the greedy colouring: at most 12 other nodes lie within
+/// grid distance 2 of a node.
+const MAX_COLOURS: usize = 13;
+
 /// No node (an axial neighbour past the edge).
 const NONE: usize = usize::MAX;
 
@@ -56,6 +60,8 @@ pub(crate) struct GapJacobian<'a, T> {
     colours: &'a mut [u8],
     /// Number of colours.
     count: u8,
+    /// Nodes per colour.
+    sizes: [usize; MAX_COLOURS],
     /// `D[k, s]` at `k SLOTS + s`, per metre of gap.
     entries: &'a mut [T],
 }
@@ -78,6 +84,7 @@ impl<'a, T: Real> GapJacobian<'a, T> {
         entries.fill(T::zero());
         colours.fill(u8::MAX);
         let mut count = 0u8;
+        let mut sizes = [0; MAX_COLOURS];
         for i in 0..grid.n_theta() {
             for j in 0..grid.n_z() {
                 // Colours used within distance 2: the neighbours' neighbours.
@@ -101,12 +108,14 @@ impl<'a, T: Real> GapJacobian<'a, T> {
                     (!used).trailing_zeros() as u8
                 };
                 colours[grid.index(i, j)] = colour;
+                sizes[usize::from(colour)] += 1;
                 count = count.max(colour + 1);
             }
         }
         Ok(Self {
             colours,
             count,
+            sizes,
             entries,
         })
     }
@@ -114,6 +123,14 @@ impl<'a, T: Real> GapJacobian<'a, T> {
     /// The number of colours (residual sweeps per evaluation).
     pub(crate) fn colours(&self) -> u8 {
         self.count
+    }
+
+    /// Whether colour `colour` is so rare (a θ seam's) that the rows next
+    /// to it, at most five per node, are fewer than half the grid: then
+    /// they are cheaper evaluated one by one than by a whole sweep.
+    pub(crate) fn is_sparse(&self, colour: u8) -> bool {
+        let n = self.colours.len();
+        10 * self.sizes[usize::from(colour)] < n
     }
 
     /// Whether node `k` has colour `colour`.

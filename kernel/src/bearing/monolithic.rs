@@ -149,7 +149,8 @@ pub(crate) struct ModalSetup<'a, T, A> {
 #[derive(Debug)]
 pub(crate) struct JacobianScratch<'a, T> {
     jacobian: GapJacobian<'a, T>,
-    /// The gap change of one border unknown per node (m).
+    /// The residual of a coloured perturbation, then the gap change of one
+    /// border unknown per node (m).
     direction: &'a mut [T],
     /// `∂p_asp,k/∂h_k`, Pa/m.
     contact_slope: &'a mut [T],
@@ -330,9 +331,17 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
                 delta,
                 self.perturbed_contact,
             );
-            let perturbed = self.film.work_residual(p, r);
-            s.jacobian
-                .take_colour(&grid, colour, residual, perturbed, inv_delta);
+            if s.jacobian.is_sparse(colour) {
+                let perturbed = self.film.work_residual(p, r);
+                s.jacobian
+                    .take_colour(&grid, colour, residual, perturbed, inv_delta);
+            } else {
+                // Every row: one sweep, each face computed once.
+                self.film.sweep_work(p, r, s.direction);
+                let swept = &*s.direction;
+                s.jacobian
+                    .take_colour(&grid, colour, residual, |k| swept[k], inv_delta);
+            }
             let contact = self.film.asperity_pressure();
             for (k, slope) in s.contact_slope.iter_mut().enumerate() {
                 if s.jacobian.has_colour(k, colour) {
