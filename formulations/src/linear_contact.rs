@@ -20,9 +20,20 @@
 //! satisfied exactly, not to a tolerance. The film sees the deformed gap `g`.
 //! Without a compliance (`k_c → ∞`) the rigid problem is ill-posed — the
 //! contact force would concentrate on the few touching nodes with an
-//! undetermined split — so `k_c` must be finite. When film-pressure
-//! compliance arrives (elastic deformation), the pair couples to the film
-//! and moves into the Newton system.
+//! undetermined split — so `k_c` must be finite.
+//!
+//! **With an elastic bore** (`bigend_kernel::elastic`) the gap `h` above is
+//! the deformed one, `h_rigid + C (p + p_asp)`, and the layer `k_c` acts in
+//! series with the compliance `C`: the pair holds on the coupled gap. With
+//! a modal compliance under complementarity the contact pressure and its
+//! slope `∂p_asp/∂h = −k_c` sit in the film's Newton system (the modal
+//! border, `solver.elastic_coupling = "monolithic"`); otherwise the
+//! partitioned iteration converges the same pair. The layer is kept on
+//! purpose: without it (`k_c → ∞`) a modal (rank-`m`) `C` leaves the pair
+//! ill-posed, since every touching node adds a constraint `h_k = h_c` on
+//! only `m + 2` unknowns, so the contact pressures are not unique. Where
+//! `C` already contains the surface layer (an FE import with contact
+//! elements), choose `k_c` large so that it is not counted twice.
 
 use bigend_kernel::models::AsperityModel;
 use bigend_kernel::{InputField, KernelError, Real};

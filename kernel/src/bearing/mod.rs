@@ -36,7 +36,7 @@ use crate::memory::{MemReq, Memory};
 use crate::models::{AsperityModel, CavitationModel, NoContact};
 use crate::scalar::{Real, cst};
 use crate::supply::{Supplies, SupplyRegion, SupplyShape, push_supply};
-use film_setup::{SetupBuffers, elastic_field};
+use film_setup::{FilmSetup, SetupBuffers, elastic_field};
 use monolithic::monolithic_memory;
 
 /// Result of the prescribed-load problem.
@@ -589,6 +589,21 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
                 .cavitation
                 .solve_coupled(&mut setup, &mut fields, mem.reborrow())?,
         };
+        self.equilibrium(op, &setup, &fields, balance)
+    }
+
+    /// The solution of a converged film solve of `setup` with fields
+    /// `fields` and report `balance`.
+    ///
+    /// # Errors
+    /// [`KernelError::NotFinite`] for a non-finite film integral.
+    pub(crate) fn equilibrium(
+        &self,
+        op: &OperatingPoint<T>,
+        setup: &FilmSetup<'_, T, A>,
+        fields: &FilmFields<'_, T>,
+        balance: CoupledReport<T>,
+    ) -> Result<Equilibrium<T>, KernelError> {
         let solution = self.integrate(
             op,
             self.displacement_of(setup.position()),

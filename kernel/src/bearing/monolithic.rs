@@ -513,23 +513,11 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
         {
             *a = *b / *w;
         }
-        let film = setup.film();
-        let solution = self.integrate(
-            op,
-            self.displacement_of(film.position()),
-            &film.problem(),
-            fields.pressure,
-            fields.void_fraction,
-            film.asperity_pressure(),
-            balance.film,
-        );
+        let equilibrium = self.equilibrium(op, setup.film(), &fields, balance);
         elastic
             .compliance
             .modal_field(modal.amplitudes, &mut state.deflection[..n]);
-        if let Some(quantity) = solution.non_finite() {
-            return Err(KernelError::NotFinite { quantity });
-        }
-        Ok(Equilibrium { solution, balance })
+        equilibrium
     }
 }
 
