@@ -267,6 +267,11 @@ struct BorderBuffers<'s, T> {
     start: &'s mut [T],
 }
 
+/// Nodes per block of the Schur complement's products
+/// ([`BorderBuffers::update_schur`]): 128 doubles of each of 33 columns
+/// and a row (34 kB) fit a 64 kB first-level cache.
+const SCHUR_BLOCK: usize = 128;
+
 /// Memory of the border buffers of `len` unknowns on `n` nodes.
 const fn border_memory(n: usize, len: usize) -> MemReq {
     MemReq::reals(3 * n * len + 3 * len * len + 4 * len).and(MemReq::indices(len))
@@ -337,6 +342,34 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
             trial: mem.take_reals(len)?,
             start: mem.take_reals(len)?,
         })
+    }
+
+    /// `kept = E − G X` on the entries that are not `stale`: every entry,
+    /// or with kept columns (`stale`) those of the position's rows and
+    /// columns only (module docs). In blocks of [`SCHUR_BLOCK`] nodes, so
+    /// that the rows and columns of a block stay in cache across its
+    /// `len²` products, instead of one pass over every column per row.
+    fn update_schur(&mut self, stale: bool) {
+        let len = self.len;
+        let n = self.rows.len() / len;
+        let fresh = |q: usize, c: usize| !(stale && q >= 2 && c >= 2);
+        for q in 0..len {
+            for c in (0..len).filter(|c| fresh(q, *c)) {
+                self.kept[q * len + c] = self.e[q * len + c];
+            }
+        }
+        let mut start = 0;
+        while start < n {
+            let end = (start + SCHUR_BLOCK).min(n);
+            for q in 0..len {
+                let row = &self.rows[q * n + start..q * n + end];
+                for c in (0..len).filter(|c| fresh(q, *c)) {
+                    let x = &self.solved[c * n + start..c * n + end];
+                    self.kept[q * len + c] -= dot_lanes(row, x);
+                }
+            }
+            start = end;
+        }
     }
 
     /// Row `q` of `G`.
@@ -732,7 +765,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
     let mut buf = Buffers::carve(n, &mut mem)?;
     fill_row_weights(&border.problem(), buf.weight);
     let mut lu = linear.factors(&grid, &mut mem)?;
-    let bb = BorderBuffers::carve(n, len, &mut mem)?;
+    let mut bb = BorderBuffers::carve(n, len, &mut mem)?;
     let system_rhs = mem.take_reals(n + len)?;
     let step = mem.take_reals(n + len)?;
     // The start, for the restart with Fischer–Burmeister when min steps
@@ -860,8 +893,9 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                     }
                     Err(e) => attempt!('iterate, Err(e)),
                 }
-                // Border rows through the elimination: δP_k = a_k + b_k u_k.
-                border.residual(p, bb.residual);
+                // Border rows through the elimination: δP_k = a_k + b_k u_k;
+                // `bb.residual` is the border's residual of the accepted
+                // state, from its merit.
                 border.load_rows(bb.rows);
                 let rhs = &mut system_rhs[n..];
                 for (q, rhs) in rhs.iter_mut().enumerate() {
@@ -932,15 +966,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                     wide_solved = true;
                     // With kept columns, the Schur block between the wide
                     // unknowns is kept too: it is a preconditioner's then.
-                    for q in 0..len {
-                        for c in 0..len {
-                            let entry = q * len + c;
-                            if !(stale && q >= 2 && c >= 2) {
-                                let x = &bb.solved[c * n..(c + 1) * n];
-                                bb.kept[entry] = bb.e[entry] - dot_lanes(bb.row(q), x);
-                            }
-                        }
-                    }
+                    bb.update_schur(stale);
                     bb.schur.copy_from_slice(bb.kept);
                     attempt!(
                         'iterate,

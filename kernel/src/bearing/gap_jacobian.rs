@@ -62,7 +62,8 @@ pub(crate) struct GapJacobian<'a, T> {
     count: u8,
     /// Nodes per colour.
     sizes: [usize; MAX_COLOURS],
-    /// `D[k, s]` at `k SLOTS + s`, per metre of gap.
+    /// `D[k, s]` at `s N + k` (slot-major, so that [`GapJacobian::apply`]
+    /// runs along contiguous slices), per metre of gap.
     entries: &'a mut [T],
 }
 
@@ -168,9 +169,10 @@ impl<'a, T: Real> GapJacobian<'a, T> {
                     (if j > 0 { i * nz + j - 1 } else { NONE }, 3),
                     (if j + 1 < nz { i * nz + j + 1 } else { NONE }, 4),
                 ];
+                let n = base.len();
                 for (k, slot) in rows {
                     if k != NONE {
-                        self.entries[k * SLOTS + slot] = (perturbed(k) - base[k]) * inv_delta;
+                        self.entries[slot * n + k] = (perturbed(k) - base[k]) * inv_delta;
                     }
                 }
             }
@@ -181,19 +183,38 @@ impl<'a, T: Real> GapJacobian<'a, T> {
     /// that moves the gap by `dh[k]` (m) at node `k`.
     pub(crate) fn apply(&self, grid: &Grid<T>, dh: &[T], out: &mut [T]) {
         let nz = grid.n_z();
+        let n = out.len();
+        let slot = |s: usize| &self.entries[s * n..(s + 1) * n];
+        let (own, next, prev, up, down) = (slot(0), slot(1), slot(2), slot(3), slot(4));
         for i in 0..grid.n_theta() {
-            let (next, prev) = (grid.next(i) * nz, grid.prev(i) * nz);
-            for j in 0..nz {
-                let k = i * nz + j;
-                let d = &self.entries[k * SLOTS..(k + 1) * SLOTS];
-                let mut v = d[0] * dh[k] + d[1] * dh[next + j] + d[2] * dh[prev + j];
-                if j + 1 < nz {
-                    v += d[3] * dh[k + 1];
-                }
-                if j > 0 {
-                    v += d[4] * dh[k - 1];
-                }
-                out[k] = v;
+            let column = i * nz..(i + 1) * nz;
+            let (at_next, at_prev) = (grid.next(i) * nz, grid.prev(i) * nz);
+            let o = &mut out[column.clone()];
+            let h = &dh[column.clone()];
+            let h_next = &dh[at_next..at_next + nz];
+            let h_prev = &dh[at_prev..at_prev + nz];
+            let (d0, d1, d2) = (
+                &own[column.clone()],
+                &next[column.clone()],
+                &prev[column.clone()],
+            );
+            for (((((o, h), a), b), d0), (d1, d2)) in o
+                .iter_mut()
+                .zip(h)
+                .zip(h_next)
+                .zip(h_prev)
+                .zip(d0)
+                .zip(d1.iter().zip(d2))
+            {
+                *o = *d0 * *h + *d1 * *a + *d2 * *b;
+            }
+            // The axial neighbours, inside the column only.
+            let (d3, d4) = (&up[column.clone()], &down[column]);
+            for ((o, d), h) in o.iter_mut().zip(d3).zip(&h[1..]) {
+                *o += *d * *h;
+            }
+            for ((o, d), h) in o[1..].iter_mut().zip(&d4[1..]).zip(h) {
+                *o += *d * *h;
             }
         }
     }

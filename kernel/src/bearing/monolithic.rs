@@ -44,7 +44,6 @@ use crate::elastic::{Compliance, Elastic, ModalState};
 use crate::error::{InputField, KernelError};
 use crate::film::{ElasticCoupling, FACE_CACHE_PER_NODE, FilmFields, FilmProblem, fill_conditions};
 use crate::grid::Grid;
-use crate::krylov::dot_lanes;
 use crate::memory::{MemReq, Memory};
 use crate::models::{AsperityModel, CavitationModel};
 use crate::scalar::Real;
@@ -223,11 +222,29 @@ impl<'a, T: Real, A: AsperityModel<T>> ModalSetup<'a, T, A> {
         self.film.grid()
     }
 
-    /// The compliance row `f_{2+c}` at film pressure `p` (dimensionless).
+    /// The compliance row `f_{2+c}` at film pressure `p` (dimensionless):
+    /// one pass over the weights, with four interleaved partial sums as in
+    /// [`crate::krylov::dot_lanes`].
     fn compliance_row(&self, c: usize, p: &[T]) -> T {
         let weights = self.modes.weights(c, p.len());
-        self.modes.p_ref * dot_lanes(weights, p) + dot_lanes(weights, self.film.asperity_pressure())
-            - self.border[2 + c]
+        let contact = self.film.asperity_pressure();
+        let p_ref = self.modes.p_ref;
+        let mut lanes = [T::zero(); 4];
+        let mut sum = T::zero();
+        let blocks = weights.len() / 4 * 4;
+        for ((w, p), a) in weights[..blocks]
+            .chunks_exact(4)
+            .zip(p[..blocks].chunks_exact(4))
+            .zip(contact[..blocks].chunks_exact(4))
+        {
+            for l in 0..4 {
+                lanes[l] += w[l] * (p_ref * p[l] + a[l]);
+            }
+        }
+        for k in blocks..weights.len() {
+            sum += weights[k] * (p_ref * p[k] + contact[k]);
+        }
+        (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + sum - self.border[2 + c]
     }
 }
 
