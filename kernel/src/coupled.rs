@@ -38,16 +38,19 @@
 //!   (`10⁻⁴`, then `10⁻²`) after a failed line search to reach across kinks
 //!   of the load map (contact onset) ([`crate::film::LoadBalance::Outer`]).
 //!
-//! `∂R/∂x` and the asperity part of `∂F/∂x` are forward differences of the
-//! *residual* (not of film solves) in `x`, step [`border_fd_step`]: one
-//! general rule for every gap law (flow factors, contact deformation),
-//! three residual sweeps per Newton iteration (the base and one per
-//! column), accurate to about `δ / H_min` relative (`10⁻⁵` at a tenth of
-//! the clearance), which leaves Newton converging within a factor `10⁻⁵`
-//! per iteration, indistinguishable from quadratic at the film tolerance:
-//! central differences (four sweeps, `10⁻¹⁰`) gave the same iteration
-//! counts on the `hp-steel-12500` cycle (4357 Newton iterations) in 22 %
-//! more CPU time.
+//! `∂R/∂x` of the journal position is `D ∂H/∂x`: `D = ∂R/∂H`, the 5-point
+//! operator of the residual's faces and storage term, analytic for every
+//! face law ([`crate::film::residual_gap_derivative`]), and
+//! `∂H/∂x = −s (cos θ, sin θ)` with the contact law's slope `s = ∂H/∂H_rigid`
+//! per node; `s` and the asperity part of `∂F/∂x` are forward differences
+//! of the contact's node law, step [`border_fd_step`]. No residual sweep is
+//! perturbed: the columns were forward differences of the residual in `x`
+//! (two perturbed sweeps per Newton iteration, `10⁻⁵` relative) until the
+//! analytic form took the same 4357 Newton iterations of the
+//! `hp-steel-12500` cycle with 6.5 % fewer instructions; central
+//! differences (three sweeps, `10⁻¹⁰`) had given the same counts in 22 %
+//! more CPU time than the forward ones. The monolithic elastic border
+//! takes `D` by coloured differences instead (`crate::bearing`).
 
 use crate::error::{KernelError, Solver};
 use crate::film::{FilmFields, FilmProblem, FilmReport};

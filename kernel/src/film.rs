@@ -44,7 +44,7 @@
 //! changes by exactly their net inflow (discrete conservation).
 
 use crate::error::{InputField, KernelError, check_len};
-use crate::flow_factors::{FlowFactors, phi_c};
+use crate::flow_factors::{FlowFactors, dphi_c, phi_c};
 use crate::grid::Grid;
 use crate::memory::{MemReq, Memory};
 use crate::scalar::{Real, cst};
@@ -215,6 +215,13 @@ impl<T: Real> AverageFlow<T> {
     #[inline]
     pub fn content_gap(&self, h: T) -> T {
         phi_c(h / self.sigma) * h
+    }
+
+    /// `dH_T/dH = φ_c(H/σ̃) + φ_c'(H/σ̃) H/σ̃`.
+    #[inline]
+    pub fn content_gap_slope(&self, h: T) -> T {
+        let x = h / self.sigma;
+        phi_c(x) + dphi_c(x) * x
     }
 }
 
@@ -444,6 +451,12 @@ pub fn content_gap<T: Real>(average_flow: Option<&AverageFlow<T>>, h: T) -> T {
     average_flow.map_or(h, |a| a.content_gap(h))
 }
 
+/// `dH_T/dH` of [`content_gap`]: 1 without average flow.
+#[inline]
+fn content_gap_slope<T: Real>(average_flow: Option<&AverageFlow<T>>, h: T) -> T {
+    average_flow.map_or(T::one(), |a| a.content_gap_slope(h))
+}
+
 /// Scalars per node in a face cache ([`fill_face_cache`]): conductance and
 /// Couette coefficient of the `i + 1` and `i − 1` faces, conductance of the
 /// `j − 1` and `j + 1` faces.
@@ -594,6 +607,163 @@ impl<'p, 'a, T: Real> FaceLaw<'p, 'a, T> {
             .as_ref()
             .map_or(T::one(), |f| f.factors.phi_z(hf / f.sigma));
         phi * hf * hf * hf * self.d_theta / self.d_zeta
+    }
+
+    /// `dC_f/dH_f = (3 φ + φ' H_f/σ̃) H_f² L_f/d_f` of a face with face gap
+    /// `hf`, flow factor `factor` (`φ_x` or `φ_z`: value and derivative
+    /// in `H/σ̃`) and geometric ratio `ratio = L_f/d_f`.
+    #[inline(always)]
+    fn conductance_slope(
+        &self,
+        hf: T,
+        ratio: T,
+        factor: impl Fn(&FlowFactors<T>, T) -> (T, T),
+    ) -> T {
+        let (phi, dphi) = self
+            .problem
+            .average_flow
+            .as_ref()
+            .map_or((T::one(), T::zero()), |f| {
+                let (phi, dphi) = factor(&f.factors, hf / f.sigma);
+                (phi, dphi / f.sigma)
+            });
+        (cst::<T>(3.0) * phi + dphi * hf) * hf * hf * ratio
+    }
+
+    /// The slopes of the outflow `C_f (P_k − P_m) + Q_f θ_up` from node `k`
+    /// through its `i + 1` face (to `m`, row `j`, face gap `hf`) in `H_k`
+    /// and `H_m`.
+    #[inline(always)]
+    fn circumferential_slopes(
+        &self,
+        (k, m): (usize, usize),
+        j: usize,
+        hf: T,
+        (p, r): (&[T], &[T]),
+    ) -> (T, T) {
+        let problem = self.problem;
+        let half = cst::<T>(0.5);
+        let w = problem.grid.row_weight(j);
+        let dc = self.conductance_slope(hf, self.d_zeta * w / self.d_theta, |f, h| {
+            (f.phi_x(h), f.dphi_x(h))
+        });
+        let poiseuille = dc * half * (p[k] - p[m]);
+        let scale = self.six_omega * self.d_zeta * w;
+        if scale == T::zero() {
+            return (poiseuille, poiseuille);
+        }
+        let theta_up = if self.couette(k, m, j, hf, T::one()) > T::zero() {
+            T::one() - r[k]
+        } else {
+            T::one() - r[m]
+        };
+        let average_flow = problem.average_flow.as_ref();
+        let content = |h| content_gap_slope(average_flow, h);
+        let shear = average_flow.map_or(T::zero(), |f| f.factors.dphi_s(hf / f.sigma) * half);
+        let (on_k, on_m) = match problem.settings.couette {
+            CouetteScheme::Centred => {
+                let both = content(hf) * half + shear;
+                (both, both)
+            }
+            CouetteScheme::Upwind if scale > T::zero() => (content(problem.gap[k]) + shear, shear),
+            CouetteScheme::Upwind => (shear, content(problem.gap[m]) + shear),
+        };
+        let carried = scale * theta_up;
+        (poiseuille + carried * on_k, poiseuille + carried * on_m)
+    }
+}
+
+/// The derivative of the residual along `N` changes of the gap, each a
+/// node factor times a column factor, `dh_{c,k} = slope_k direction(i)_c`
+/// (node `k` in grid column `i`; a journal move `x_c` has
+/// `slope_k = ∂H/∂H_rigid` and `direction(i) = −(cos θ_i, sin θ_i)`):
+/// `out[c n + k] = Σ_m (∂R_k/∂H_m) dh_{c,m}` at the free nodes, 0 at the
+/// others.
+///
+/// `∂R/∂H` is the 5-point operator of the residual's faces and storage
+/// term (module docs): a face between `k` and `m` with face gap
+/// `H_f = (H_k + H_m)/2` carries the outflow `C_f (P_k − P_m) + Q_f θ_up`
+/// from `k` (and its negative from `m`), whose slopes are
+///
+/// ```text
+/// ∂/∂H_k = ½ C_f' (P_k − P_m) + ∂Q_f/∂H_k θ_up,    ∂/∂H_m = ½ C_f' (P_k − P_m) + ∂Q_f/∂H_m θ_up,
+/// C_f' = (3 φ + φ' H_f) H_f² L_f/d_f,    ∂Q_f/∂H = ±6 Ω L_f (∂H_T/∂H, φ_s' H_f)   (centred: half to each node),
+/// ```
+///
+/// and the storage term `12 A_k a₀ θ_k H_T,k/Δτ` adds `12 A_k a₀ θ_k H_T'(H_k)/Δτ · dh_k`.
+/// Exact for every gap law of the residual: the border columns `∂R/∂x`
+/// of a journal position without perturbed residual sweeps, each face's
+/// slopes computed once for all `N` changes.
+pub fn residual_gap_derivative<T: Real, const N: usize>(
+    problem: &FilmProblem<'_, T>,
+    (p, r): (&[T], &[T]),
+    slope: &[T],
+    direction: impl Fn(usize) -> [T; N],
+    out: &mut [T],
+) {
+    let grid = problem.grid;
+    let (n, nt, nz) = (grid.len(), grid.n_theta(), grid.n_z());
+    let out = &mut out[..N * n];
+    let faces = FaceLaw::new(problem);
+    let (gap, half) = (problem.gap, cst::<T>(0.5));
+    let axial_ratio = faces.d_theta / faces.d_zeta;
+    let storage = match problem.time {
+        TimeTerm::Steady => T::zero(),
+        TimeTerm::Transient { dt, lead, .. } => cst::<T>(12.0) * lead / dt,
+    };
+    // The storage term starts the rows of column `i`, before any face adds to them.
+    let start_column = |out: &mut [T], i: usize, direction: [T; N]| {
+        for j in 0..nz {
+            let k = grid.index(i, j);
+            let content = content_gap_slope(problem.average_flow.as_ref(), gap[k]);
+            let a = storage * grid.area(j) * (T::one() - r[k]) * content * slope[k];
+            for (c, d) in direction.into_iter().enumerate() {
+                out[c * n + k] = a * d;
+            }
+        }
+    };
+    let first = direction(0);
+    start_column(out, 0, first);
+    let mut here = first;
+    for i in 0..nt {
+        let there = if i + 1 < nt { direction(i + 1) } else { first };
+        if i + 1 < nt {
+            start_column(out, i + 1, there);
+        }
+        let (start, next) = (grid.index(i, 0), grid.index(grid.next(i), 0));
+        // Each face once, for both of its nodes: the change of the outflow
+        // from `k` is the change of the inflow of `m`.
+        let mut face = |k: usize, m: usize, d: [T; N]| {
+            for (c, d) in d.into_iter().enumerate() {
+                out[c * n + k] += d;
+                out[c * n + m] -= d;
+            }
+        };
+        for j in 0..nz {
+            let (k, m) = (start + j, next + j);
+            let hf = (gap[k] + gap[m]) * half;
+            let (on_k, on_m) = faces.circumferential_slopes((k, m), j, hf, (p, r));
+            let (on_k, on_m) = (on_k * slope[k], on_m * slope[m]);
+            face(
+                k,
+                m,
+                core::array::from_fn(|c| on_k * here[c] + on_m * there[c]),
+            );
+            if j + 1 < nz {
+                let hf = (gap[k] + gap[k + 1]) * half;
+                let dc = faces.conductance_slope(hf, axial_ratio, |f, h| (f.phi_z(h), f.dphi_z(h)));
+                let both = dc * half * (p[k] - p[k + 1]) * (slope[k] + slope[k + 1]);
+                face(k, k + 1, core::array::from_fn(|c| both * here[c]));
+            }
+        }
+        here = there;
+    }
+    for column in out.chunks_exact_mut(n) {
+        for (k, o) in column.iter_mut().enumerate() {
+            if !problem.is_free(k) {
+                *o = T::zero();
+            }
+        }
     }
 }
 
@@ -1093,5 +1263,76 @@ mod tests {
             fill_face_cache(&prob, &mut [0.0; 10]),
             Err(KernelError::BufferTooSmall { .. })
         ));
+    }
+
+    #[test]
+    fn gap_derivative_matches_central_differences() {
+        use crate::flow_factors::{FlowFactors, GammaRule};
+        let g = Grid::<f64>::new(8, 5, 1.0, AxialBoundary::Ambient).unwrap();
+        let gap: [f64; 40] = core::array::from_fn(|k| 0.5 + 0.01 * k as f64);
+        let p: [f64; 40] = core::array::from_fn(|k| (0.7 * k as f64).sin().max(0.0));
+        let r: [f64; 40] = core::array::from_fn(|k| if p[k] > 0.0 { 0.0 } else { 0.3 });
+        let dh: [f64; 40] = core::array::from_fn(|k| (1.3 * k as f64).cos());
+        let history = [0.4; 40];
+        let smooth = FilmProblem {
+            grid: &g,
+            supplies: &[],
+            ambient: 0.0,
+            gap: &gap,
+            speed: 1.0,
+            time: TimeTerm::Transient {
+                dt: 0.05,
+                lead: 1.5,
+                history: &history,
+            },
+            settings: SolverSettings::default(),
+            average_flow: None,
+            face_cache: None,
+            conditions: None,
+        };
+        let rough = FilmProblem {
+            speed: -1.3,
+            settings: SolverSettings {
+                couette: CouetteScheme::Upwind,
+                ..SolverSettings::default()
+            },
+            average_flow: Some(AverageFlow {
+                sigma: 0.4,
+                factors: FlowFactors::equal_surfaces(3.0, GammaRule::Table).unwrap(),
+            }),
+            ..smooth
+        };
+        for prob in [smooth, rough] {
+            let mut analytic = [0.0; 40];
+            residual_gap_derivative(&prob, (&p, &r), &dh, |_| [1.0], &mut analytic);
+            let delta = 1e-6;
+            let residual = |sign: f64| {
+                let moved: [f64; 40] = core::array::from_fn(|k| gap[k] + sign * delta * dh[k]);
+                let mut out = [0.0; 40];
+                for_each_residual(
+                    &FilmProblem {
+                        gap: &moved,
+                        ..prob
+                    },
+                    &p,
+                    &r,
+                    |k, v| {
+                        out[k] = v;
+                    },
+                );
+                out
+            };
+            let (up, down) = (residual(1.0), residual(-1.0));
+            let scale = analytic.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            assert!(scale > 1e-3);
+            for k in 0..40 {
+                let fd = (up[k] - down[k]) / (2.0 * delta);
+                assert!(
+                    (fd - analytic[k]).abs() < 1e-7 * scale,
+                    "{k}: {fd} vs {}",
+                    analytic[k]
+                );
+            }
+        }
     }
 }

@@ -10,7 +10,10 @@
 //! p_asp = A::pressure(H c),   H ← A::deformed_gap(H c)/c
 //! ```
 //!
-//! and the face cache, once per position, not per residual.
+//! and the face cache, once per position, not per residual. The border
+//! columns `∂R/∂x = D ∂H/∂x` come from the gap law's slopes
+//! ([`GapLaw::slopes`]) and the residual's analytic gap derivative
+//! ([`crate::film::residual_gap_derivative`]).
 
 use super::{Bearing, FilmState, OperatingPoint};
 use crate::coupled::{BorderedFilm, border_fd_step, norm2, wall_cap};
@@ -18,7 +21,7 @@ use crate::elastic::Elastic;
 use crate::error::{InputField, KernelError};
 use crate::film::{
     AverageFlow, FilmProblem, NODE_FREE, SolverSettings, TimeTerm, apply_dirichlet,
-    fill_conditions, fill_face_cache, for_each_residual, node_residual,
+    fill_conditions, fill_face_cache, for_each_residual, node_residual, residual_gap_derivative,
 };
 use crate::gap::{BoreProfile, GapInputs, fill_gap};
 use crate::grid::Grid;
@@ -140,6 +143,46 @@ impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
         }
         Ok(force)
     }
+
+    /// The slopes of the gap law at border `x` with elastic field
+    /// `elastic` (m per node) and film gap `gap` ([`GapLaw::fill`]): the
+    /// film gap's `∂H/∂H_rigid` per node into `slope` (1 where the contact
+    /// does not deform, 0 where it holds the gap at its floor), and the
+    /// asperity force's `∂F_asp/∂x` (row-major 2 × 2, in `p_ref R²`), with
+    /// `∂H_rigid/∂x = −(cos θ, sin θ)`. The contact law's slopes are forward
+    /// differences of its node law in `H_rigid`, step [`border_fd_step`].
+    fn slopes(
+        &self,
+        x: [T; 2],
+        elastic: Option<&[T]>,
+        (gap, asperity_pressure): (&[T], &[T]),
+        slope: &mut [T],
+    ) -> [T; 4] {
+        let g = self.grid;
+        let inputs = self.inputs(x, elastic);
+        let delta: T = border_fd_step();
+        let (inv_delta, inv_c) = (T::one() / delta, T::one() / self.clearance);
+        let mut e = [T::zero(); 4];
+        for i in 0..g.n_theta() {
+            let th = g.theta(i);
+            let (s, c) = th.sin_cos();
+            let rigid = inputs.column_gap(th, (s, c));
+            // ∂(p_asp A/p_ref)/∂H_rigid summed over the column's rows.
+            let mut column = T::zero();
+            for j in 0..g.n_z() {
+                let k = g.index(i, j);
+                let h = rigid + elastic.map_or(T::zero(), |e| e[k] * inv_c);
+                let (film, pa) = self.node(h + delta);
+                slope[k] = (film - gap[k]) * inv_delta;
+                column += (pa - asperity_pressure[k]) * inv_delta * self.inv_p_ref * g.area(j);
+            }
+            e[0] -= column * c * c;
+            e[1] -= column * c * s;
+            e[2] -= column * s * c;
+            e[3] -= column * s * s;
+        }
+        e
+    }
 }
 
 /// The part of a film problem that does not change with the border.
@@ -188,7 +231,8 @@ pub(crate) struct FilmSetup<'a, T, A> {
     gap: &'a mut [T],
     asperity_pressure: &'a mut [T],
     face_cache: &'a mut [T],
-    /// A perturbed gap (Jacobian columns).
+    /// A perturbed gap (coloured differences of a monolithic border), or
+    /// the gap law's slopes (position columns).
     work: &'a mut [T],
     x: [T; 2],
     warm: bool,
@@ -399,29 +443,6 @@ impl<'a, T: Real, A: AsperityModel<T>> FilmSetup<'a, T, A> {
         }
     }
 
-    /// The base of forward-difference columns: the residual `residual` at
-    /// the current border into every column of `columns` (`n` each).
-    pub(crate) fn base_columns(residual: &[T], columns: &mut [T]) {
-        let n = residual.len();
-        for column in columns.chunks_exact_mut(n) {
-            column.copy_from_slice(residual);
-        }
-    }
-
-    /// The forward difference `(R(gap) − R) / δ` into `column` (which holds
-    /// `R` at the current border) for the perturbed gap in `self.work`.
-    pub(crate) fn difference_column(&self, p: &[T], r: &[T], inv_delta: T, column: &mut [T]) {
-        self.sweep((self.work, None), p, r, column, |old, v| {
-            (v - old) * inv_delta
-        });
-    }
-
-    /// Fills the perturbed gap `self.work` at position `x` with the
-    /// setup's elastic field; returns the asperity force.
-    fn fill_work(&mut self, x: [T; 2]) -> Result<[T; 2], KernelError> {
-        self.ctx.law.fill(x, self.field.as_deref(), self.work, None)
-    }
-
     /// Fills the perturbed gap `self.work` with the setup's film gap, but
     /// with the gap before contact raised by `delta` (m) at the nodes where
     /// `raised` holds, and their contact pressure (Pa) into `contact` (the
@@ -555,23 +576,30 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
         &mut self,
         p: &[T],
         r: &[T],
-        residual: &[T],
+        _residual: &[T],
         columns: &mut [T],
         e: &mut [T],
     ) -> Result<(), KernelError> {
-        let n = self.ctx.law.grid.len();
-        Self::base_columns(&residual[..n], &mut columns[..2 * n]);
-        let delta: T = border_fd_step();
-        let inv_delta = T::one() / delta;
-        let base = self.asperity_force;
-        for (c, col) in columns.chunks_exact_mut(n).take(2).enumerate() {
-            let mut x = self.x;
-            x[c] += delta;
-            let force = self.fill_work(x)?;
-            e[c] = (force[0] - base[0]) * inv_delta;
-            e[2 + c] = (force[1] - base[1]) * inv_delta;
-            self.difference_column(p, r, inv_delta, col);
-        }
+        // ∂R/∂x_c = D (∂H/∂x_c), ∂H/∂x = −(∂H/∂H_rigid) (cos θ, sin θ).
+        let g = self.ctx.law.grid;
+        let force = self.ctx.law.slopes(
+            self.x,
+            self.field.as_deref(),
+            (self.gap, self.asperity_pressure),
+            self.work,
+        );
+        e[..4].copy_from_slice(&force);
+        let problem = self.ctx.problem(self.gap, Some(self.face_cache));
+        residual_gap_derivative(
+            &problem,
+            (p, r),
+            self.work,
+            |i| {
+                let (s, c) = g.theta(i).sin_cos();
+                [-c, -s]
+            },
+            columns,
+        );
         Ok(())
     }
 }
