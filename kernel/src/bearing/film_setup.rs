@@ -151,16 +151,26 @@ impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
     /// asperity force's `∂F_asp/∂x` (row-major 2 × 2, in `p_ref R²`), with
     /// `∂H_rigid/∂x = −(cos θ, sin θ)`. The contact law's slopes are forward
     /// differences of its node law in `H_rigid`, step [`border_fd_step`].
+    ///
+    /// # Errors
+    /// Those of [`GapLaw::fill`] at `x + δ e_c` (`δ` = [`border_fd_step`]):
+    /// a difference quotient that reaches the wall has no linearisation
+    /// there, as when the columns were differences in `x`.
     fn slopes(
         &self,
         x: [T; 2],
         elastic: Option<&[T]>,
         (gap, asperity_pressure): (&[T], &[T]),
         slope: &mut [T],
-    ) -> [T; 4] {
+    ) -> Result<[T; 4], KernelError> {
         let g = self.grid;
         let inputs = self.inputs(x, elastic);
         let delta: T = border_fd_step();
+        for c in 0..2 {
+            let mut moved = x;
+            moved[c] += delta;
+            self.check(moved, elastic.is_some())?;
+        }
         let (inv_delta, inv_c) = (T::one() / delta, T::one() / self.clearance);
         let mut e = [T::zero(); 4];
         for i in 0..g.n_theta() {
@@ -172,6 +182,11 @@ impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
             for j in 0..g.n_z() {
                 let k = g.index(i, j);
                 let h = rigid + elastic.map_or(T::zero(), |e| e[k] * inv_c);
+                for moved in [h - delta * c, h - delta * s] {
+                    if !(moved.is_finite() && (inputs.may_close || moved > T::zero())) {
+                        return Err(KernelError::FilmCollapse { node: k });
+                    }
+                }
                 let (film, pa) = self.node(h + delta);
                 slope[k] = (film - gap[k]) * inv_delta;
                 column += (pa - asperity_pressure[k]) * inv_delta * self.inv_p_ref * g.area(j);
@@ -181,7 +196,7 @@ impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
             e[2] -= column * s * c;
             e[3] -= column * s * s;
         }
-        e
+        Ok(e)
     }
 }
 
@@ -587,7 +602,7 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
             self.field.as_deref(),
             (self.gap, self.asperity_pressure),
             self.work,
-        );
+        )?;
         e[..4].copy_from_slice(&force);
         let problem = self.ctx.problem(self.gap, Some(self.face_cache));
         residual_gap_derivative(
