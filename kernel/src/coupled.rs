@@ -46,10 +46,10 @@
 //! of the contact's node law, step [`border_fd_step`]. No residual sweep is
 //! perturbed: the columns were forward differences of the residual in `x`
 //! (two perturbed sweeps per Newton iteration, `10⁻⁵` relative) until the
-//! analytic form took the same 4357 Newton iterations of the
-//! `hp-steel-12500` cycle with 6.5 % fewer instructions; central
-//! differences (three sweeps, `10⁻¹⁰`) had given the same counts in 22 %
-//! more CPU time than the forward ones. The monolithic elastic border
+//! analytic form took the same 4357 Newton iterations on the
+//! `hp-steel-12500` cycle (8.5 % fewer instructions on it at 4° steps);
+//! central differences (four sweeps, `10⁻¹⁰`) had given the same counts in
+//! 22 % more CPU time than the forward ones. The monolithic elastic border
 //! takes `D` by coloured differences instead (`crate::bearing`).
 
 use crate::error::{KernelError, Solver};
