@@ -21,32 +21,57 @@
 //! aggregate with no coupled node gets the identity row. The coarsest level
 //! is factored by [`BlockCyclic`].
 //!
+//! **Smoother: line Gauss–Seidel along z.** A sweep visits the columns (one
+//! circumferential index `i`, its `n_z` nodes) in increasing θ (forward) or
+//! decreasing θ (backward) and solves each column's rows exactly for its own
+//! unknowns, with the circumferential neighbours at their latest values:
+//!
+//! ```text
+//! s_j x_{j−1} + c_j x_j + n_j x_{j+1} = t_j,   t_j = b_j − e_j x_{i+1,j} − w_j x_{i−1,j}.
+//! ```
+//!
+//! The tridiagonal block of every column is factored once per hierarchy
+//! (Thomas, from `j = 0`): `d_j = c_j − s_j u_{j−1}`, `u_j = n_j / d_j`,
+//! `l_j = s_j / d_j`; a sweep then takes `y_j = t_j / d_j − l_j y_{j−1}` up
+//! and `x_j = y_j − u_j x_{j+1}` down, as many operations per node as a
+//! point sweep. Along θ this is Gauss–Seidel in the flow direction, which
+//! solves the transport rows of the cavitated zone (first-order upwind in θ,
+//! no axial coupling among themselves) nearly exactly; along z it is exact,
+//! which pays where the axial couplings dominate (a narrow shell, thin films
+//! in contact): on the `hp-steel-12500` cycle (96 × 24, L/D = 0.44)
+//! GMRES took 13 556 iterations instead of 17 434 with point Gauss–Seidel
+//! (4155 Newton iterations instead of 4357), on the cold solves of
+//! `ld1-eps06` 15, 17, 18, 24 instead of 14, 17, 23, 25 at 96×24 … 768×192.
+//!
 //! **Cycle (K-cycle, Notay & Vassilevski 2008).** On every level a forward
-//! Gauss–Seidel sweep (increasing θ, then z), the residual restricted by
-//! `Pᵀ`, the coarse problem, the correction prolonged by `P`, and a backward
-//! sweep (the reverse order), so that the cycle carries transport both ways
-//! round the bearing, as the Couette flow of either sign needs. The coarse
-//! problem of every level but the last two is not solved by one cycle (a
-//! V-cycle) but by two steps of GCR, each preconditioned by a cycle on the
-//! coarse level: the Krylov steps repair the weak coarse correction of plain
-//! aggregation. On a film-like diffusion problem GMRES then takes 10
-//! iterations to 10⁻⁸ on 48×12 … 384×96, against 10, 13, 15, 18 with a
-//! V-cycle (unit test). The coarse space holds only the pressure rows
-//! ([`Stencil::elliptic`]): an aggregate that mixed pressure rows (positive
-//! centre, diffusion) with the transport rows of the cavitated zone (a
-//! primary `δr`, negative centre) summed them into nearly singular coarse
-//! rows; restricting it halved GMRES iterations on the 192×48 film (229 →
-//! 115). Gauss–Seidel in the flow direction solves the transport rows nearly
-//! exactly.
+//! sweep from `x = 0`, the residual restricted by `Pᵀ` (column by column,
+//! while the column is in cache), the coarse problem, the correction
+//! prolonged by `P`, and a backward sweep, so that the cycle carries
+//! transport both ways round the bearing, as the Couette flow of either sign
+//! needs. The coarse problem of every level but the last two is not solved
+//! by one cycle (a V-cycle) but by two steps of GCR, each preconditioned by
+//! a cycle on the coarse level: the Krylov steps repair the weak coarse
+//! correction of plain aggregation. On a film-like diffusion problem GMRES
+//! then takes 10 or 11 iterations to 10⁻⁸ on 48×12 … 384×96, against 10, 13,
+//! 15, 18 with a V-cycle (unit test). The coarse space holds only the
+//! pressure rows ([`Stencil::elliptic`]): an aggregate that mixed pressure
+//! rows (positive centre, diffusion) with the transport rows of the
+//! cavitated zone (a primary `δr`, negative centre) summed them into nearly
+//! singular coarse rows; restricting it halved GMRES iterations on the
+//! 192×48 film (229 → 115).
 //!
 //! The cycle is not one fixed linear map (the GCR steps depend on their
 //! input), so GMRES runs in its flexible form ([`bigend_kernel::krylov`]);
 //! the hierarchy is rebuilt from each Newton iteration's Jacobian, in
 //! `O(N)` ([`Refresh::Preconditioner`]). Work per cycle: two sweeps and a
 //! residual on the fine level and twice that on each coarser one, which a
-//! 2 × 2 coarsening keeps at about twice the fine level's.
+//! 2 × 2 coarsening keeps at about twice the fine level's; no vector is
+//! copied or cleared on the way (the GCR residual lives in the level's
+//! right-hand side, each cycle's result is swapped into its search
+//! direction): about 200 instructions per fine node and cycle at 768 × 192
+//! (callgrind; 294 before these changes, of which 60 in copies and fills).
 //!
-//! Memory: `14 N · 4/3` scalars and `N · 4/3` flags for the levels, plus the
+//! Memory: `16 N · 4/3` scalars and `N · 4/3` flags for the levels, plus the
 //! block-cyclic factors of the coarsest level.
 
 use bigend_kernel::Real;
@@ -66,7 +91,7 @@ pub const COARSEST_NODES: usize = 256;
 /// Most levels (a grid of 2¹⁶ nodes around needs 14).
 const MAX_LEVELS: usize = 16;
 
-/// Aggregation multigrid V-cycle preconditioner (module docs).
+/// Aggregation multigrid K-cycle preconditioner (module docs).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Multigrid;
 
@@ -98,14 +123,16 @@ struct Level<'w, T> {
     b: &'w mut [T],
     /// Residual.
     r: &'w mut [T],
-    /// The K-cycle's residual and solution on this level, its two search
-    /// directions `z` and their images `A z`.
-    kres: &'w mut [T],
+    /// The K-cycle's solution on this level, its two search directions `z`
+    /// and their images `A z` (its residual is kept in `b`).
     ksol: &'w mut [T],
     z: [&'w mut [T]; 2],
     v: [&'w mut [T]; 2],
-    /// `1/c_k`, 0 where the centre is 0 (such a row is left alone).
-    inv_centre: &'w mut [T],
+    /// The line factors of each column ([`Level::line_factor`]): `1/d_k`,
+    /// `l_k` and `u_k`.
+    inv_pivot: &'w mut [T],
+    lower: &'w mut [T],
+    upper: &'w mut [T],
     /// 1 for a row with an off-diagonal coefficient (in the coarse space).
     coupled: &'w mut [u8],
 }
@@ -130,11 +157,12 @@ impl<'w, T: Real> Level<'w, T> {
             x: memory.take_reals(n)?,
             b: memory.take_reals(n)?,
             r: memory.take_reals(n)?,
-            kres: memory.take_reals(n)?,
             ksol: memory.take_reals(n)?,
             z: [memory.take_reals(n)?, memory.take_reals(n)?],
             v: [memory.take_reals(n)?, memory.take_reals(n)?],
-            inv_centre: memory.take_reals(n)?,
+            inv_pivot: memory.take_reals(n)?,
+            lower: memory.take_reals(n)?,
+            upper: memory.take_reals(n)?,
             coupled: memory.take_flags(n)?,
         })
     }
@@ -151,71 +179,94 @@ impl<'w, T: Real> Level<'w, T> {
         }
     }
 
-    /// One Gauss–Seidel sweep on `A x = b`, forward (increasing θ, then z)
-    /// or backward (the reverse order).
+    /// The LU factors of every column's tridiagonal block (its axial
+    /// couplings), by the Thomas algorithm from `j = 0` (module docs):
+    /// `d_j = c_j − s_j u_{j−1}`, `l_j = s_j / d_j`, `u_j = n_j / d_j`. A row
+    /// with `d_j = 0` (a zero centre: no equation to relax) gets
+    /// `1/d_j = l_j = u_j = 0`, so the smoother sets its unknown to 0 and
+    /// the next row starts afresh.
+    fn line_factor(&mut self) {
+        let nz = self.n_z;
+        let [centre, z_next, z_prev, _, _] = &self.a;
+        for k0 in (0..self.n_theta * nz).step_by(nz.max(1)) {
+            let mut u = T::zero();
+            for k in k0..k0 + nz {
+                let d = centre[k] - z_prev[k] * u;
+                let inv = if d == T::zero() {
+                    T::zero()
+                } else {
+                    T::one() / d
+                };
+                u = z_next[k] * inv;
+                (self.inv_pivot[k], self.lower[k], self.upper[k]) = (inv, z_prev[k] * inv, u);
+            }
+        }
+    }
+
+    /// One line Gauss–Seidel sweep on `A x = b` (module docs): the columns
+    /// in increasing θ (`forward`) or decreasing θ, each solved exactly
+    /// along z with its circumferential neighbours' latest values.
+    /// `from_zero` takes `x = 0` on entry without reading it (the first
+    /// sweep of a cycle): the neighbours not yet swept count as 0.
     ///
-    /// Column by column: first the terms of each row of the column that do
-    /// not wait for the column's own updates (its circumferential
-    /// neighbours, and in a forward sweep the axial neighbour not yet
-    /// updated) as one branch-free pass into `r` (scratch here: the cycle
+    /// A column's right-hand side goes to `r` (scratch here: the cycle
     /// reads a level's residual only between its two sweeps), then the
-    /// sequential pass along z. Every row subtracts its terms in the same
-    /// order as a node-by-node sweep, so the result is the same.
-    fn sweep(&mut self, forward: bool) {
+    /// elimination (`y_j`, into `r` too) and the back substitution.
+    fn smooth(&mut self, forward: bool, from_zero: bool) {
         let (nt, nz) = (self.n_theta, self.n_z);
-        let [_, zn, zp, tn, tp] = &self.a;
-        let (x, b, inv, t) = (&mut *self.x, &*self.b, &*self.inv_centre, &mut *self.r);
+        let [_, _, _, tn, tp] = &self.a;
+        let (x, b, t) = (&mut *self.x, &*self.b, &mut *self.r);
+        let (inv, low, up) = (&*self.inv_pivot, &*self.lower, &*self.upper);
         for step in 0..nt {
             let i = if forward { step } else { nt - 1 - step };
             let row = i * nz;
             let next = if i + 1 == nt { 0 } else { row + nz };
             let prev = if i == 0 { (nt - 1) * nz } else { row - nz };
+            // Whether each circumferential neighbour holds a value yet.
+            let (has_next, has_prev) = match (from_zero, forward) {
+                (false, _) => (true, true),
+                (true, true) => (i + 1 == nt, i > 0),
+                (true, false) => (i + 1 < nt, i == 0),
+            };
             let range = row..row + nz;
-            let (b, inv, t) = (
+            let (b, t, tn, tp) = (
                 &b[range.clone()],
-                &inv[range.clone()],
                 &mut t[range.clone()],
-            );
-            let (zn, zp, tn, tp) = (
-                &zn[range.clone()],
-                &zp[range.clone()],
                 &tn[range.clone()],
                 &tp[range.clone()],
             );
+            let (inv, low, up) = (&inv[range.clone()], &low[range.clone()], &up[range.clone()]);
             {
                 let (xn, xp) = (&x[next..next + nz], &x[prev..prev + nz]);
-                for j in 0..nz {
-                    t[j] = b[j] - tn[j] * xn[j] - tp[j] * xp[j];
+                match (has_next, has_prev) {
+                    (true, true) => {
+                        for j in 0..nz {
+                            t[j] = b[j] - tn[j] * xn[j] - tp[j] * xp[j];
+                        }
+                    }
+                    (true, false) => {
+                        for j in 0..nz {
+                            t[j] = b[j] - tn[j] * xn[j];
+                        }
+                    }
+                    (false, true) => {
+                        for j in 0..nz {
+                            t[j] = b[j] - tp[j] * xp[j];
+                        }
+                    }
+                    (false, false) => t.copy_from_slice(b),
                 }
             }
             let xc = &mut x[range];
-            if forward {
-                for j in 0..nz.saturating_sub(1) {
-                    t[j] -= zn[j] * xc[j + 1];
-                }
-                let mut last = T::zero();
-                for j in 0..nz {
-                    if inv[j] != T::zero() {
-                        let v = if j > 0 { t[j] - zp[j] * last } else { t[j] };
-                        xc[j] = v * inv[j];
-                    }
-                    last = xc[j];
-                }
-            } else {
-                let mut last = T::zero();
-                for j in (0..nz).rev() {
-                    if inv[j] != T::zero() {
-                        let mut v = t[j];
-                        if j + 1 < nz {
-                            v -= zn[j] * last;
-                        }
-                        if j > 0 {
-                            v -= zp[j] * xc[j - 1];
-                        }
-                        xc[j] = v * inv[j];
-                    }
-                    last = xc[j];
-                }
+            let mut y = T::zero();
+            for j in 0..nz {
+                y = t[j] * inv[j] - low[j] * y;
+                t[j] = y;
+            }
+            let mut after = T::zero();
+            for j in (0..nz).rev() {
+                after = t[j] - up[j] * after;
+                xc[j] = after;
             }
         }
     }
@@ -224,15 +275,6 @@ impl<'w, T: Real> Level<'w, T> {
     fn stencil_apply_z(&mut self, step: usize) {
         let Self { a, z, v, .. } = self;
         stencil_of(self.n_theta, self.n_z, a).apply(z[step], v[step]);
-    }
-
-    /// `r = b − A x`.
-    fn residual(&mut self) {
-        let Self { a, x, b, r, .. } = self;
-        stencil_of(self.n_theta, self.n_z, a).apply(x, r);
-        for (rk, bk) in r.iter_mut().zip(b.iter()) {
-            *rk = *bk - *rk;
-        }
     }
 }
 
@@ -250,21 +292,47 @@ fn stencil_of<'a, T>(n_theta: usize, n_z: usize, a: &'a [&mut [T]; 5]) -> Stenci
     }
 }
 
-/// Calls `f(k, K)` for every coupled node `k` of a level of `n_θ × n_z`
-/// nodes and its aggregate `K` on a coarse level with `coarse_nz` nodes
-/// across (the action of `P` and `Pᵀ`).
-#[inline]
-fn for_each_aggregated(
-    (n_theta, nz): (usize, usize),
-    coupled: &[u8],
-    coarse_nz: usize,
-    mut f: impl FnMut(usize, usize),
-) {
-    for i in 0..n_theta {
-        let (row, coarse_row) = (i * nz, (i / 2) * coarse_nz);
+/// `coarse.b = Pᵀ (fine.b − A fine.x)`, column by column: each column's
+/// residual (into `fine.r`) is summed into its aggregates while it is in
+/// cache. The aggregates come from the grid indices (halved).
+fn restrict_residual<T: Real>(fine: &mut Level<'_, T>, coarse: &mut Level<'_, T>) {
+    let (nt, nz, nzc) = (fine.n_theta, fine.n_z, coarse.n_z);
+    let Level {
+        a,
+        x,
+        b,
+        r,
+        coupled,
+        ..
+    } = fine;
+    let stencil = stencil_of(nt, nz, a);
+    for i in 0..nt {
+        let range = i * nz..(i + 1) * nz;
+        let (r, b, coupled) = (&mut r[range.clone()], &b[range.clone()], &coupled[range]);
+        stencil.apply_column(i, x, r);
+        let aggregates = &mut coarse.b[(i / 2) * nzc..(i / 2 + 1) * nzc];
+        if i % 2 == 0 {
+            aggregates.fill(T::zero());
+        }
         for j in 0..nz {
-            if coupled[row + j] != 0 {
-                f(row + j, coarse_row + j / 2);
+            r[j] = b[j] - r[j];
+            if coupled[j] != 0 {
+                aggregates[j / 2] += r[j];
+            }
+        }
+    }
+}
+
+/// `fine.x += P coarse.x`.
+fn prolong<T: Real>(coarse: &Level<'_, T>, fine: &mut Level<'_, T>) {
+    let (nz, nzc) = (fine.n_z, coarse.n_z);
+    for i in 0..fine.n_theta {
+        let range = i * nz..(i + 1) * nz;
+        let (x, coupled) = (&mut fine.x[range.clone()], &fine.coupled[range]);
+        let aggregates = &coarse.x[(i / 2) * nzc..(i / 2 + 1) * nzc];
+        for j in 0..nz {
+            if coupled[j] != 0 {
+                x[j] += aggregates[j / 2];
             }
         }
     }
@@ -343,7 +411,7 @@ impl<T: Real> LinearSolver<T> for Multigrid {
         let mut req = MemReq::default();
         for &(nt, nz) in &sizes {
             req = req
-                .and(MemReq::reals(15 * nt * nz))
+                .and(MemReq::reals(16 * nt * nz))
                 .and(MemReq::flags(nt * nz));
         }
         let &(nt, nz) = sizes.last().unwrap_or(&(grid.n_theta(), grid.n_z()));
@@ -388,13 +456,7 @@ impl<T: Real> Factorization<T> for MultigridFactors<'_, T> {
             galerkin(&done[l - 1], &mut rest[0]);
         }
         for level in self.levels.iter_mut() {
-            for (inv, c) in level.inv_centre.iter_mut().zip(level.a[0].iter()) {
-                *inv = if *c == T::zero() {
-                    T::zero()
-                } else {
-                    T::one() / *c
-                };
-            }
+            level.line_factor();
         }
         let last = self.levels.len() - 1;
         self.coarsest.factor(&self.levels[last].stencil())
@@ -404,14 +466,14 @@ impl<T: Real> Factorization<T> for MultigridFactors<'_, T> {
         let n = self.levels[0].n_theta * self.levels[0].n_z;
         crate::linear::check_rhs(rhs, n)?;
         self.levels[0].b.copy_from_slice(&rhs[..n]);
-        self.levels[0].x.fill(T::zero());
         cycle(&mut self.levels, &mut self.coarsest)?;
         rhs[..n].copy_from_slice(self.levels[0].x);
         Ok(())
     }
 }
 
-/// One cycle on `levels[0]` from its current `x` (module docs).
+/// One cycle on `levels[0]` from `x = 0` (module docs); `b` is left as it
+/// was.
 fn cycle<T: Real>(
     levels: &mut [Level<'_, T>],
     coarsest: &mut BlockCyclicFactors<'_, T>,
@@ -423,46 +485,31 @@ fn cycle<T: Real>(
         fine.x.copy_from_slice(fine.b);
         return coarsest.solve(fine.x);
     }
-    fine.sweep(true);
-    fine.residual();
-    let coarse = &mut rest[0];
-    coarse.b.fill(T::zero());
-    let sizes = (fine.n_theta, fine.n_z);
-    for_each_aggregated(sizes, fine.coupled, coarse.n_z, |k, kc| {
-        coarse.b[kc] += fine.r[k];
-    });
+    fine.smooth(true, true);
+    restrict_residual(fine, &mut rest[0]);
     if rest.len() > 1 {
         krylov_solve(rest, coarsest)?;
     } else {
-        rest[0].x.fill(T::zero());
         cycle(rest, coarsest)?;
     }
-    let coarse = &rest[0];
-    for_each_aggregated(sizes, fine.coupled, coarse.n_z, |k, kc| {
-        fine.x[k] += coarse.x[kc];
-    });
-    fine.sweep(false);
+    prolong(&rest[0], fine);
+    fine.smooth(false, false);
     Ok(())
 }
 
 /// The K-cycle's solve of `levels[0]` (`A x = b`, into `x`): two steps of
-/// GCR, each preconditioned by one [`cycle`] from that level.
+/// GCR, each preconditioned by one [`cycle`] from that level. The GCR
+/// residual is kept in `b` (overwritten); each cycle's result is swapped
+/// into its search direction, not copied.
 fn krylov_solve<T: Real>(
     levels: &mut [Level<'_, T>],
     coarsest: &mut BlockCyclicFactors<'_, T>,
 ) -> Result<(), KernelError> {
-    levels[0].kres.copy_from_slice(levels[0].b);
-    levels[0].ksol.fill(T::zero());
     let mut rho = [T::zero(); 2];
     for step in 0..2 {
-        {
-            let level = &mut levels[0];
-            level.b.copy_from_slice(level.kres);
-            level.x.fill(T::zero());
-        }
         cycle(levels, coarsest)?;
         let level = &mut levels[0];
-        level.z[step].copy_from_slice(level.x);
+        core::mem::swap(&mut level.x, &mut level.z[step]);
         level.stencil_apply_z(step);
         if step == 1 {
             // Orthogonalise A z₂ against A z₁.
@@ -475,14 +522,23 @@ fn krylov_solve<T: Real>(
             }
         }
         rho[step] = dot(level.v[step], level.v[step]);
-        if rho[step] > T::zero() {
-            let alpha = dot(level.v[step], level.kres) / rho[step];
-            axpy(level.ksol, alpha, level.z[step]);
-            axpy(level.kres, -alpha, level.v[step]);
+        let alpha = if rho[step] > T::zero() {
+            dot(level.v[step], level.b) / rho[step]
+        } else {
+            T::zero()
+        };
+        if step == 0 {
+            for (s, z) in level.ksol.iter_mut().zip(level.z[0].iter()) {
+                *s = alpha * *z;
+            }
+            // The residual the second step starts from.
+            axpy(level.b, -alpha, level.v[0]);
+        } else {
+            axpy(level.ksol, alpha, level.z[1]);
         }
     }
     let level = &mut levels[0];
-    level.x.copy_from_slice(level.ksol);
+    core::mem::swap(&mut level.x, &mut level.ksol);
     Ok(())
 }
 
@@ -496,10 +552,11 @@ mod tests {
     use bigend_kernel::grid::AxialBoundary;
     use bigend_kernel::krylov::{gmres, gmres_memory};
 
-    /// Film-like diffusion: conductances `h³` of `h = 1 + ε cos θ` on faces, identity edge rows.
-    fn poisson(nt: usize, nz: usize, eps: f64) -> [Vec<f64>; 5] {
+    /// Film-like diffusion: conductances `h³` of `h = 1 + ε cos θ` on faces,
+    /// identity edge rows; the film is `width` radii wide (2 for L/D = 1).
+    fn poisson(nt: usize, nz: usize, eps: f64, width: f64) -> [Vec<f64>; 5] {
         let dt = 2.0 * core::f64::consts::PI / nt as f64;
-        let dz = 2.0 / (nz - 1) as f64;
+        let dz = width / (nz - 1) as f64;
         let h3 = |th: f64| (1.0 + eps * th.cos()).powi(3);
         let node = |k: usize| -> [f64; 5] {
             let (i, j) = (k / nz, k % nz);
@@ -517,60 +574,104 @@ mod tests {
         core::array::from_fn(|c| (0..nt * nz).map(|k| node(k)[c]).collect())
     }
 
+    /// The stencil of five arrays.
+    fn stencil(nt: usize, nz: usize, a: &[Vec<f64>; 5]) -> Stencil<'_, f64> {
+        Stencil {
+            n_theta: nt,
+            n_z: nz,
+            centre: &a[0],
+            z_next: &a[1],
+            z_prev: &a[2],
+            theta_next: &a[3],
+            theta_prev: &a[4],
+            elliptic: &[],
+        }
+    }
+
+    /// Runs `f` on the multigrid factors of `st`.
+    fn with_factors<R>(
+        st: &Stencil<'_, f64>,
+        f: impl FnOnce(&mut MultigridFactors<'_, f64>) -> R,
+    ) -> R {
+        let grid = Grid::<f64>::new(st.n_theta, st.n_z, 2.0, AxialBoundary::Ambient).unwrap();
+        let req = LinearSolver::<f64>::memory(&Multigrid, &grid);
+        let mut reals = vec![0.0; req.reals];
+        let mut idx = vec![0; req.indices];
+        let mut flags = vec![0u8; req.flags];
+        let mut mem = Memory::new(&mut reals, &mut idx, &mut flags);
+        let mut mg = Multigrid.factors(&grid, &mut mem).unwrap();
+        mg.factor(st).unwrap();
+        f(&mut mg)
+    }
+
+    /// `‖b − A x‖ / ‖b‖`.
+    fn relative_residual(st: &Stencil<'_, f64>, x: &[f64], b: &[f64]) -> f64 {
+        let mut y = vec![0.0; b.len()];
+        st.apply(x, &mut y);
+        let res = y.iter().zip(b).map(|(u, v)| (u - v).powi(2)).sum::<f64>();
+        (res / b.iter().map(|v| v * v).sum::<f64>()).sqrt()
+    }
+
+    /// GMRES iterations to 10⁻⁸ on `st` with a fixed right-hand side (0 on
+    /// the edge rows), preconditioned by one cycle.
+    fn gmres_iterations(st: &Stencil<'_, f64>) -> u32 {
+        let (n, nz) = (st.len(), st.n_z);
+        let b: Vec<f64> = (0..n)
+            .map(|k| match k % nz {
+                0 => 0.0,
+                j if j == nz - 1 => 0.0,
+                _ => ((k * 7919) % 13) as f64 - 6.0,
+            })
+            .collect();
+        let mut x = vec![0.0; n];
+        let mut gr = vec![0.0; gmres_memory(n, 40).reals];
+        let mut gm = Memory::new(&mut gr, &mut [], &mut []);
+        let apply = |v: &[f64], y: &mut [f64]| {
+            st.apply(v, y);
+            Ok::<(), KernelError>(())
+        };
+        let report = with_factors(st, |mg| {
+            gmres(&b, &mut x, 1e-8, 40, &mut gm, apply, |v| mg.solve(v)).unwrap()
+        });
+        let (nt, nz) = (st.n_theta, st.n_z);
+        assert!(report.converged, "{nt}x{nz}: {report:?}");
+        let res = relative_residual(st, &x, &b);
+        assert!(res <= 1.01e-8, "{nt}x{nz}: {res:e}");
+        report.iterations
+    }
+
     /// On a film-like diffusion problem the K-cycle keeps GMRES at a fixed
-    /// iteration count under refinement (10 to 10⁻⁸ on every grid here; a
-    /// plain V-cycle needed 10, 13, 15, 18).
+    /// iteration count under refinement, to 10⁻⁸ on 48×12 … 384×96: 10, 11,
+    /// 10, 10 at L/D = 1 (point Gauss–Seidel: 10 on every grid; a plain
+    /// V-cycle with it 10, 13, 15, 18) and 8, 9, 9, 9 at L/D = 0.44, the
+    /// engine bearing's shell, whose axial couplings are the stronger ones
+    /// (point Gauss–Seidel: 9, 10, 10, 10).
     #[test]
     fn iterations_do_not_grow_under_refinement() {
-        for (nt, nz) in [(48, 12), (96, 24), (192, 48), (384, 96)] {
-            let a = poisson(nt, nz, 0.6);
-            let st = Stencil {
-                n_theta: nt,
-                n_z: nz,
-                centre: &a[0],
-                z_next: &a[1],
-                z_prev: &a[2],
-                theta_next: &a[3],
-                theta_prev: &a[4],
-                elliptic: &[],
-            };
-            let grid = Grid::<f64>::new(nt, nz, 2.0, AxialBoundary::Ambient).unwrap();
-            let req = LinearSolver::<f64>::memory(&Multigrid, &grid);
-            let mut reals = vec![0.0; req.reals];
-            let mut idx = vec![0; req.indices];
-            let mut flags = vec![0u8; req.flags];
-            let mut mem = Memory::new(&mut reals, &mut idx, &mut flags);
-            let mut mg = Multigrid.factors(&grid, &mut mem).unwrap();
-            mg.factor(&st).unwrap();
-            let n = nt * nz;
-            let b: Vec<f64> = (0..n)
-                .map(|k| match k % nz {
-                    0 => 0.0,
-                    j if j == nz - 1 => 0.0,
-                    _ => ((k * 7919) % 13) as f64 - 6.0,
-                })
-                .collect();
-            let mut x = vec![0.0; n];
-            let mut gr = vec![0.0; gmres_memory(n, 40).reals];
-            let mut gm = Memory::new(&mut gr, &mut [], &mut []);
-            let apply = |v: &[f64], y: &mut [f64]| {
-                st.apply(v, y);
-                Ok::<(), KernelError>(())
-            };
-            let report = gmres(&b, &mut x, 1e-8, 40, &mut gm, apply, |v| mg.solve(v)).unwrap();
-            assert!(report.converged, "{nt}x{nz}: {report:?}");
-            assert!(report.iterations <= 12, "{nt}x{nz}: {report:?}");
-            // The true residual.
-            let mut y = vec![0.0; n];
-            st.apply(&x, &mut y);
-            let res = y
-                .iter()
-                .zip(&b)
-                .map(|(u, v)| (u - v).powi(2))
-                .sum::<f64>()
-                .sqrt();
-            let bn = b.iter().map(|v| v * v).sum::<f64>().sqrt();
-            assert!(res <= 1.01e-8 * bn, "{nt}x{nz}: {res:e}");
+        for (width, most) in [(2.0, 11), (0.88, 9)] {
+            for (nt, nz) in [(48, 12), (96, 24), (192, 48), (384, 96)] {
+                let a = poisson(nt, nz, 0.6, width);
+                let iterations = gmres_iterations(&stencil(nt, nz, &a));
+                assert!(iterations <= most, "width {width}, {nt}x{nz}: {iterations}");
+            }
         }
+    }
+
+    /// Without circumferential coupling every column is one tridiagonal
+    /// system, which the line smoother solves exactly: one cycle is the
+    /// inverse.
+    #[test]
+    fn columns_are_solved_exactly() {
+        let (nt, nz) = (32, 9);
+        let mut a = poisson(nt, nz, 0.6, 2.0);
+        a[3].fill(0.0);
+        a[4].fill(0.0);
+        let st = stencil(nt, nz, &a);
+        let x: Vec<f64> = (0..nt * nz).map(|k| (k as f64 * 0.37).cos()).collect();
+        let mut b = vec![0.0; nt * nz];
+        st.apply(&x, &mut b);
+        let mut u = b.clone();
+        with_factors(&st, |mg| mg.solve(&mut u).unwrap());
+        assert!(relative_residual(&st, &u, &b) < 1e-13);
     }
 }

@@ -77,34 +77,42 @@ impl<T: Real> Stencil<'_, T> {
 
     /// `y = A x`.
     ///
-    /// Column by column (one circumferential index at a time), so that the
-    /// inner loops run over contiguous axial slices without branches; each
-    /// row sums its terms in the order centre, `θ + 1`, `θ − 1`, `z + 1`,
-    /// `z − 1`.
+    /// Column by column ([`Stencil::apply_column`]).
     pub fn apply(&self, x: &[T], y: &mut [T]) {
+        let nz = self.n_z;
+        for i in 0..self.n_theta {
+            self.apply_column(i, x, &mut y[i * nz..(i + 1) * nz]);
+        }
+    }
+
+    /// Column `i` of `A x` (one circumferential index, the `n_z` rows
+    /// `i n_z … i n_z + n_z − 1`) into `y`, which holds `n_z` values.
+    ///
+    /// The inner loops run over contiguous axial slices without branches;
+    /// each row sums its terms in the order centre, `θ + 1`, `θ − 1`,
+    /// `z + 1`, `z − 1`.
+    pub fn apply_column(&self, i: usize, x: &[T], y: &mut [T]) {
         let (nt, nz) = (self.n_theta, self.n_z);
         fn col<T>(a: &[T], i: usize, nz: usize) -> &[T] {
             &a[i * nz..(i + 1) * nz]
         }
-        for i in 0..nt {
-            let (next, prev) = ((i + 1) % nt, (i + nt - 1) % nt);
-            let (xc, xn, xp) = (col(x, i, nz), col(x, next, nz), col(x, prev, nz));
-            let (c, tn, tp) = (
-                col(self.centre, i, nz),
-                col(self.theta_next, i, nz),
-                col(self.theta_prev, i, nz),
-            );
-            let (zn, zp) = (col(self.z_next, i, nz), col(self.z_prev, i, nz));
-            let yc = &mut y[i * nz..(i + 1) * nz];
-            for j in 0..nz {
-                yc[j] = c[j] * xc[j] + tn[j] * xn[j] + tp[j] * xp[j];
-            }
-            for j in 0..nz.saturating_sub(1) {
-                yc[j] += zn[j] * xc[j + 1];
-            }
-            for j in 1..nz {
-                yc[j] += zp[j] * xc[j - 1];
-            }
+        let (next, prev) = ((i + 1) % nt, (i + nt - 1) % nt);
+        let (xc, xn, xp) = (col(x, i, nz), col(x, next, nz), col(x, prev, nz));
+        let (c, tn, tp) = (
+            col(self.centre, i, nz),
+            col(self.theta_next, i, nz),
+            col(self.theta_prev, i, nz),
+        );
+        let (zn, zp) = (col(self.z_next, i, nz), col(self.z_prev, i, nz));
+        let yc = &mut y[..nz];
+        for j in 0..nz {
+            yc[j] = c[j] * xc[j] + tn[j] * xn[j] + tp[j] * xp[j];
+        }
+        for j in 0..nz.saturating_sub(1) {
+            yc[j] += zn[j] * xc[j + 1];
+        }
+        for j in 1..nz {
+            yc[j] += zp[j] * xc[j - 1];
         }
     }
 }
