@@ -673,12 +673,45 @@ impl<'p, 'a, T: Real> FaceLaw<'p, 'a, T> {
     }
 }
 
-/// The derivative of the residual along `N` changes of the gap, each a
-/// node factor times a column factor, `dh_{c,k} = slope_k direction(i)_c`
-/// (node `k` in grid column `i`; a journal move `x_c` has
-/// `slope_k = ∂H/∂H_rigid` and `direction(i) = −(cos θ_i, sin θ_i)`):
-/// `out[c n + k] = Σ_m (∂R_k/∂H_m) dh_{c,m}` at the free nodes, 0 at the
-/// others.
+/// One entry of the residual's gap derivative `∂R/∂H`, times the gap
+/// law's slope of the node it differentiates by, as
+/// [`for_each_gap_entry`] hands them out.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GapEntry<T> {
+    /// The storage term of node `k`: `∂R_k/∂H_k` gains `value` (the first
+    /// entry of its row).
+    Node {
+        /// The node.
+        k: usize,
+        /// `12 A_k a₀ θ_k H_T'(H_k)/Δτ · slope_k`.
+        value: T,
+    },
+    /// A face from node `k` to its neighbour `m` (at `θ + 1`, or at `z + 1`
+    /// when `axial`): the outflow from `k` changes by `on_k` per unit of
+    /// `H_k` and `on_m` per unit of `H_m`, so row `k` gains them and row
+    /// `m` loses them.
+    Face {
+        /// The node the face's outflow leaves.
+        k: usize,
+        /// Its neighbour.
+        m: usize,
+        /// Whether `m` is the axial (`z + 1`) neighbour, else the
+        /// circumferential (`θ + 1`) one.
+        axial: bool,
+        /// `∂(outflow)/∂H_k · slope_k`.
+        on_k: T,
+        /// `∂(outflow)/∂H_m · slope_m`.
+        on_m: T,
+    },
+}
+
+/// Hands every entry of `∂R/∂H` at `(p, r)`, each times the gap law's
+/// `slope` of the node it differentiates by (`∂H/∂H_rigid`: 1 where the
+/// contact does not deform, 0 where it holds the gap at its floor), to
+/// `visit`: grid column by column, the [`GapEntry::Node`] entries of
+/// column `i + 1` before the faces between columns `i` and `i + 1` (those
+/// of column 0 first). Rows of fixed nodes are included; they are the
+/// caller's to drop.
 ///
 /// `∂R/∂H` is the 5-point operator of the residual's faces and storage
 /// term (module docs): a face between `k` and `m` with face gap
@@ -690,10 +723,74 @@ impl<'p, 'a, T: Real> FaceLaw<'p, 'a, T> {
 /// C_f' = (3 φ + φ' H_f) H_f² L_f/d_f,    ∂Q_f/∂H = ±6 Ω L_f (∂H_T/∂H, φ_s' H_f)   (centred: half to each node),
 /// ```
 ///
-/// and the storage term `12 A_k a₀ θ_k H_T,k/Δτ` adds `12 A_k a₀ θ_k H_T'(H_k)/Δτ · dh_k`.
-/// Exact for every gap law of the residual: the border columns `∂R/∂x`
-/// of a journal position without perturbed residual sweeps, each face's
-/// slopes computed once for all `N` changes.
+/// and the storage term `12 A_k a₀ θ_k H_T,k/Δτ` adds `12 A_k a₀ θ_k H_T'(H_k)/Δτ`.
+/// Exact for every gap law of the residual, each face's slopes computed
+/// once.
+pub fn for_each_gap_entry<T: Real, V: FnMut(GapEntry<T>)>(
+    problem: &FilmProblem<'_, T>,
+    (p, r): (&[T], &[T]),
+    slope: &[T],
+    mut visit: V,
+) {
+    let grid = problem.grid;
+    let (nt, nz) = (grid.n_theta(), grid.n_z());
+    let faces = FaceLaw::new(problem);
+    let (gap, half) = (problem.gap, cst::<T>(0.5));
+    let axial_ratio = faces.d_theta / faces.d_zeta;
+    let storage = match problem.time {
+        TimeTerm::Steady => T::zero(),
+        TimeTerm::Transient { dt, lead, .. } => cst::<T>(12.0) * lead / dt,
+    };
+    // The storage entries of column `i`, which start its rows.
+    let nodes = |i: usize, visit: &mut V| {
+        for j in 0..nz {
+            let k = grid.index(i, j);
+            let content = content_gap_slope(problem.average_flow.as_ref(), gap[k]);
+            let value = storage * grid.area(j) * (T::one() - r[k]) * content * slope[k];
+            visit(GapEntry::Node { k, value });
+        }
+    };
+    nodes(0, &mut visit);
+    for i in 0..nt {
+        if i + 1 < nt {
+            nodes(i + 1, &mut visit);
+        }
+        let (start, next) = (grid.index(i, 0), grid.index(grid.next(i), 0));
+        for j in 0..nz {
+            let (k, m) = (start + j, next + j);
+            let hf = (gap[k] + gap[m]) * half;
+            let (on_k, on_m) = faces.circumferential_slopes((k, m), j, hf, (p, r));
+            visit(GapEntry::Face {
+                k,
+                m,
+                axial: false,
+                on_k: on_k * slope[k],
+                on_m: on_m * slope[m],
+            });
+            if j + 1 < nz {
+                let hf = (gap[k] + gap[k + 1]) * half;
+                let dc = faces.conductance_slope(hf, axial_ratio, |f, h| (f.phi_z(h), f.dphi_z(h)));
+                let both = dc * half * (p[k] - p[k + 1]);
+                visit(GapEntry::Face {
+                    k,
+                    m: k + 1,
+                    axial: true,
+                    on_k: both * slope[k],
+                    on_m: both * slope[k + 1],
+                });
+            }
+        }
+    }
+}
+
+/// The derivative of the residual along `N` changes of the gap, each a
+/// node factor times a column factor, `dh_{c,k} = slope_k direction(i)_c`
+/// (node `k` in grid column `i`; a journal move `x_c` has
+/// `slope_k = ∂H/∂H_rigid` and `direction(i) = −(cos θ_i, sin θ_i)`):
+/// `out[c n + k] = Σ_m (∂R_k/∂H_m) dh_{c,m}` at the free nodes, 0 at the
+/// others, from the entries of [`for_each_gap_entry`]: the border columns
+/// `∂R/∂x` of a journal position without perturbed residual sweeps, each
+/// face's slopes computed once for all `N` changes.
 pub fn residual_gap_derivative<T: Real, const N: usize>(
     problem: &FilmProblem<'_, T>,
     (p, r): (&[T], &[T]),
@@ -702,67 +799,134 @@ pub fn residual_gap_derivative<T: Real, const N: usize>(
     out: &mut [T],
 ) {
     let grid = problem.grid;
-    let (n, nt, nz) = (grid.len(), grid.n_theta(), grid.n_z());
+    let (n, nz) = (grid.len(), grid.n_z());
     let out = &mut out[..N * n];
-    let faces = FaceLaw::new(problem);
-    let (gap, half) = (problem.gap, cst::<T>(0.5));
-    let axial_ratio = faces.d_theta / faces.d_zeta;
-    let storage = match problem.time {
-        TimeTerm::Steady => T::zero(),
-        TimeTerm::Transient { dt, lead, .. } => cst::<T>(12.0) * lead / dt,
-    };
-    // The storage term starts the rows of column `i`, before any face adds to them.
-    let start_column = |out: &mut [T], i: usize, direction: [T; N]| {
-        for j in 0..nz {
-            let k = grid.index(i, j);
-            let content = content_gap_slope(problem.average_flow.as_ref(), gap[k]);
-            let a = storage * grid.area(j) * (T::one() - r[k]) * content * slope[k];
-            for (c, d) in direction.into_iter().enumerate() {
-                out[c * n + k] = a * d;
+    // The directions of the last two grid columns asked for (the entries
+    // come column by column, a face joining two neighbouring columns).
+    let mut cached = [(usize::MAX, [T::zero(); N]); 2];
+    let mut direction_of = |k: usize| {
+        let i = k / nz;
+        match cached.iter().find(|(c, _)| *c == i) {
+            Some((_, d)) => *d,
+            None => {
+                let d = direction(i);
+                cached = [cached[1], (i, d)];
+                d
             }
         }
     };
-    let first = direction(0);
-    start_column(out, 0, first);
-    let mut here = first;
-    for i in 0..nt {
-        let there = if i + 1 < nt { direction(i + 1) } else { first };
-        if i + 1 < nt {
-            start_column(out, i + 1, there);
+    for_each_gap_entry(problem, (p, r), slope, |entry| match entry {
+        GapEntry::Node { k, value } => {
+            for (c, d) in direction_of(k).into_iter().enumerate() {
+                out[c * n + k] = value * d;
+            }
         }
-        let (start, next) = (grid.index(i, 0), grid.index(grid.next(i), 0));
-        // Each face once, for both of its nodes: the change of the outflow
-        // from `k` is the change of the inflow of `m`.
-        let mut face = |k: usize, m: usize, d: [T; N]| {
-            for (c, d) in d.into_iter().enumerate() {
+        GapEntry::Face {
+            k, m, on_k, on_m, ..
+        } => {
+            let (at_k, at_m) = (direction_of(k), direction_of(m));
+            for c in 0..N {
+                let d = on_k * at_k[c] + on_m * at_m[c];
                 out[c * n + k] += d;
                 out[c * n + m] -= d;
             }
-        };
-        for j in 0..nz {
-            let (k, m) = (start + j, next + j);
-            let hf = (gap[k] + gap[m]) * half;
-            let (on_k, on_m) = faces.circumferential_slopes((k, m), j, hf, (p, r));
-            let (on_k, on_m) = (on_k * slope[k], on_m * slope[m]);
-            face(
-                k,
-                m,
-                core::array::from_fn(|c| on_k * here[c] + on_m * there[c]),
-            );
-            if j + 1 < nz {
-                let hf = (gap[k] + gap[k + 1]) * half;
-                let dc = faces.conductance_slope(hf, axial_ratio, |f, h| (f.phi_z(h), f.dphi_z(h)));
-                let both = dc * half * (p[k] - p[k + 1]) * (slope[k] + slope[k + 1]);
-                face(k, k + 1, core::array::from_fn(|c| both * here[c]));
-            }
         }
-        here = there;
-    }
+    });
     for column in out.chunks_exact_mut(n) {
         for (k, o) in column.iter_mut().enumerate() {
             if !problem.is_free(k) {
                 *o = T::zero();
             }
+        }
+    }
+}
+
+/// Slots of a node in [`fill_gap_operator`]: itself, `θ + 1`, `θ − 1`,
+/// `z + 1`, `z − 1`.
+pub const GAP_SLOTS: usize = 5;
+
+/// `∂R/∂H` times the gap law's `slope` as a 5-point operator, slot-major:
+/// `entries[s n + k] = ∂R_k/∂H_m · slope_m` for the neighbour `m` of `k` in
+/// slot `s` ([`GAP_SLOTS`]), 0 past an axial edge and on the rows of fixed
+/// nodes; from the entries of [`for_each_gap_entry`]. For changes of the
+/// gap that are not one node factor times a column factor (modal
+/// amplitudes), applied to each change in turn.
+///
+/// # Errors
+/// [`KernelError::BufferTooSmall`] if `entries` is shorter than
+/// `GAP_SLOTS · N`.
+pub fn fill_gap_operator<T: Real>(
+    problem: &FilmProblem<'_, T>,
+    (p, r): (&[T], &[T]),
+    slope: &[T],
+    entries: &mut [T],
+) -> Result<(), KernelError> {
+    let n = problem.grid.len();
+    check_len("gap operator", entries, GAP_SLOTS * n)?;
+    let entries = &mut entries[..GAP_SLOTS * n];
+    entries.fill(T::zero());
+    for_each_gap_entry(problem, (p, r), slope, |entry| match entry {
+        GapEntry::Node { k, value } => entries[k] += value,
+        GapEntry::Face {
+            k,
+            m,
+            axial,
+            on_k,
+            on_m,
+        } => {
+            // The slot of m in row k, and of k in row m.
+            let (forward, back) = if axial { (3, 4) } else { (1, 2) };
+            entries[k] += on_k;
+            entries[forward * n + k] += on_m;
+            entries[back * n + m] -= on_k;
+            entries[m] -= on_m;
+        }
+    });
+    for k in (0..n).filter(|k| !problem.is_free(*k)) {
+        for s in 0..GAP_SLOTS {
+            entries[s * n + k] = T::zero();
+        }
+    }
+    Ok(())
+}
+
+/// `out = D dh` for an operator `D` of [`fill_gap_operator`]: the
+/// residual's change along the gap change `dh` (per node, in the gap's
+/// units), along contiguous slices of each grid column.
+pub fn apply_gap_operator<T: Real>(grid: &Grid<T>, entries: &[T], dh: &[T], out: &mut [T]) {
+    let nz = grid.n_z();
+    let n = grid.len();
+    let slot = |s: usize| &entries[s * n..(s + 1) * n];
+    let (own, next, prev, up, down) = (slot(0), slot(1), slot(2), slot(3), slot(4));
+    for i in 0..grid.n_theta() {
+        let column = i * nz..(i + 1) * nz;
+        let (at_next, at_prev) = (grid.next(i) * nz, grid.prev(i) * nz);
+        let o = &mut out[column.clone()];
+        let h = &dh[column.clone()];
+        let h_next = &dh[at_next..at_next + nz];
+        let h_prev = &dh[at_prev..at_prev + nz];
+        let (d0, d1, d2) = (
+            &own[column.clone()],
+            &next[column.clone()],
+            &prev[column.clone()],
+        );
+        for (((((o, h), a), b), d0), (d1, d2)) in o
+            .iter_mut()
+            .zip(h)
+            .zip(h_next)
+            .zip(h_prev)
+            .zip(d0)
+            .zip(d1.iter().zip(d2))
+        {
+            *o = *d0 * *h + *d1 * *a + *d2 * *b;
+        }
+        // The axial neighbours, inside the column only.
+        let (d3, d4) = (&up[column.clone()], &down[column]);
+        for ((o, d), h) in o.iter_mut().zip(d3).zip(&h[1..]) {
+            *o += *d * *h;
+        }
+        for ((o, d), h) in o[1..].iter_mut().zip(&d4[1..]).zip(h) {
+            *o += *d * *h;
         }
     }
 }
@@ -1330,6 +1494,22 @@ mod tests {
                 assert!(
                     (fd - analytic[k]).abs() < 1e-7 * scale,
                     "{k}: {fd} vs {}",
+                    analytic[k]
+                );
+            }
+            // The same derivative from the 5-point operator, its slope split
+            // off the change: both are exact, so they agree to roundoff.
+            let slope: [f64; 40] = core::array::from_fn(|k| 0.5 + 0.4 * (0.9 * k as f64).sin());
+            let along: [f64; 40] = core::array::from_fn(|k| dh[k] / slope[k]);
+            let mut entries = [0.0; GAP_SLOTS * 40];
+            fill_gap_operator(&prob, (&p, &r), &slope, &mut entries).unwrap();
+            let mut applied = [0.0; 40];
+            apply_gap_operator(&g, &entries, &along, &mut applied);
+            for k in 0..40 {
+                assert!(
+                    (applied[k] - analytic[k]).abs() < 1e-12 * scale,
+                    "{k}: {} vs {}",
+                    applied[k],
                     analytic[k]
                 );
             }

@@ -20,8 +20,8 @@ use crate::coupled::{BorderedFilm, border_fd_step, norm2, wall_cap};
 use crate::elastic::Elastic;
 use crate::error::{InputField, KernelError};
 use crate::film::{
-    AverageFlow, FilmProblem, NODE_FREE, SolverSettings, TimeTerm, apply_dirichlet,
-    fill_conditions, fill_face_cache, for_each_residual, node_residual, residual_gap_derivative,
+    AverageFlow, FilmProblem, SolverSettings, TimeTerm, apply_dirichlet, fill_conditions,
+    fill_face_cache, fill_gap_operator, residual_gap_derivative,
 };
 use crate::gap::{BoreProfile, GapInputs, fill_gap};
 use crate::grid::Grid;
@@ -147,10 +147,12 @@ impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
     /// The slopes of the gap law at border `x` with elastic field
     /// `elastic` (m per node) and film gap `gap` ([`GapLaw::fill`]): the
     /// film gap's `∂H/∂H_rigid` per node into `slope` (1 where the contact
-    /// does not deform, 0 where it holds the gap at its floor), and the
-    /// asperity force's `∂F_asp/∂x` (row-major 2 × 2, in `p_ref R²`), with
-    /// `∂H_rigid/∂x = −(cos θ, sin θ)`. The contact law's slopes are forward
-    /// differences of its node law in `H_rigid`, step [`border_fd_step`].
+    /// does not deform, 0 where it holds the gap at its floor), the contact
+    /// pressure's `∂p_asp/∂H_rigid` (Pa) per node into `contact_slope` if
+    /// given, and the asperity force's `∂F_asp/∂x` (row-major 2 × 2, in
+    /// `p_ref R²`), with `∂H_rigid/∂x = −(cos θ, sin θ)`. The contact law's
+    /// slopes are forward differences of its node law in `H_rigid`, step
+    /// [`border_fd_step`].
     ///
     /// # Errors
     /// Those of [`GapLaw::fill`] at `x + δ e_c` (`δ` = [`border_fd_step`]):
@@ -162,6 +164,7 @@ impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
         elastic: Option<&[T]>,
         (gap, asperity_pressure): (&[T], &[T]),
         slope: &mut [T],
+        mut contact_slope: Option<&mut [T]>,
     ) -> Result<[T; 4], KernelError> {
         let g = self.grid;
         let inputs = self.inputs(x, elastic);
@@ -189,7 +192,11 @@ impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
                 }
                 let (film, pa) = self.node(h + delta);
                 slope[k] = (film - gap[k]) * inv_delta;
-                column += (pa - asperity_pressure[k]) * inv_delta * self.inv_p_ref * g.area(j);
+                let pressure_slope = (pa - asperity_pressure[k]) * inv_delta;
+                if let Some(out) = contact_slope.as_deref_mut() {
+                    out[k] = pressure_slope;
+                }
+                column += pressure_slope * self.inv_p_ref * g.area(j);
             }
             e[0] -= column * c * c;
             e[1] -= column * c * s;
@@ -246,8 +253,7 @@ pub(crate) struct FilmSetup<'a, T, A> {
     gap: &'a mut [T],
     asperity_pressure: &'a mut [T],
     face_cache: &'a mut [T],
-    /// A perturbed gap (coloured differences of a monolithic border), or
-    /// the gap law's slopes (position columns).
+    /// The gap law's slopes `∂H/∂H_rigid` (border columns).
     work: &'a mut [T],
     x: [T; 2],
     warm: bool,
@@ -406,25 +412,6 @@ impl<'a, T: Real, A: AsperityModel<T>> FilmSetup<'a, T, A> {
         self.field.as_deref_mut()
     }
 
-    /// One residual sweep on gap `gap` (with its face cache, if given):
-    /// `out[k] = update(out[k], R_k)` at the free nodes, 0 elsewhere.
-    fn sweep(
-        &self,
-        (gap, face_cache): (&[T], Option<&[T]>),
-        p: &[T],
-        r: &[T],
-        out: &mut [T],
-        update: impl Fn(T, T) -> T,
-    ) {
-        let problem = self.ctx.problem(gap, face_cache);
-        for (o, &c) in out.iter_mut().zip(self.ctx.conditions) {
-            if c != NODE_FREE {
-                *o = T::zero();
-            }
-        }
-        for_each_residual(&problem, p, r, |k, v| out[k] = update(out[k], v));
-    }
-
     /// How far `|x|` may still grow before the film closes: `1 − |x|` for
     /// a rigid cylindrical bore, the smallest gap for a profiled or elastic
     /// one, `None` when a deforming contact keeps it open.
@@ -439,57 +426,29 @@ impl<'a, T: Real, A: AsperityModel<T>> FilmSetup<'a, T, A> {
         }
     }
 
-    /// The residual on the perturbed gap `self.work` ([`FilmSetup::fill_raised`]) into `out`.
-    pub(crate) fn sweep_work(&self, p: &[T], r: &[T], out: &mut [T]) {
-        self.sweep((self.work, None), p, r, out, |_, v| v);
-    }
-
-    /// The residual of a node on the perturbed gap `self.work`
-    /// ([`FilmSetup::fill_raised`]): 0 at fixed nodes.
-    pub(crate) fn work_residual<'s>(&'s self, p: &'s [T], r: &'s [T]) -> impl Fn(usize) -> T + 's {
-        let problem = self.ctx.problem(self.work, None);
-        let (conditions, nz) = (self.ctx.conditions, self.ctx.law.grid.n_z());
-        move |k| {
-            if conditions[k] == NODE_FREE {
-                node_residual(&problem, p, r, k / nz, k % nz)
-            } else {
-                T::zero()
-            }
-        }
-    }
-
-    /// Fills the perturbed gap `self.work` with the setup's film gap, but
-    /// with the gap before contact raised by `delta` (m) at the nodes where
-    /// `raised` holds, and their contact pressure (Pa) into `contact` (the
-    /// other nodes of `contact` are left alone): one sweep of a coloured
-    /// difference ([`super::gap_jacobian`]), without refilling the rest.
-    pub(crate) fn fill_raised(
+    /// `∂R/∂H` at the current border as a 5-point operator
+    /// ([`fill_gap_operator`], per unit of the gap before contact, in
+    /// clearances) into `entries`, and the contact pressure's slope
+    /// `∂p_asp/∂H_rigid` (Pa) per node into `contact_slope`.
+    ///
+    /// # Errors
+    /// Those of the gap law's slopes (a difference quotient at the wall).
+    pub(crate) fn gap_operator(
         &mut self,
-        raised: impl Fn(usize) -> bool,
-        delta: T,
-        contact: &mut [T],
-    ) {
-        let law = &self.ctx.law;
-        let g = law.grid;
-        let field = self.field.as_deref();
-        let inputs = law.inputs(self.x, field);
-        let inv_c = T::one() / law.clearance;
-        self.work.copy_from_slice(self.gap);
-        for i in 0..g.n_theta() {
-            let th = g.theta(i);
-            let mut column = None;
-            for j in 0..g.n_z() {
-                let k = g.index(i, j);
-                if !raised(k) {
-                    continue;
-                }
-                let rigid = *column.get_or_insert_with(|| inputs.column_gap(th, th.sin_cos()));
-                let elastic = field.map_or(T::zero(), |f| f[k]);
-                let (film, pa) = law.node(rigid + (elastic + delta) * inv_c);
-                self.work[k] = film;
-                contact[k] = pa;
-            }
-        }
+        p: &[T],
+        r: &[T],
+        entries: &mut [T],
+        contact_slope: &mut [T],
+    ) -> Result<(), KernelError> {
+        self.ctx.law.slopes(
+            self.x,
+            self.field.as_deref(),
+            (self.gap, self.asperity_pressure),
+            self.work,
+            Some(contact_slope),
+        )?;
+        let problem = self.ctx.problem(self.gap, Some(self.face_cache));
+        fill_gap_operator(&problem, (p, r), self.work, entries)
     }
 
     /// Moves the position to `x` with the current elastic field.
@@ -602,6 +561,7 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
             self.field.as_deref(),
             (self.gap, self.asperity_pressure),
             self.work,
+            None,
         )?;
         e[..4].copy_from_slice(&force);
         let problem = self.ctx.problem(self.gap, Some(self.face_cache));

@@ -14,7 +14,6 @@
 //! Transient steps are the [`crate::stepper`]'s.
 
 pub(crate) mod film_setup;
-mod gap_jacobian;
 mod monolithic;
 pub mod nested;
 mod partitioned;

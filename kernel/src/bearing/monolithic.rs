@@ -16,12 +16,15 @@
 //! Their derivatives:
 //!
 //! * the rows `∂f_{2+c}/∂P_k = w_c λ_c ψ_ck p_ref A_k R²`, exact;
-//! * the columns `∂R/∂b_c` and `∂R/∂x` and the block `∂f/∂(x, b)` (the
-//!   asperity force and contact pressure move with the gap): forward
-//!   differences of the residual in each border unknown, step
-//!   [`crate::coupled::border_fd_step`] (a gap change of `10⁻⁶ c` in
-//!   f64), one residual sweep per unknown, with `∂f_{2+c}/∂b_c` carrying
-//!   the `−1` of the amplitude itself.
+//! * the columns `∂R/∂b_c = D ψ_c/(w_c c)` and `∂R/∂x = −D (cos θ, sin θ)`,
+//!   with `D = ∂R/∂H · ∂H/∂H_rigid` the residual's analytic 5-point gap
+//!   derivative ([`crate::film::fill_gap_operator`]) times the gap law's
+//!   slope, one pass over the faces per Newton iteration for every border
+//!   unknown;
+//! * the block `∂f/∂(x, b)`: the asperity force and contact pressure move
+//!   with the gap, by the contact law's slope per node (a forward
+//!   difference of its node law, step [`crate::coupled::border_fd_step`]),
+//!   and `∂f_{2+c}/∂b_c` carries the `−1` of the amplitude itself.
 //!
 //! The solve has converged when the film, the load balance and
 //!
@@ -32,17 +35,21 @@
 //! the gap the deflection is still off by, meet their tolerances: the same
 //! criterion as the partitioned iteration's, so both find the same
 //! solution to it. One Newton iteration costs the rigid one's plus `m`
-//! residual sweeps, `m` more solves with the factored (or preconditioning)
-//! film Jacobian and an `(m + 2)²` dense Schur complement, instead of a
-//! whole film solve per amplitude update.
+//! products with `D`, `m` more solves with the factored (or
+//! preconditioning) film Jacobian (behind GMRES, once a step: the
+//! complementarity Newton keeps them while GMRES converges) and an
+//! `(m + 2)²` dense Schur complement, instead of a whole film solve per
+//! amplitude update.
 
 use super::film_setup::{FilmSetup, SetupBuffers};
-use super::gap_jacobian::GapJacobian;
 use super::{Bearing, Equilibrium, FilmRequest, FilmState, setup_memory};
-use crate::coupled::{BorderedFilm, border_fd_step, wall_cap};
+use crate::coupled::{BorderedFilm, wall_cap};
 use crate::elastic::{Compliance, Elastic, ModalState};
 use crate::error::{InputField, KernelError};
-use crate::film::{ElasticCoupling, FACE_CACHE_PER_NODE, FilmFields, FilmProblem, fill_conditions};
+use crate::film::{
+    ElasticCoupling, FACE_CACHE_PER_NODE, FilmFields, FilmProblem, GAP_SLOTS, apply_gap_operator,
+    fill_conditions,
+};
 use crate::grid::Grid;
 use crate::memory::{MemReq, Memory};
 use crate::models::{AsperityModel, CavitationModel};
@@ -139,31 +146,21 @@ pub(crate) struct ModalSetup<'a, T, A> {
     modes: Modes<'a, T>,
     /// `(x, b)`.
     border: &'a mut [T],
-    /// The contact pressure at a perturbed border, Pa.
-    perturbed_contact: &'a mut [T],
     scratch: JacobianScratch<'a, T>,
 }
 
-/// What the coloured Jacobian needs besides the setup's buffers.
+/// What the border Jacobian needs besides the setup's buffers.
 #[derive(Debug)]
 pub(crate) struct JacobianScratch<'a, T> {
-    jacobian: GapJacobian<'a, T>,
-    /// The residual of a coloured perturbation, then the gap change of one
-    /// border unknown per node (m).
+    /// `D = ∂R/∂H` times the gap law's slope, slot-major
+    /// ([`crate::film::fill_gap_operator`]).
+    operator: &'a mut [T],
+    /// The gap change of one border unknown per node (clearances).
     direction: &'a mut [T],
-    /// `∂p_asp,k/∂h_k`, Pa/m.
+    /// `∂p_asp,k/∂H_rigid,k`, Pa.
     contact_slope: &'a mut [T],
     /// `(cos θ_i, sin θ_i)` per grid column.
     trig: &'a mut [T],
-}
-
-/// Scratch of a [`ModalSetup`] on `n` nodes and `m` modes.
-#[derive(Debug)]
-pub(crate) struct ModalBuffers<'a, T> {
-    /// `2 + m`.
-    pub(crate) border: &'a mut [T],
-    /// `n`.
-    pub(crate) perturbed_contact: &'a mut [T],
 }
 
 impl<'a, T: Real> JacobianScratch<'a, T> {
@@ -180,7 +177,7 @@ impl<'a, T: Real> JacobianScratch<'a, T> {
             t[1] = s;
         }
         Ok(Self {
-            jacobian: GapJacobian::new(grid, memory)?,
+            operator: memory.take_reals(GAP_SLOTS * n)?,
             direction: memory.take_reals(n)?,
             contact_slope: memory.take_reals(n)?,
             trig,
@@ -191,24 +188,22 @@ impl<'a, T: Real> JacobianScratch<'a, T> {
 /// Memory of a [`ModalSetup`]'s own scratch on `grid`.
 fn scratch_memory<T: Real>(grid: &Grid<T>) -> MemReq {
     let n = grid.len();
-    GapJacobian::<T>::memory(n).and(MemReq::reals(2 * n + 2 * grid.n_theta()))
+    MemReq::reals((GAP_SLOTS + 2) * n + 2 * grid.n_theta())
 }
 
 impl<'a, T: Real, A: AsperityModel<T>> ModalSetup<'a, T, A> {
     /// The setup around `film` (whose elastic field is that of the
-    /// amplitudes in `buffers.border[2..]`, and whose position is
-    /// `buffers.border[..2]`).
+    /// amplitudes in `border[2..]`, and whose position is `border[..2]`).
     pub(crate) fn new(
         film: FilmSetup<'a, T, A>,
         modes: Modes<'a, T>,
-        buffers: ModalBuffers<'a, T>,
+        border: &'a mut [T],
         scratch: JacobianScratch<'a, T>,
     ) -> Self {
         Self {
             film,
             modes,
-            border: buffers.border,
-            perturbed_contact: buffers.perturbed_contact,
+            border,
             scratch,
         }
     }
@@ -328,7 +323,7 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
         &mut self,
         p: &[T],
         r: &[T],
-        residual: &[T],
+        _residual: &[T],
         columns: &mut [T],
         e: &mut [T],
     ) -> Result<(), KernelError> {
@@ -336,44 +331,16 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
         let n = grid.len();
         let nz = grid.n_z();
         let len = self.border.len();
-        // D = ∂R/∂h by coloured sweeps, each raising the gap by δ c at the
-        // nodes of one colour, and the contact pressure's slope per node.
-        let delta = border_fd_step::<T>() * self.modes.clearance;
-        let inv_delta = T::one() / delta;
         let s = &mut self.scratch;
-        for colour in 0..s.jacobian.colours() {
-            let jacobian = &s.jacobian;
-            self.film.fill_raised(
-                |k| jacobian.has_colour(k, colour),
-                delta,
-                self.perturbed_contact,
-            );
-            if s.jacobian.is_sparse(colour) {
-                let perturbed = self.film.work_residual(p, r);
-                s.jacobian
-                    .take_colour(&grid, colour, residual, perturbed, inv_delta);
-            } else {
-                // Every row: one sweep, each face computed once.
-                self.film.sweep_work(p, r, s.direction);
-                let swept = &*s.direction;
-                s.jacobian
-                    .take_colour(&grid, colour, residual, |k| swept[k], inv_delta);
-            }
-            let contact = self.film.asperity_pressure();
-            for (k, slope) in s.contact_slope.iter_mut().enumerate() {
-                if s.jacobian.has_colour(k, colour) {
-                    *slope = (self.perturbed_contact[k] - contact[k]) * inv_delta;
-                }
-            }
-        }
-        // The gap change per unit of border unknown j at node k (m).
+        self.film.gap_operator(p, r, s.operator, s.contact_slope)?;
+        // The gap change per unit of border unknown j at node k (clearances).
         let modes = &self.modes;
         let trig = &*s.trig;
-        let c = modes.clearance;
+        let inv_c = T::one() / modes.clearance;
         let dh = |j: usize, k: usize| match j {
-            0 => -c * trig[2 * (k / nz)],
-            1 => -c * trig[2 * (k / nz) + 1],
-            _ => modes.shapes[(j - 2) * n + k] / modes.scales[j - 2],
+            0 => -trig[2 * (k / nz)],
+            1 => -trig[2 * (k / nz) + 1],
+            _ => modes.shapes[(j - 2) * n + k] * inv_c / modes.scales[j - 2],
         };
         for (j, column) in columns.chunks_exact_mut(n).enumerate() {
             if j < 2 {
@@ -381,12 +348,12 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
                     *d = dh(j, k);
                 }
             } else {
-                let unit = T::one() / modes.scales[j - 2];
+                let unit = inv_c / modes.scales[j - 2];
                 for (d, v) in s.direction.iter_mut().zip(modes.mode(j - 2, n)) {
                     *d = *v * unit;
                 }
             }
-            s.jacobian.apply(&grid, s.direction, column);
+            apply_gap_operator(&grid, s.operator, s.direction, column);
         }
         // E: the asperity force and the contact's share of the compliance
         // rows move with the contact pressure (zero away from contact), and
@@ -419,14 +386,14 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
 /// Memory of [`Bearing::solve_modal_coupled`] on `n` nodes and `m` modes
 /// besides the cavitation model's and the partitioned fallback's: a fresh
 /// modal state, the saved start (`2 N + m`), the setup's, the elastic
-/// field, a perturbed contact pressure, the border, the mode
-/// scales and the compliance rows' weights (`m N`).
+/// field, the border, the mode scales and the compliance rows' weights
+/// (`m N`).
 pub(crate) fn monolithic_memory<T: Real>(grid: &Grid<T>, m: usize) -> MemReq {
     let n = grid.len();
     ModalState::<T>::memory(m)
         .and(setup_memory(n))
         .and(scratch_memory(grid))
-        .and(MemReq::reals(4 * n + 2 + 3 * m + m * n))
+        .and(MemReq::reals(3 * n + 2 + 3 * m + m * n))
 }
 
 impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
@@ -508,12 +475,8 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
             elastic: Some(field),
         };
         let film = self.film_setup(op, supplies, time, x, Some(load), buffers)?;
-        let modal_buffers = ModalBuffers {
-            border,
-            perturbed_contact: mem.take_reals(n)?,
-        };
         let scratch = JacobianScratch::new(&self.grid, &mut mem)?;
-        let mut setup = ModalSetup::new(film, modes, modal_buffers, scratch);
+        let mut setup = ModalSetup::new(film, modes, border, scratch);
         let mut fields = FilmFields {
             pressure: &mut *state.pressure,
             void_fraction: &mut *state.void_fraction,
