@@ -50,7 +50,8 @@
 //! `hp-steel-12500` cycle (8.5 % fewer instructions on it at 4° steps);
 //! central differences (four sweeps, `10⁻¹⁰`) had given the same counts in
 //! 22 % more CPU time than the forward ones. The monolithic elastic border
-//! takes `D` by coloured differences instead (`crate::bearing`).
+//! takes the same `D` as a 5-point operator ([`crate::film::fill_gap_operator`]),
+//! applied to each of its unknowns' gap changes.
 
 use crate::error::{KernelError, Solver};
 use crate::film::{FilmFields, FilmProblem, FilmReport};
