@@ -10,10 +10,14 @@
 //! case with `cycle.max_cycles = 1`: setup, the journal at the bore centre
 //! with a flooded film, then 720 steps. Every iteration starts from the same
 //! state, so the samples are independent and comparable. One cycle takes
-//! about 9 s with complementarity (monolithic load balance) and about 22 s
-//! with p-θ (outer iteration around whole p-θ solves) on the development
-//! machine, so the group uses criterion's smallest sample size (10) with
-//! flat sampling, one cycle per sample: about 3 and 7 minutes with warm-up.
+//! 3–4 s rigid with complementarity (monolithic load balance), 6–10 s with
+//! the ring compliances and about 22 s with p-θ (outer iteration around
+//! whole p-θ solves) on the development machine, so the group uses
+//! criterion's smallest sample size (10) with flat sampling and a
+//! measurement time of ten times an entry's expected cycle (`Entry::seconds`),
+//! about one cycle per sample: a cycle faster than expected is sampled
+//! more often (criterion fills the measurement time), so keep the
+//! expectations near the measured cycles.
 //!
 //! Set `BIGEND_BENCH_QUICK=1` for a smoke test: each entry runs one cycle
 //! on the grid halved in both directions (48 × 12: the same code paths at
@@ -87,7 +91,7 @@ const ENTRIES: [Entry; 5] = [
         fixture: "hp-steel-12500",
         cavitation: Cavitation::Complementarity,
         elastic: rigid,
-        seconds: 16,
+        seconds: 4,
     },
     Entry {
         group: "cycle/hp-steel-12500/96x24",
@@ -103,7 +107,7 @@ const ENTRIES: [Entry; 5] = [
         fixture: "hp-titanium-12500",
         cavitation: Cavitation::Complementarity,
         elastic: rigid,
-        seconds: 10,
+        seconds: 4,
     },
     Entry {
         group: "cycle/hp-titanium-12500/96x24",
@@ -111,7 +115,7 @@ const ENTRIES: [Entry; 5] = [
         fixture: "hp-titanium-12500",
         cavitation: Cavitation::Complementarity,
         elastic: as_given,
-        seconds: 60,
+        seconds: 7,
     },
     Entry {
         group: "cycle/hp-titanium-12500/96x24",
@@ -119,7 +123,7 @@ const ENTRIES: [Entry; 5] = [
         fixture: "hp-titanium-12500",
         cavitation: Cavitation::Complementarity,
         elastic: ring_31_modes,
-        seconds: 120,
+        seconds: 11,
     },
 ];
 

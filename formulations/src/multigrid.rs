@@ -547,6 +547,7 @@ mod tests {
     extern crate alloc;
 
     use super::*;
+    use crate::linear::tests::stencil;
     use alloc::vec;
     use alloc::vec::Vec;
     use bigend_kernel::grid::AxialBoundary;
@@ -572,20 +573,6 @@ mod tests {
             [ct[0] + ct[1] + 2.0 * cz, north, south, -ct[0], -ct[1]]
         };
         core::array::from_fn(|c| (0..nt * nz).map(|k| node(k)[c]).collect())
-    }
-
-    /// The stencil of five arrays.
-    fn stencil(nt: usize, nz: usize, a: &[Vec<f64>; 5]) -> Stencil<'_, f64> {
-        Stencil {
-            n_theta: nt,
-            n_z: nz,
-            centre: &a[0],
-            z_next: &a[1],
-            z_prev: &a[2],
-            theta_next: &a[3],
-            theta_prev: &a[4],
-            elliptic: &[],
-        }
     }
 
     /// Runs `f` on the multigrid factors of `st`.

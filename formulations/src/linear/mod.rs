@@ -317,7 +317,7 @@ impl<T: Real> Factorization<T> for BlockCyclicFactors<'_, T> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     extern crate alloc;
 
     use super::*;
@@ -326,7 +326,7 @@ mod tests {
     use bigend_kernel::grid::{AxialBoundary, Grid};
 
     /// A diagonally dominant nonsymmetric stencil with an identity edge row.
-    pub(super) fn stencil_arrays(nt: usize, nz: usize) -> [Vec<f64>; 5] {
+    pub(crate) fn stencil_arrays(nt: usize, nz: usize) -> [Vec<f64>; 5] {
         let node = |k: usize| -> [f64; 5] {
             let (i, j) = (k / nz, k % nz);
             let h = 1.0 + 0.5 * (i as f64).sin();
@@ -339,12 +339,9 @@ mod tests {
         core::array::from_fn(|c| (0..nt * nz).map(|k| node(k)[c]).collect())
     }
 
-    #[test]
-    fn block_cyclic_inverts_the_stencil() {
-        let (nt, nz) = (9, 5);
-        let grid = Grid::<f64>::new(nt, nz, 1.0, AxialBoundary::Ambient).unwrap();
-        let a = stencil_arrays(nt, nz);
-        let stencil = Stencil {
+    /// The stencil of five arrays (centre, z + 1, z − 1, θ + 1, θ − 1).
+    pub(crate) fn stencil(nt: usize, nz: usize, a: &[Vec<f64>; 5]) -> Stencil<'_, f64> {
+        Stencil {
             n_theta: nt,
             n_z: nz,
             centre: &a[0],
@@ -353,7 +350,15 @@ mod tests {
             theta_next: &a[3],
             theta_prev: &a[4],
             elliptic: &[],
-        };
+        }
+    }
+
+    #[test]
+    fn block_cyclic_inverts_the_stencil() {
+        let (nt, nz) = (9, 5);
+        let grid = Grid::<f64>::new(nt, nz, 1.0, AxialBoundary::Ambient).unwrap();
+        let a = stencil_arrays(nt, nz);
+        let stencil = stencil(nt, nz, &a);
         let req = LinearSolver::<f64>::memory(&BlockCyclic, &grid);
         let (mut reals, mut idx) = (vec![0.0; req.reals], vec![0; req.indices]);
         let mut mem = Memory::new(&mut reals, &mut idx, &mut []);

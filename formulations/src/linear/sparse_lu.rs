@@ -622,22 +622,9 @@ impl<T: Real + ComplexField> Factorization<T> for SparseLuFactors<'_, T> {
 #[cfg(test)]
 mod tests {
     use super::super::BlockCyclic;
-    use super::super::tests::stencil_arrays;
+    use super::super::tests::{stencil, stencil_arrays};
     use super::*;
     use bigend_kernel::grid::AxialBoundary;
-
-    fn stencil(nt: usize, nz: usize, a: &[Vec<f64>; 5]) -> Stencil<'_, f64> {
-        Stencil {
-            n_theta: nt,
-            n_z: nz,
-            centre: &a[0],
-            z_next: &a[1],
-            z_prev: &a[2],
-            theta_next: &a[3],
-            theta_prev: &a[4],
-            elliptic: &[],
-        }
-    }
 
     /// `A⁻¹ b` by `linear` on `grid`.
     fn solve_with<L: LinearSolver<f64>>(linear: &L, a: &Stencil<'_, f64>, b: &[f64]) -> Vec<f64> {
