@@ -15,13 +15,13 @@
 //! ([`GapLaw::slopes`]) and the residual's analytic gap derivative
 //! ([`crate::film::residual_gap_derivative`]).
 
-use super::{Bearing, FilmState, OperatingPoint};
+use super::{Bearing, FilmRequest, FilmState, OperatingPoint};
 use crate::coupled::{BorderedFilm, border_fd_step, norm2, wall_cap};
 use crate::elastic::Elastic;
 use crate::error::{InputField, KernelError};
 use crate::film::{
-    AverageFlow, FilmProblem, SolverSettings, TimeTerm, apply_dirichlet, fill_conditions,
-    fill_face_cache, fill_gap_operator, residual_gap_derivative,
+    AverageFlow, FACE_CACHE_PER_NODE, FilmProblem, SolverSettings, TimeTerm, apply_dirichlet,
+    fill_conditions, fill_face_cache, fill_gap_operator, residual_gap_derivative,
 };
 use crate::gap::{BoreProfile, GapInputs, fill_gap};
 use crate::grid::Grid;
@@ -265,16 +265,16 @@ pub(crate) struct FilmSetup<'a, T, A> {
 
 /// Everything a [`FilmSetup`] borrows besides the bearing.
 #[derive(Debug)]
-pub(crate) struct SetupBuffers<'a, T> {
-    pub(crate) gap: &'a mut [T],
-    pub(crate) asperity_pressure: &'a mut [T],
-    pub(crate) face_cache: &'a mut [T],
-    pub(crate) work: &'a mut [T],
-    pub(crate) conditions: &'a [u8],
+struct SetupBuffers<'a, T> {
+    gap: &'a mut [T],
+    asperity_pressure: &'a mut [T],
+    face_cache: &'a mut [T],
+    work: &'a mut [T],
+    conditions: &'a [u8],
     /// The fields are the last step's converged film ([`BorderedFilm::warm`]).
-    pub(crate) warm: bool,
+    warm: bool,
     /// Elastic deflection and offset per node, m.
-    pub(crate) elastic: Option<&'a mut [T]>,
+    elastic: Option<&'a mut [T]>,
 }
 
 impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
@@ -329,10 +329,49 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
         Ok(())
     }
 
+    /// The setup of `request` (its border, supplies, time term and load),
+    /// counted as a warm start if `warm`, on the film gap and contact
+    /// pressure `gap`, `asperity_pressure` with elastic field `elastic`;
+    /// its node conditions, face cache and work buffer are taken from
+    /// `mem` ([`super::setup_memory`]).
+    ///
+    /// # Errors
+    /// [`KernelError::BufferTooSmall`] for short memory, and those of
+    /// [`fill_conditions`] and [`Bearing::film_setup`].
+    pub(crate) fn request_setup<'a, 'm: 'a>(
+        &'a self,
+        request: &FilmRequest<'a, T>,
+        warm: bool,
+        (gap, asperity_pressure): (&'a mut [T], &'a mut [T]),
+        elastic: Option<&'a mut [T]>,
+        mem: &mut Memory<'m, T>,
+    ) -> Result<FilmSetup<'a, T, A>, KernelError> {
+        let n = self.grid.len();
+        let conditions = mem.take_flags(n)?;
+        fill_conditions(&self.grid, request.supplies, conditions)?;
+        let buffers = SetupBuffers {
+            gap,
+            asperity_pressure,
+            face_cache: mem.take_reals(FACE_CACHE_PER_NODE * n)?,
+            work: mem.take_reals(n)?,
+            conditions,
+            warm,
+            elastic,
+        };
+        self.film_setup(
+            request.op,
+            request.supplies,
+            request.time,
+            request.x,
+            request.load,
+            buffers,
+        )
+    }
+
     /// A setup at border `x` for supplies `supplies` (dimensionless, with
     /// their node mask in `buffers.conditions`), time term `time` and
     /// prescribed load `load` (N; `None`: prescribed position).
-    pub(crate) fn film_setup<'a>(
+    fn film_setup<'a>(
         &'a self,
         op: &OperatingPoint<T>,
         supplies: &'a [SupplyRegion<T>],

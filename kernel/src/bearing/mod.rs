@@ -26,7 +26,6 @@ use crate::elastic::{Elastic, ModalState};
 use crate::error::{InputField, KernelError, check_len};
 use crate::film::{
     AverageFlow, ElasticCoupling, FACE_CACHE_PER_NODE, FilmFields, SolverSettings, TimeTerm,
-    fill_conditions,
 };
 use crate::flow_factors::FlowFactors;
 use crate::gap::{BoreProfile, Clearance};
@@ -35,7 +34,7 @@ use crate::memory::{MemReq, Memory};
 use crate::models::{AsperityModel, CavitationModel, NoContact};
 use crate::scalar::{Real, cst};
 use crate::supply::{Supplies, SupplyRegion, SupplyShape, push_supply};
-use film_setup::{FilmSetup, SetupBuffers, elastic_field};
+use film_setup::{FilmSetup, elastic_field};
 use monolithic::monolithic_memory;
 
 /// Result of the prescribed-load problem.
@@ -549,26 +548,18 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
     ) -> Result<Equilibrium<T>, KernelError> {
         let FilmRequest {
             op,
-            supplies,
-            time,
-            x,
             load,
             warm,
             interpolated,
+            ..
         } = *request;
-        let n = self.grid.len();
-        let conditions = mem.take_flags(n)?;
-        fill_conditions(&self.grid, supplies, conditions)?;
-        let buffers = SetupBuffers {
-            gap: &mut *state.gap,
-            asperity_pressure: &mut *state.asperity_pressure,
-            face_cache: mem.take_reals(FACE_CACHE_PER_NODE * n)?,
-            work: mem.take_reals(n)?,
-            conditions,
-            warm: warm || interpolated,
-            elastic: field,
-        };
-        let mut setup = self.film_setup(op, supplies, time, x, load, buffers)?;
+        let mut setup = self.request_setup(
+            request,
+            warm || interpolated,
+            (&mut *state.gap, &mut *state.asperity_pressure),
+            field,
+            &mut mem,
+        )?;
         let mut fields = FilmFields {
             pressure: &mut *state.pressure,
             void_fraction: &mut *state.void_fraction,

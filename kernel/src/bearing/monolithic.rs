@@ -41,15 +41,12 @@
 //! `(m + 2)²` dense Schur complement, instead of a whole film solve per
 //! amplitude update.
 
-use super::film_setup::{FilmSetup, SetupBuffers};
+use super::film_setup::FilmSetup;
 use super::{Bearing, Equilibrium, FilmRequest, FilmState, setup_memory};
 use crate::coupled::{BorderedFilm, wall_cap};
 use crate::elastic::{Compliance, Elastic, ModalState};
 use crate::error::{InputField, KernelError};
-use crate::film::{
-    ElasticCoupling, FACE_CACHE_PER_NODE, FilmFields, FilmProblem, GAP_SLOTS, apply_gap_operator,
-    fill_conditions,
-};
+use crate::film::{ElasticCoupling, FilmFields, FilmProblem, GAP_SLOTS, apply_gap_operator};
 use crate::grid::Grid;
 use crate::memory::{MemReq, Memory};
 use crate::models::{AsperityModel, CavitationModel};
@@ -417,18 +414,11 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
         let not_modal = KernelError::InvalidInput {
             field: InputField::Compliance,
         };
-        let (Compliance::Modal { shapes, values }, Some(load)) = (elastic.compliance, request.load)
+        let (Compliance::Modal { shapes, values }, Some(_)) = (elastic.compliance, request.load)
         else {
             return Err(not_modal);
         };
-        let FilmRequest {
-            op,
-            supplies,
-            time,
-            x,
-            warm,
-            ..
-        } = *request;
+        let FilmRequest { op, x, warm, .. } = *request;
         let n = self.grid.len();
         let m = values.len();
         let scales = mem.take_reals(m)?;
@@ -463,18 +453,13 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
         }
         let field = mem.take_reals(n)?;
         modes.field(&border[2..], field);
-        let conditions = mem.take_flags(n)?;
-        fill_conditions(&self.grid, supplies, conditions)?;
-        let buffers = SetupBuffers {
-            gap: &mut *state.gap,
-            asperity_pressure: &mut *state.asperity_pressure,
-            face_cache: mem.take_reals(FACE_CACHE_PER_NODE * n)?,
-            work: mem.take_reals(n)?,
-            conditions,
+        let film = self.request_setup(
+            request,
             warm,
-            elastic: Some(field),
-        };
-        let film = self.film_setup(op, supplies, time, x, Some(load), buffers)?;
+            (&mut *state.gap, &mut *state.asperity_pressure),
+            Some(field),
+            &mut mem,
+        )?;
         let scratch = JacobianScratch::new(&self.grid, &mut mem)?;
         let mut setup = ModalSetup::new(film, modes, border, scratch);
         let mut fields = FilmFields {
