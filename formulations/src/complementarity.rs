@@ -431,7 +431,6 @@ impl<T: Real> BorderedFilm<T> for Unbordered<'_, T> {
         &mut self,
         _p: &[T],
         _r: &[T],
-        _residual: &[T],
         _columns: &mut [T],
         _e: &mut [T],
     ) -> Result<(), KernelError> {
@@ -880,8 +879,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
             system_rhs[n..].fill(T::zero());
             // The border rows and columns of this iterate.
             if coupled {
-                // `buf.residual` is the residual of the accepted state (its merit).
-                match border.jacobian(p, r, buf.residual, bb.columns, bb.e) {
+                match border.jacobian(p, r, bb.columns, bb.e) {
                     Ok(()) => {}
                     // The position's difference quotient reaches the wall: the
                     // linearisation is unavailable here, as after a stall.

@@ -149,9 +149,7 @@ pub trait BorderedFilm<T: Real> {
 
     /// Fills `columns[c n + k] = ∂R_k/∂x_c` at the fields `p`, `r` (0 at
     /// Dirichlet nodes) and the border block `e[q len + c] = ∂f_q/∂x_c`
-    /// (`len` = [`BorderedFilm::border_len`]); `residual` holds the film
-    /// residual `R_k` there (0 at fixed nodes), the base of forward
-    /// differences.
+    /// (`len` = [`BorderedFilm::border_len`]).
     ///
     /// # Errors
     /// As [`BorderedFilm::set_border`], for a perturbed border at the wall.
@@ -159,7 +157,6 @@ pub trait BorderedFilm<T: Real> {
         &mut self,
         p: &[T],
         r: &[T],
-        residual: &[T],
         columns: &mut [T],
         e: &mut [T],
     ) -> Result<(), KernelError>;

@@ -589,7 +589,6 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
         &mut self,
         p: &[T],
         r: &[T],
-        _residual: &[T],
         columns: &mut [T],
         e: &mut [T],
     ) -> Result<(), KernelError> {

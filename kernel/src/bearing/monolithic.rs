@@ -320,7 +320,6 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
         &mut self,
         p: &[T],
         r: &[T],
-        _residual: &[T],
         columns: &mut [T],
         e: &mut [T],
     ) -> Result<(), KernelError> {
