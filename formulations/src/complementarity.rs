@@ -120,7 +120,7 @@ use bigend_kernel::film::{
     prepare_fields, residual_norms_into,
 };
 use bigend_kernel::grid::Grid;
-use bigend_kernel::krylov::{dot, dot_lanes, gmres, gmres_memory, norm};
+use bigend_kernel::krylov::{add_columns, dot, dot_lanes, gmres, gmres_memory, norm};
 use bigend_kernel::linalg::{lu_factor_in_place, lu_solve_in_place};
 use bigend_kernel::memory::{MemReq, Memory};
 use bigend_kernel::models::CavitationModel;
@@ -250,11 +250,30 @@ struct Buffers<'s, T> {
 /// `E = ∂f/∂x` and the Schur complement `S = E − G X`, kept and factored
 /// (row-major `len × len`), the border residual and the border at the
 /// start of the line search and of the solve.
+///
+/// `G` is zero at the nodes whose primary unknown is `δr` with a zero
+/// elimination slope (every cavitated node of a min step: `δP = −P` does not
+/// depend on `δr`), often half the film. Its rows are therefore kept
+/// compacted to the other, `active` nodes
+/// ([`BorderBuffers::eliminate_rows`]), and every product with `G` gathers
+/// its vector there first: the same sums without their zero terms.
 struct BorderBuffers<'s, T> {
     len: usize,
     columns: &'s mut [T],
     solved: &'s mut [T],
+    /// `G`, row `q` at `q n`; after [`BorderBuffers::eliminate_rows`] its
+    /// first `active_len` entries are those of the `active` nodes.
     rows: &'s mut [T],
+    /// The nodes where `G` can be nonzero, ascending.
+    active: &'s mut [usize],
+    active_len: usize,
+    /// The elimination slope `b_k` at the active nodes where `u_k = δr_k`,
+    /// 1 at the others.
+    active_slope: &'s mut [T],
+    /// The elimination offset `a_k` where `u_k = δr_k`, 0 elsewhere.
+    void_offset: &'s mut [T],
+    /// `X` on the `active` nodes, column `c` at `c active_len`.
+    solved_active: &'s mut [T],
     e: &'s mut [T],
     /// `S` before its factorisation.
     kept: &'s mut [T],
@@ -272,9 +291,12 @@ struct BorderBuffers<'s, T> {
 /// and a row (34 kB) fit a 64 kB first-level cache.
 const SCHUR_BLOCK: usize = 128;
 
-/// Memory of the border buffers of `len` unknowns on `n` nodes.
+/// Memory of the border buffers of `len` unknowns on `n` nodes, with the
+/// two gathered vectors of the products with `G` (none without a border).
 const fn border_memory(n: usize, len: usize) -> MemReq {
-    MemReq::reals(3 * n * len + 3 * len * len + 4 * len).and(MemReq::indices(len))
+    let active = if len > 0 { n } else { 0 };
+    MemReq::reals(4 * n * len + 3 * len * len + 4 * len + 4 * active)
+        .and(MemReq::indices(len + active))
 }
 
 /// Memory of the film Newton on `grid` with the linear solver `linear` and
@@ -333,6 +355,11 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
             columns: mem.take_reals(n * len)?,
             solved: mem.take_reals(n * len)?,
             rows: mem.take_reals(n * len)?,
+            active: mem.take_indices(if len > 0 { n } else { 0 })?,
+            active_len: 0,
+            active_slope: mem.take_reals(if len > 0 { n } else { 0 })?,
+            void_offset: mem.take_reals(if len > 0 { n } else { 0 })?,
+            solved_active: mem.take_reals(n * len)?,
             e: mem.take_reals(len * len)?,
             kept: mem.take_reals(len * len)?,
             schur: mem.take_reals(len * len)?,
@@ -344,14 +371,64 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
         })
     }
 
+    /// Takes the border rows `∂f/∂P` (as [`BorderedFilm::load_rows`] wrote
+    /// them) through the elimination `δP_k = a_k + b_k u_k` of `buf`
+    /// where `u_k = δr_k`, and sets the right-hand side `rhs = −f − Σ_k
+    /// (∂f/∂P_k) a_k` of the border rows (`f`: the border's residual of the
+    /// accepted state, from its merit). The rows are then compacted to the
+    /// nodes where they can be nonzero: all but those with `u_k = δr_k`
+    /// and `b_k = 0` (struct docs).
+    fn eliminate_rows(&mut self, buf: &Buffers<'_, T>, rhs: &mut [T]) {
+        let n = self.active.len();
+        let mut count = 0;
+        for k in 0..n {
+            let void = buf.primary_is_void[k] != 0;
+            self.void_offset[k] = if void { buf.offset[k] } else { T::zero() };
+            if !void || buf.slope[k] != T::zero() {
+                self.active[count] = k;
+                self.active_slope[count] = if void { buf.slope[k] } else { T::one() };
+                count += 1;
+            }
+        }
+        self.active_len = count;
+        for ((row, rhs), f) in self.rows.chunks_exact_mut(n).zip(rhs).zip(&*self.residual) {
+            *rhs = -*f - dot_lanes(row, self.void_offset);
+            // In place: `active[i] ≥ i`.
+            for (i, (&k, b)) in self.active[..count]
+                .iter()
+                .zip(&*self.active_slope)
+                .enumerate()
+            {
+                row[i] = row[k] * *b;
+            }
+        }
+    }
+
+    /// `v` at the `active` nodes, written into `out`.
+    fn gather<'o>(&self, v: &[T], out: &'o mut [T]) -> &'o [T] {
+        let active = &self.active[..self.active_len];
+        for (o, &k) in out.iter_mut().zip(active) {
+            *o = v[k];
+        }
+        &out[..active.len()]
+    }
+
     /// `kept = E − G X` on the entries that are not `stale`: every entry,
     /// or with kept columns (`stale`) those of the position's rows and
-    /// columns only (module docs). In blocks of [`SCHUR_BLOCK`] nodes, so
-    /// that the rows and columns of a block stay in cache across its
-    /// `len²` products, instead of one pass over every column per row.
+    /// columns only (module docs). `X` is gathered onto the active nodes
+    /// first; the products run in blocks of [`SCHUR_BLOCK`] nodes, so that
+    /// the rows and columns of a block stay in cache across its `len²`
+    /// products, instead of one pass over every column per row.
     fn update_schur(&mut self, stale: bool) {
         let len = self.len;
-        let n = self.rows.len() / len;
+        let n = self.active.len();
+        let m = self.active_len;
+        for (c, column) in self.solved.chunks_exact(n).enumerate() {
+            let out = &mut self.solved_active[c * m..(c + 1) * m];
+            for (o, &k) in out.iter_mut().zip(&self.active[..m]) {
+                *o = column[k];
+            }
+        }
         let fresh = |q: usize, c: usize| !(stale && q >= 2 && c >= 2);
         for q in 0..len {
             for c in (0..len).filter(|c| fresh(q, *c)) {
@@ -359,12 +436,12 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
             }
         }
         let mut start = 0;
-        while start < n {
-            let end = (start + SCHUR_BLOCK).min(n);
+        while start < m {
+            let end = (start + SCHUR_BLOCK).min(m);
             for q in 0..len {
                 let row = &self.rows[q * n + start..q * n + end];
                 for c in (0..len).filter(|c| fresh(q, *c)) {
-                    let x = &self.solved[c * n + start..c * n + end];
+                    let x = &self.solved_active[c * m + start..c * m + end];
                     self.kept[q * len + c] -= dot_lanes(row, x);
                 }
             }
@@ -372,21 +449,10 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
         }
     }
 
-    /// Row `q` of `G`.
+    /// Row `q` of `G` on the active nodes.
     fn row(&self, q: usize) -> &[T] {
-        let n = self.rows.len() / self.len;
-        &self.rows[q * n..(q + 1) * n]
-    }
-
-    /// `y += s Σ_c v_c a_c` over the border columns `a` (`columns` or `solved`).
-    fn add_columns(y: &mut [T], a: &[T], v: &[T], s: T) {
-        let n = y.len();
-        for (column, &vc) in a.chunks_exact(n).zip(v) {
-            let w = s * vc;
-            for (yk, ak) in y.iter_mut().zip(column) {
-                *yk += w * *ak;
-            }
-        }
+        let n = self.active.len();
+        &self.rows[q * n..q * n + self.active_len]
     }
 }
 
@@ -711,6 +777,7 @@ impl<L> Complementarity<L> {
 fn bordered_solve<T: Real, F: Factorization<T>>(
     lu: &mut F,
     border: Option<&BorderBuffers<'_, T>>,
+    gathered: &mut [T],
     v: &mut [T],
 ) -> Result<(), KernelError> {
     let len = border.map_or(0, |b| b.len);
@@ -718,11 +785,12 @@ fn bordered_solve<T: Real, F: Factorization<T>>(
     let (u, x) = v.split_at_mut(n);
     lu.solve(u)?;
     if let Some(bb) = border {
+        let u_active = bb.gather(u, gathered);
         for (q, xq) in x.iter_mut().enumerate() {
-            *xq -= dot_lanes(bb.row(q), u);
+            *xq -= dot_lanes(bb.row(q), u_active);
         }
         lu_solve_in_place(bb.schur, len, bb.pivots, x);
-        BorderBuffers::add_columns(u, bb.solved, x, -T::one());
+        add_columns(u, bb.solved, n, len, |c| -x[c]);
     }
     Ok(())
 }
@@ -765,6 +833,10 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
     fill_row_weights(&border.problem(), buf.weight);
     let mut lu = linear.factors(&grid, &mut mem)?;
     let mut bb = BorderBuffers::carve(n, len, &mut mem)?;
+    // The vectors of the products with `G`, gathered (`BorderBuffers`).
+    let active = if bordered { n } else { 0 };
+    let gathered_solve = mem.take_reals(active)?;
+    let gathered_apply = mem.take_reals(active)?;
     let system_rhs = mem.take_reals(n + len)?;
     let step = mem.take_reals(n + len)?;
     // The start, for the restart with Fischer–Burmeister when min steps
@@ -895,17 +967,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                 // `bb.residual` is the border's residual of the accepted
                 // state, from its merit.
                 border.load_rows(bb.rows);
-                let rhs = &mut system_rhs[n..];
-                for (q, rhs) in rhs.iter_mut().enumerate() {
-                    *rhs = -bb.residual[q];
-                    let row = &mut bb.rows[q * n..(q + 1) * n];
-                    for (k, g) in row.iter_mut().enumerate() {
-                        if buf.primary_is_void[k] != 0 {
-                            *rhs -= *g * buf.offset[k];
-                            *g *= buf.slope[k];
-                        }
-                    }
-                }
+                bb.eliminate_rows(&buf, &mut system_rhs[n..]);
             }
             let dim = if coupled { n + len } else { n };
             // Merit weights: rows scaled as in ψ (the preconditioner undoes them).
@@ -983,7 +1045,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                     for (k, vk) in v.iter_mut().enumerate() {
                         *vk /= row_weight(weights, k);
                     }
-                    bordered_solve(&mut lu, pre, v)
+                    bordered_solve(&mut lu, pre, gathered_solve, v)
                 };
                 if fresh && L::REFRESH != Refresh::Preconditioner {
                     // An exact factorisation of this Jacobian: solve directly.
@@ -995,10 +1057,11 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                     let (vu, vx) = v.split_at(n);
                     stencil.apply(vu, &mut y[..n]);
                     if let Some(bb) = pre {
-                        BorderBuffers::add_columns(&mut y[..n], bb.columns, vx, T::one());
+                        add_columns(&mut y[..n], bb.columns, n, len, |c| vx[c]);
+                        let vu_active = bb.gather(vu, gathered_apply);
                         for q in 0..len {
                             let e = &bb.e[q * len..(q + 1) * len];
-                            y[n + q] = dot_lanes(bb.row(q), vu) + dot(e, vx);
+                            y[n + q] = dot_lanes(bb.row(q), vu_active) + dot(e, vx);
                         }
                     }
                     for (k, yk) in y.iter_mut().enumerate() {

@@ -174,22 +174,66 @@ pub fn dot<T: Real>(a: &[T], b: &[T]) -> T {
     a.iter().zip(b).fold(T::zero(), |s, (x, y)| s + *x * *y)
 }
 
-/// `a · b` with four interleaved partial sums, which the compiler can keep
-/// in vector lanes (the plain [`dot`] is one sequential chain): about three
-/// times faster on long vectors, rounded differently. For the many dense
-/// products of a wide bordered system (its Schur complement).
+/// `a · b` with eight interleaved partial sums, which the compiler keeps in
+/// vector lanes (the plain [`dot`] is one sequential chain): several times
+/// faster on long vectors, rounded differently. For the many dense products
+/// of a wide bordered system (its Schur complement).
+///
+/// The partial sums are added as `((s₀ + s₄) + (s₂ + s₆)) + ((s₁ + s₅) +
+/// (s₃ + s₇))`: the pairwise sums of the vector registers that hold them
+/// (two, four or eight lanes wide, for either precision), so that the loop
+/// needs no lane shuffles.
 pub fn dot_lanes<T: Real>(a: &[T], b: &[T]) -> T {
+    const LANES: usize = 8;
     let n = a.len().min(b.len());
     let (a, b) = (&a[..n], &b[..n]);
-    let mut lanes = [T::zero(); 4];
-    let (head, tail) = (n / 4 * 4, n % 4);
-    for (x, y) in a[..head].chunks_exact(4).zip(b[..head].chunks_exact(4)) {
-        for l in 0..4 {
-            lanes[l] += x[l] * y[l];
+    let mut s = [T::zero(); LANES];
+    let head = n / LANES * LANES;
+    for (x, y) in a[..head]
+        .chunks_exact(LANES)
+        .zip(b[..head].chunks_exact(LANES))
+    {
+        for l in 0..LANES {
+            s[l] += x[l] * y[l];
         }
     }
-    let rest = (0..tail).fold(T::zero(), |s, l| s + a[head + l] * b[head + l]);
-    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + rest
+    let rest = a[head..]
+        .iter()
+        .zip(&b[head..])
+        .fold(T::zero(), |r, (x, y)| r + *x * *y);
+    (((s[0] + s[4]) + (s[2] + s[6])) + ((s[1] + s[5]) + (s[3] + s[7]))) + rest
+}
+
+/// `y += Σ_c a_c column_c` over the columns `column_c =
+/// columns[c stride .. c stride + y.len()]`, `c < count`, with the
+/// coefficients `a_c = coefficient(c)`: added in column order at each entry
+/// as a sequence of `y += a_c column_c` would, but four columns per pass
+/// over `y`. For the dense border columns of a wide bordered system.
+pub fn add_columns<T: Real>(
+    y: &mut [T],
+    columns: &[T],
+    stride: usize,
+    count: usize,
+    coefficient: impl Fn(usize) -> T,
+) {
+    let len = y.len();
+    let column = |c: usize| &columns[c * stride..c * stride + len];
+    let quads = count / 4 * 4;
+    for c in (0..quads).step_by(4) {
+        let (c0, c1, c2, c3) = (column(c), column(c + 1), column(c + 2), column(c + 3));
+        let a = [
+            coefficient(c),
+            coefficient(c + 1),
+            coefficient(c + 2),
+            coefficient(c + 3),
+        ];
+        for ((((yk, v0), v1), v2), v3) in y.iter_mut().zip(c0).zip(c1).zip(c2).zip(c3) {
+            *yk = (((*yk + a[0] * *v0) + a[1] * *v1) + a[2] * *v2) + a[3] * *v3;
+        }
+    }
+    for c in quads..count {
+        axpy(y, coefficient(c), column(c));
+    }
 }
 
 /// `‖a‖₂`.

@@ -48,6 +48,7 @@ use crate::elastic::{Compliance, Elastic, ModalState};
 use crate::error::{InputField, KernelError};
 use crate::film::{ElasticCoupling, FilmFields, FilmProblem, GAP_SLOTS, apply_gap_operator};
 use crate::grid::Grid;
+use crate::krylov::{add_columns, dot_lanes};
 use crate::memory::{MemReq, Memory};
 use crate::models::{AsperityModel, CavitationModel};
 use crate::scalar::Real;
@@ -90,21 +91,23 @@ impl<T: Real> Modes<'_, T> {
             None => out.fill(T::zero()),
         }
         let n = out.len();
-        for (c, (bc, w)) in b.iter().zip(self.scales).enumerate() {
-            let a = *bc / *w;
-            for (o, v) in out.iter_mut().zip(self.mode(c, n)) {
-                *o += a * *v;
-            }
-        }
+        add_columns(out, self.shapes, n, b.len(), |c| b[c] / self.scales[c]);
     }
 
     /// Fills [`Modes::weighted`] into `out` for `grid`.
     fn fill_weights(&self, grid: &Grid<T>, out: &mut [T]) {
         let n = grid.len();
+        let nz = grid.n_z();
         for (c, row) in out.chunks_exact_mut(n).enumerate() {
             let factor = self.scales[c] * self.values[c] * self.r2;
-            for (k, (g, v)) in row.iter_mut().zip(self.mode(c, n)).enumerate() {
-                *g = factor * *v * grid.area(k % grid.n_z());
+            // Grid columns of `n_z` nodes, `area(j)` along each.
+            for (column, shape) in row
+                .chunks_exact_mut(nz)
+                .zip(self.mode(c, n).chunks_exact(nz))
+            {
+                for (j, (g, v)) in column.iter_mut().zip(shape).enumerate() {
+                    *g = factor * *v * grid.area(j);
+                }
             }
         }
     }
@@ -121,14 +124,11 @@ impl<T: Real> Modes<'_, T> {
         let mut start = 0;
         while start < n {
             let end = (start + BLOCK).min(n);
-            let mut gap = [T::zero(); BLOCK];
-            for (c, rc) in r.iter().enumerate() {
-                let a = *rc / self.scales[c];
-                for (g, v) in gap.iter_mut().zip(&self.mode(c, n)[start..end]) {
-                    *g += a * *v;
-                }
-            }
-            worst = gap[..end - start].iter().fold(worst, |w, g| w.max(g.abs()));
+            let gap = &mut [T::zero(); BLOCK][..end - start];
+            add_columns(gap, &self.shapes[start..], n, r.len(), |c| {
+                r[c] / self.scales[c]
+            });
+            worst = gap.iter().fold(worst, |w, g| w.max(g.abs()));
             start = end;
         }
         worst / self.clearance
@@ -214,29 +214,36 @@ impl<'a, T: Real, A: AsperityModel<T>> ModalSetup<'a, T, A> {
         self.film.grid()
     }
 
-    /// The compliance row `f_{2+c}` at film pressure `p` (dimensionless):
-    /// one pass over the weights, with four interleaved partial sums as in
-    /// [`crate::krylov::dot_lanes`].
-    fn compliance_row(&self, c: usize, p: &[T]) -> T {
-        let weights = self.modes.weights(c, p.len());
+    /// The compliance rows `f_{2+c} = Σ_k w_ck (p_ref p_k + p_asp,k) − b_c`
+    /// at film pressure `p` (dimensionless) into `out`: in blocks of
+    /// [`BLOCK`] nodes, the block's load `p_ref p + p_asp` formed once for
+    /// every mode, and blocks without load (cavitated, out of contact)
+    /// skipped.
+    fn compliance_rows(&self, p: &[T], out: &mut [T]) {
+        let n = p.len();
         let contact = self.film.asperity_pressure();
         let p_ref = self.modes.p_ref;
-        let mut lanes = [T::zero(); 4];
-        let mut sum = T::zero();
-        let blocks = weights.len() / 4 * 4;
-        for ((w, p), a) in weights[..blocks]
-            .chunks_exact(4)
-            .zip(p[..blocks].chunks_exact(4))
-            .zip(contact[..blocks].chunks_exact(4))
-        {
-            for l in 0..4 {
-                lanes[l] += w[l] * (p_ref * p[l] + a[l]);
+        for (o, b) in out.iter_mut().zip(&self.border[2..]) {
+            *o = -*b;
+        }
+        let mut start = 0;
+        while start < n {
+            let end = (start + BLOCK).min(n);
+            let load = &mut [T::zero(); BLOCK][..end - start];
+            for ((l, p), a) in load
+                .iter_mut()
+                .zip(&p[start..end])
+                .zip(&contact[start..end])
+            {
+                *l = p_ref * *p + *a;
             }
+            if load.iter().any(|l| *l != T::zero()) {
+                for (c, o) in out.iter_mut().enumerate() {
+                    *o += dot_lanes(&self.modes.weights(c, n)[start..end], load);
+                }
+            }
+            start = end;
         }
-        for k in blocks..weights.len() {
-            sum += weights[k] * (p_ref * p[k] + contact[k]);
-        }
-        (lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + sum - self.border[2 + c]
     }
 }
 
@@ -283,9 +290,7 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
 
     fn residual(&self, p: &[T], out: &mut [T]) {
         out[..2].copy_from_slice(&self.film.load_residual(p));
-        for (c, o) in out[2..].iter_mut().enumerate() {
-            *o = self.compliance_row(c, p);
-        }
+        self.compliance_rows(p, &mut out[2..]);
     }
 
     fn tolerance(&self) -> T {
