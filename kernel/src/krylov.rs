@@ -116,7 +116,7 @@ pub fn gmres<T: Real, E: From<KernelError>>(
         apply(z, next)?;
         for i in 0..=k {
             let vi = &done[i * n..(i + 1) * n];
-            let hij = dot(next, vi);
+            let hij = dot_lanes(next, vi);
             hessenberg[h(i, k)] = hij;
             axpy(next, -hij, vi);
         }
@@ -236,9 +236,9 @@ pub fn add_columns<T: Real>(
     }
 }
 
-/// `‖a‖₂`.
+/// `‖a‖₂` (from [`dot_lanes`]).
 pub fn norm<T: Real>(a: &[T]) -> T {
-    dot(a, a).sqrt()
+    dot_lanes(a, a).sqrt()
 }
 
 /// `y += a x`.
