@@ -892,8 +892,7 @@ pub fn fill_gap_operator<T: Real>(
 
 /// `out = D dh` for an operator `D` of [`fill_gap_operator`]: the
 /// residual's change along the gap change `dh` (per node, in the gap's
-/// units), in one pass along contiguous slices of each grid column (its
-/// first and last node, which lack an axial neighbour, apart).
+/// units), along contiguous slices of each grid column.
 pub fn apply_gap_operator<T: Real>(grid: &Grid<T>, entries: &[T], dh: &[T], out: &mut [T]) {
     let nz = grid.n_z();
     let n = grid.len();
@@ -904,46 +903,30 @@ pub fn apply_gap_operator<T: Real>(grid: &Grid<T>, entries: &[T], dh: &[T], out:
         let (at_next, at_prev) = (grid.next(i) * nz, grid.prev(i) * nz);
         let o = &mut out[column.clone()];
         let h = &dh[column.clone()];
-        let a = &dh[at_next..at_next + nz];
-        let b = &dh[at_prev..at_prev + nz];
+        let h_next = &dh[at_next..at_next + nz];
+        let h_prev = &dh[at_prev..at_prev + nz];
         let (d0, d1, d2) = (
             &own[column.clone()],
             &next[column.clone()],
             &prev[column.clone()],
         );
-        let (d3, d4) = (&up[column.clone()], &down[column]);
-        // Node j: own, both circumferential neighbours, j + 1 and j − 1.
-        let node = |j: usize| {
-            let mut v = d0[j] * h[j] + d1[j] * a[j] + d2[j] * b[j];
-            if j + 1 < nz {
-                v += d3[j] * h[j + 1];
-            }
-            if j > 0 {
-                v += d4[j] * h[j - 1];
-            }
-            v
-        };
-        if nz < 3 {
-            for (j, o) in o.iter_mut().enumerate() {
-                *o = node(j);
-            }
-            continue;
-        }
-        o[0] = node(0);
-        o[nz - 1] = node(nz - 1);
-        let inner = 1..nz - 1;
-        for ((((((((o, h0), a), b), d0), d1), d2), (d3, h_up)), (d4, h_down)) in o[inner.clone()]
+        for (((((o, h), a), b), d0), (d1, d2)) in o
             .iter_mut()
-            .zip(&h[inner.clone()])
-            .zip(&a[inner.clone()])
-            .zip(&b[inner.clone()])
-            .zip(&d0[inner.clone()])
-            .zip(&d1[inner.clone()])
-            .zip(&d2[inner.clone()])
-            .zip(d3[inner.clone()].iter().zip(&h[2..]))
-            .zip(d4[inner].iter().zip(&h[..nz - 2]))
+            .zip(h)
+            .zip(h_next)
+            .zip(h_prev)
+            .zip(d0)
+            .zip(d1.iter().zip(d2))
         {
-            *o = *d0 * *h0 + *d1 * *a + *d2 * *b + *d3 * *h_up + *d4 * *h_down;
+            *o = *d0 * *h + *d1 * *a + *d2 * *b;
+        }
+        // The axial neighbours, inside the column only.
+        let (d3, d4) = (&up[column.clone()], &down[column]);
+        for ((o, d), h) in o.iter_mut().zip(d3).zip(&h[1..]) {
+            *o += *d * *h;
+        }
+        for ((o, d), h) in o[1..].iter_mut().zip(&d4[1..]).zip(h) {
+            *o += *d * *h;
         }
     }
 }
