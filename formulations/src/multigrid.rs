@@ -48,12 +48,20 @@
 //! while the column is in cache), the coarse problem, the correction
 //! prolonged by `P`, and a backward sweep, so that the cycle carries
 //! transport both ways round the bearing, as the Couette flow of either sign
-//! needs. The coarse problem of every level but the last two is not solved
-//! by one cycle (a V-cycle) but by two steps of GCR, each preconditioned by
-//! a cycle on the coarse level: the Krylov steps repair the weak coarse
-//! correction of plain aggregation. On a film-like diffusion problem GMRES
-//! then takes 10 or 11 iterations to 10⁻⁸ on 48×12 … 384×96, against 10, 13,
-//! 15, 18 with a V-cycle (unit test). The coarse space holds only the
+//! needs. The coarse problem of a level with more than [`KRYLOV_NODES`]
+//! nodes (the coarsest excepted) is not solved by one cycle (a V-cycle) but
+//! by two steps of GCR, each preconditioned by a cycle on the coarse level:
+//! the Krylov steps repair the weak coarse correction of plain aggregation.
+//! On a film-like diffusion problem GMRES then takes 10–12 iterations to
+//! 10⁻⁸ on 48×12 … 384×96, against 10, 13, 15, 18 with a V-cycle (unit
+//! test). The small levels below [`KRYLOV_NODES`] take one cycle each, down
+//! to a direct solve of at most [`COARSEST_NODES`] nodes: a direct solve of
+//! the 144 or 240 nodes of the third level of 96 × 24 or 96 × 40 (the
+//! block-cyclic LU, `O(n_θ n_z³)`, factored at every Newton iteration) cost
+//! more than the whole rest of the hierarchy's setup (callgrind: 9 % of a
+//! cold solve at 96 × 24, 8.6 % of the ROSS point at 96 × 40), and two
+//! more levels cost a few GMRES iterations at most (15 → 16 and 37 → 38 on
+//! those solves). The coarse space holds only the
 //! pressure rows ([`Stencil::elliptic`]): an aggregate that mixed pressure
 //! rows (positive centre, diffusion) with the transport rows of the
 //! cavitated zone (a primary `δr`, negative centre) summed them into nearly
@@ -71,6 +79,14 @@
 //! direction): about 200 instructions per fine node and cycle at 768 × 192
 //! (callgrind; 294 before these changes, of which 60 in copies and fills).
 //!
+//! **Residual of the first sweep.** The forward sweep from `x = 0` solves
+//! column `i` exactly with its circumferential neighbours at the values they
+//! had then; only a neighbour swept after it (counted as 0) changes its
+//! rows afterwards. So the residual that is restricted needs no stencil
+//! product: `r_i = −e_i x_{i+1}` for `i < n_θ − 1` (and `− w_0 x_{n_θ−1}`
+//! more for `i = 0`), `r_{n_θ−1} = 0`, exactly but for rounding; a row
+//! whose line pivot vanished (not relaxed) gets its full residual.
+//!
 //! Memory: `16 N · 4/3` scalars and `N · 4/3` flags for the levels, plus the
 //! block-cyclic factors of the coarsest level.
 
@@ -86,7 +102,11 @@ use crate::linear::{
 };
 
 /// A level with at most this many nodes is solved directly.
-pub const COARSEST_NODES: usize = 256;
+pub const COARSEST_NODES: usize = 64;
+
+/// A coarse level with more nodes than this is solved by the K-cycle's GCR
+/// steps, a smaller one by one cycle (a V-cycle).
+pub const KRYLOV_NODES: usize = 256;
 
 /// Most levels (a grid of 2¹⁶ nodes around needs 14).
 const MAX_LEVELS: usize = 16;
@@ -209,9 +229,9 @@ impl<'w, T: Real> Level<'w, T> {
     /// `from_zero` takes `x = 0` on entry without reading it (the first
     /// sweep of a cycle): the neighbours not yet swept count as 0.
     ///
-    /// A column's right-hand side goes to `r` (scratch here: the cycle
-    /// reads a level's residual only between its two sweeps), then the
-    /// elimination (`y_j`, into `r` too) and the back substitution.
+    /// A column's elimination forms each row's right-hand side as it goes
+    /// and writes `y_j` to `r` (scratch here: the cycle reads a level's
+    /// residual only between its two sweeps), then the back substitution.
     fn smooth(&mut self, forward: bool, from_zero: bool) {
         let (nt, nz) = (self.n_theta, self.n_z);
         let [_, _, _, tn, tp] = &self.a;
@@ -240,33 +260,17 @@ impl<'w, T: Real> Level<'w, T> {
                 let (xn, xp) = (&x[next..next + nz], &x[prev..prev + nz]);
                 match (has_next, has_prev) {
                     (true, true) => {
-                        for j in 0..nz {
-                            t[j] = b[j] - tn[j] * xn[j] - tp[j] * xp[j];
-                        }
+                        eliminate(t, inv, low, |j| b[j] - tn[j] * xn[j] - tp[j] * xp[j])
                     }
-                    (true, false) => {
-                        for j in 0..nz {
-                            t[j] = b[j] - tn[j] * xn[j];
-                        }
-                    }
-                    (false, true) => {
-                        for j in 0..nz {
-                            t[j] = b[j] - tp[j] * xp[j];
-                        }
-                    }
-                    (false, false) => t.copy_from_slice(b),
+                    (true, false) => eliminate(t, inv, low, |j| b[j] - tn[j] * xn[j]),
+                    (false, true) => eliminate(t, inv, low, |j| b[j] - tp[j] * xp[j]),
+                    (false, false) => eliminate(t, inv, low, |j| b[j]),
                 }
             }
-            let xc = &mut x[range];
-            let mut y = T::zero();
-            for j in 0..nz {
-                y = t[j] * inv[j] - low[j] * y;
-                t[j] = y;
-            }
             let mut after = T::zero();
-            for j in (0..nz).rev() {
-                after = t[j] - up[j] * after;
-                xc[j] = after;
+            for ((xc, y), u) in x[range].iter_mut().zip(t.iter()).zip(up).rev() {
+                after = *y - *u * after;
+                *xc = after;
             }
         }
     }
@@ -275,6 +279,18 @@ impl<'w, T: Real> Level<'w, T> {
     fn stencil_apply_z(&mut self, step: usize) {
         let Self { a, z, v, .. } = self;
         stencil_of(self.n_theta, self.n_z, a).apply(z[step], v[step]);
+    }
+}
+
+/// The elimination of a line solve ([`Level::smooth`]): `y_j = t_j / d_j −
+/// l_j y_{j−1}` into `y`, with the right-hand side `t_j = rhs(j)` formed as
+/// it is needed.
+#[inline]
+fn eliminate<T: Real>(y: &mut [T], inv: &[T], low: &[T], rhs: impl Fn(usize) -> T) {
+    let mut last = T::zero();
+    for (j, ((y, inv), low)) in y.iter_mut().zip(inv).zip(low).enumerate() {
+        last = rhs(j) * *inv - *low * last;
+        *y = last;
     }
 }
 
@@ -292,9 +308,19 @@ fn stencil_of<'a, T>(n_theta: usize, n_z: usize, a: &'a [&mut [T]; 5]) -> Stenci
     }
 }
 
-/// `coarse.b = Pᵀ (fine.b − A fine.x)`, column by column: each column's
-/// residual (into `fine.r`) is summed into its aggregates while it is in
-/// cache. The aggregates come from the grid indices (halved).
+/// `coarse.b = Pᵀ (fine.b − A fine.x)` after the zero-start forward sweep
+/// of a cycle ([`Level::smooth`] with `forward` and `from_zero`), column by
+/// column, each column's residual (into `fine.r`) summed into its
+/// aggregates while it is in cache. The aggregates come from the grid
+/// indices (halved).
+///
+/// The residual is not formed from the stencil but from what the sweep
+/// left unsatisfied (module docs, "Residual of the first sweep"): column
+/// `i` was solved exactly with its circumferential neighbours at the values
+/// they had then, so only the neighbours swept after it (and counted as 0)
+/// leave a residual, `r_i = −e_i x_{i+1}` for `i < n_θ − 1` (and
+/// `− w_0 x_{n_θ−1}` more for `i = 0`), `r_{n_θ−1} = 0`. A row whose
+/// line pivot vanished (`1/d_j = 0`, not relaxed) gets its full residual.
 fn restrict_residual<T: Real>(fine: &mut Level<'_, T>, coarse: &mut Level<'_, T>) {
     let (nt, nz, nzc) = (fine.n_theta, fine.n_z, coarse.n_z);
     let Level {
@@ -302,22 +328,41 @@ fn restrict_residual<T: Real>(fine: &mut Level<'_, T>, coarse: &mut Level<'_, T>
         x,
         b,
         r,
+        inv_pivot,
         coupled,
         ..
     } = fine;
     let stencil = stencil_of(nt, nz, a);
+    let column = |c: usize| c * nz..(c + 1) * nz;
     for i in 0..nt {
-        let range = i * nz..(i + 1) * nz;
-        let (r, b, coupled) = (&mut r[range.clone()], &b[range.clone()], &coupled[range]);
-        stencil.apply_column(i, x, r);
+        let rc = &mut r[column(i)];
+        if i + 1 < nt {
+            let (e, xn) = (&stencil.theta_next[column(i)], &x[column(i + 1)]);
+            for j in 0..nz {
+                rc[j] = -(e[j] * xn[j]);
+            }
+        } else {
+            rc.fill(T::zero());
+        }
+        if i == 0 && nt > 1 {
+            let (w, xp) = (&stencil.theta_prev[column(i)], &x[column(nt - 1)]);
+            for j in 0..nz {
+                rc[j] -= w[j] * xp[j];
+            }
+        }
+        let pivots = &inv_pivot[column(i)];
+        if pivots.contains(&T::zero()) {
+            for j in (0..nz).filter(|&j| pivots[j] == T::zero()) {
+                rc[j] = b[i * nz + j] - stencil.row(i, j, x);
+            }
+        }
         let aggregates = &mut coarse.b[(i / 2) * nzc..(i / 2 + 1) * nzc];
         if i % 2 == 0 {
             aggregates.fill(T::zero());
         }
-        for j in 0..nz {
-            r[j] = b[j] - r[j];
-            if coupled[j] != 0 {
-                aggregates[j / 2] += r[j];
+        for (j, &c) in coupled[column(i)].iter().enumerate() {
+            if c != 0 {
+                aggregates[j / 2] += rc[j];
             }
         }
     }
@@ -339,53 +384,52 @@ fn prolong<T: Real>(coarse: &Level<'_, T>, fine: &mut Level<'_, T>) {
 }
 
 /// `coarse.a = Pᵀ fine.a P` (module docs). The aggregates come from the
-/// grid indices (halved), not from divisions of flat indices.
+/// grid indices (halved): a neighbour shares the node's aggregate when it is
+/// the other node of the pair, `z + 1` from an even `j`, `z − 1` from an odd
+/// `j`, `θ + 1` from an even `i < n_θ − 1`, `θ − 1` from an odd `i`; any
+/// other neighbour lies in the coarse neighbour in its direction (a level
+/// that is coarsened has at least 8 nodes around, so the two θ neighbours of
+/// an aggregate are distinct).
 fn galerkin<T: Real>(fine: &Level<'_, T>, coarse: &mut Level<'_, T>) {
     let (nt, nz) = (fine.n_theta, fine.n_z);
-    let (ntc, nzc) = (coarse.n_theta, coarse.n_z);
+    let nzc = coarse.n_z;
     for c in coarse.a.iter_mut() {
         c.fill(T::zero());
     }
     coarse.coupled.fill(0);
+    let coupled = &*fine.coupled;
+    let [centre, z_next, z_prev, theta_next, theta_prev] = &fine.a;
     for i in 0..nt {
-        let (ic, row) = (i / 2, i * nz);
-        let (i_next, i_prev) = ((i + 1) % nt, (i + nt - 1) % nt);
+        let (row, row_c) = (i * nz, (i / 2) * nzc);
+        let (next, prev) = (((i + 1) % nt) * nz, ((i + nt - 1) % nt) * nz);
+        // The coarse slot of the θ + 1 and θ − 1 coefficients of column i.
+        let slot_next = if i % 2 == 0 && i + 1 < nt { 0 } else { 3 };
+        let slot_prev = if i % 2 == 1 { 0 } else { 4 };
         for j in 0..nz {
             let k = row + j;
-            if fine.coupled[k] == 0 {
+            if coupled[k] == 0 {
                 continue;
             }
-            let jc = j / 2;
-            let kc = ic * nzc + jc;
+            let kc = row_c + j / 2;
             coarse.coupled[kc] = 1;
-            coarse.a[0][kc] += fine.a[0][k];
-            // Each neighbour as (coefficient, flat index, its aggregate's grid indices).
-            let neighbours = [
-                (1, (j + 1 < nz).then(|| (k + 1, ic, j.div_ceil(2)))),
-                (2, (j > 0).then(|| (k - 1, ic, (j - 1) / 2))),
-                (3, Some((i_next * nz + j, i_next / 2, jc))),
-                (4, Some((i_prev * nz + j, i_prev / 2, jc))),
-            ];
-            for (c, m) in neighbours {
-                let Some((_, mi, mj)) = m.filter(|&(m, _, _)| fine.coupled[m] != 0) else {
-                    continue;
-                };
-                let slot = if mi == ic && mj == jc {
-                    0
-                } else if mi == ic {
-                    if mj > jc { 1 } else { 2 }
-                } else if mi == (ic + 1) % ntc {
-                    3
-                } else {
-                    4
-                };
-                coarse.a[slot][kc] += fine.a[c][k];
+            coarse.a[0][kc] += centre[k];
+            if j + 1 < nz && coupled[k + 1] != 0 {
+                coarse.a[if j % 2 == 0 { 0 } else { 1 }][kc] += z_next[k];
+            }
+            if j > 0 && coupled[k - 1] != 0 {
+                coarse.a[if j % 2 == 1 { 0 } else { 2 }][kc] += z_prev[k];
+            }
+            if coupled[next + j] != 0 {
+                coarse.a[slot_next][kc] += theta_next[k];
+            }
+            if coupled[prev + j] != 0 {
+                coarse.a[slot_prev][kc] += theta_prev[k];
             }
         }
     }
-    for kc in 0..ntc * nzc {
-        if coarse.coupled[kc] == 0 {
-            coarse.a[0][kc] = T::one();
+    for (centre, coupled) in coarse.a[0].iter_mut().zip(coarse.coupled.iter()) {
+        if *coupled == 0 {
+            *centre = T::one();
         }
     }
 }
@@ -487,7 +531,7 @@ fn cycle<T: Real>(
     }
     fine.smooth(true, true);
     restrict_residual(fine, &mut rest[0]);
-    if rest.len() > 1 {
+    if rest.len() > 1 && rest[0].n_theta * rest[0].n_z > KRYLOV_NODES {
         krylov_solve(rest, coarsest)?;
     } else {
         cycle(rest, coarsest)?;
@@ -628,14 +672,15 @@ mod tests {
     }
 
     /// On a film-like diffusion problem the K-cycle keeps GMRES at a fixed
-    /// iteration count under refinement, to 10⁻⁸ on 48×12 … 384×96: 10, 11,
-    /// 10, 10 at L/D = 1 (point Gauss–Seidel: 10 on every grid; a plain
-    /// V-cycle with it 10, 13, 15, 18) and 8, 9, 9, 9 at L/D = 0.44, the
-    /// engine bearing's shell, whose axial couplings are the stronger ones
-    /// (point Gauss–Seidel: 9, 10, 10, 10).
+    /// iteration count under refinement, to 10⁻⁸ on 48×12 … 384×96: 12, 11,
+    /// 10, 10 at L/D = 1 (10, 11, 10, 10 with a direct solve of up to 256
+    /// nodes, which 48 × 12 reaches on its second level; point Gauss–Seidel:
+    /// 10 on every grid; a plain V-cycle with it 10, 13, 15, 18) and 8, 8, 9,
+    /// 9 at L/D = 0.44, the engine bearing's shell, whose axial couplings are
+    /// the stronger ones (point Gauss–Seidel: 9, 10, 10, 10).
     #[test]
     fn iterations_do_not_grow_under_refinement() {
-        for (width, most) in [(2.0, 11), (0.88, 9)] {
+        for (width, most) in [(2.0, 12), (0.88, 9)] {
             for (nt, nz) in [(48, 12), (96, 24), (192, 48), (384, 96)] {
                 let a = poisson(nt, nz, 0.6, width);
                 let iterations = gmres_iterations(&stencil(nt, nz, &a));

@@ -85,6 +85,24 @@ impl<T: Real> Stencil<'_, T> {
         }
     }
 
+    /// Row `(i, j)` of `A x` (summed in the order of
+    /// [`Stencil::apply_column`]).
+    #[must_use]
+    pub fn row(&self, i: usize, j: usize, x: &[T]) -> T {
+        let (nt, nz) = (self.n_theta, self.n_z);
+        let k = i * nz + j;
+        let (next, prev) = ((i + 1) % nt * nz + j, (i + nt - 1) % nt * nz + j);
+        let mut y =
+            self.centre[k] * x[k] + self.theta_next[k] * x[next] + self.theta_prev[k] * x[prev];
+        if j + 1 < nz {
+            y += self.z_next[k] * x[k + 1];
+        }
+        if j > 0 {
+            y += self.z_prev[k] * x[k - 1];
+        }
+        y
+    }
+
     /// Column `i` of `A x` (one circumferential index, the `n_z` rows
     /// `i n_z … i n_z + n_z − 1`) into `y`, which holds `n_z` values.
     ///
