@@ -16,6 +16,12 @@
 //! `A_c = Pᵀ A P`, again a 9-point stencil; a level is coarsened while it has
 //! at least [`MIN_COARSENED`] columns, so every coarse level has at least 4
 //! and its three `θ` offsets are distinct columns.
+//!
+//! A V-cycle restricts the residual of its first sweep from `x = 0`, which
+//! needs no product with the whole stencil: only the columns swept after a
+//! column have moved since it was solved (`first_sweep_residual`; a third
+//! of the multiplications of `f − A x`, 2 % of a cold solve's instructions
+//! at 96 × 24, the same sweeps).
 
 use bigend_kernel::Real;
 use bigend_kernel::scalar::cst;
@@ -260,6 +266,46 @@ fn line_gauss_seidel<T: Real>(
     }
 }
 
+/// The residual `f − A x` of column `i` after the first line sweep from
+/// `x = 0` ([`line_gauss_seidel`] forward), into `out`. The sweep solved
+/// column `i` exactly with its neighbours at the values they had then, and
+/// only those swept after it (counted as 0) have moved since: the next
+/// column for `i < n − 1`, and for `i = 0` the last one too. So the residual
+/// is `−Σ_b s(1, b) x(i + 1, j + b)` (`− Σ_b s(−1, b) x(n − 1, j + b)` more
+/// for `i = 0`), and 0 on the last column, exactly but for rounding; an
+/// inactive node (an identity line row, right-hand side 0) has none.
+#[inline]
+fn first_sweep_residual<T: Real>(
+    (n, nz, i): (usize, usize, usize),
+    st: &[T],
+    x: &[T],
+    out: &mut [T],
+) {
+    let out = &mut out[..nz];
+    out.fill(T::zero());
+    let base = i * nz;
+    let records = st[RECORD * base..RECORD * (base + nz)].chunks_exact(RECORD);
+    let mut late = |a: isize, column: usize| {
+        let xs = &x[column * nz..(column + 1) * nz];
+        for (j, (o, s)) in out.iter_mut().zip(records.clone()).enumerate() {
+            let mut acc = s[entry(a, 0)] * xs[j];
+            if j > 0 {
+                acc += s[entry(a, -1)] * xs[j - 1];
+            }
+            if j + 1 < nz {
+                acc += s[entry(a, 1)] * xs[j + 1];
+            }
+            *o -= acc;
+        }
+    };
+    if i + 1 < n {
+        late(1, i + 1);
+    }
+    if i == 0 && n > 1 {
+        late(-1, n - 1);
+    }
+}
+
 /// Builds the operators of all levels coarser than the first coarse level,
 /// whose records `st[..RECORD·n·nz]` (for `n` columns) are already written.
 pub fn build_hierarchy<T: Real>(n: usize, nz: usize, st: &mut [T]) {
@@ -346,30 +392,9 @@ pub fn v_cycle<T: Real>(
     }
     line_gauss_seidel((n, nz), st_l, f_l, x_l, scratch, true);
     let x_l_ro = &*x_l;
-    let f_l_ro = &*f_l;
     restrict(
         (n, nz),
-        |i, res| {
-            // The residual f − A x of column i.
-            line_rhs((n, nz, i), st_l, f_l_ro, x_l_ro, res);
-            let base = i * nz;
-            for (j, v) in res.iter_mut().enumerate() {
-                let s = &st_l[RECORD * (base + j)..RECORD * (base + j) + STENCIL];
-                let low = if j > 0 {
-                    x_l_ro[base + j - 1]
-                } else {
-                    T::zero()
-                };
-                let high = if j + 1 < nz {
-                    x_l_ro[base + j + 1]
-                } else {
-                    T::zero()
-                };
-                *v -= s[entry(0, -1)] * low
-                    + s[entry(0, 0)] * x_l_ro[base + j]
-                    + s[entry(0, 1)] * high;
-            }
-        },
+        |i, res| first_sweep_residual((n, nz, i), st_l, x_l_ro, res),
         f_c,
         scratch,
     );
