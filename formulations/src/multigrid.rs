@@ -54,7 +54,7 @@
 //! the Krylov steps repair the weak coarse correction of plain aggregation.
 //! On a film-like diffusion problem GMRES then takes 10–12 iterations to
 //! 10⁻⁸ on 48×12 … 384×96, against 10, 13, 15, 18 with a V-cycle (unit
-//! test). The small levels below [`KRYLOV_NODES`] take one cycle each, down
+//! test). The levels of at most [`KRYLOV_NODES`] nodes take one cycle each, down
 //! to a direct solve of at most [`COARSEST_NODES`] nodes: a direct solve of
 //! the 144 or 240 nodes of the third level of 96 × 24 or 96 × 40 (the
 //! block-cyclic LU, `O(n_θ n_z³)`, factored at every Newton iteration) cost
