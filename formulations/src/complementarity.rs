@@ -116,8 +116,8 @@ use bigend_kernel::coupled::{BorderedFilm, CoupledReport, norm2, solve_outer};
 use bigend_kernel::error::{InputField, KernelError, Solver};
 pub use bigend_kernel::film::PairFunction;
 use bigend_kernel::film::{
-    FilmFields, FilmProblem, FilmReport, LoadBalance, apply_dirichlet, for_each_face,
-    prepare_fields, residual_norms_into,
+    FilmFields, FilmProblem, FilmReport, LoadBalance, apply_dirichlet, node_faces, prepare_fields,
+    residual_norms_into,
 };
 use bigend_kernel::grid::Grid;
 use bigend_kernel::krylov::{dot, dot_lanes, gmres, gmres_memory, norm};
@@ -510,14 +510,6 @@ fn assemble<T: Real>(
 ) {
     let grid = problem.grid;
     let (nt, nz) = (grid.n_theta(), grid.n_z());
-    for a in [
-        &mut *buf.z_next,
-        &mut *buf.z_prev,
-        &mut *buf.theta_next,
-        &mut *buf.theta_prev,
-    ] {
-        a.fill(T::zero());
-    }
     // Elimination coefficients of every node first (a row needs its neighbours').
     for k in 0..nt * nz {
         if !problem.is_free(k) {
@@ -543,6 +535,27 @@ fn assemble<T: Real>(
             buf.slope[k] = -b / a;
         }
     }
+    let (offset, slope, void_primary) = (&*buf.offset, &*buf.slope, &*buf.primary_is_void);
+    // Coefficient of node m's primary unknown given raw ∂R/∂P_m, ∂R/∂r_m; constants go to rhs.
+    let fold = |jp: T, jr: T, m: usize, rhs: &mut T| -> T {
+        if void_primary[m] != 0 {
+            *rhs -= jp * offset[m];
+            jp * slope[m] + jr
+        } else {
+            *rhs -= jr * offset[m];
+            jp + jr * slope[m]
+        }
+    };
+    // The coefficient of neighbour `m` across a face with conductance `c`
+    // and Couette coefficient `q` (outflow from the row's node; 0 on axial
+    // faces): `∂R/∂P_m = −c`, and `∂R/∂r_m = −q` where `m` is upwind.
+    let face = |m: usize, c: T, q: T, rhs: &mut T| -> T {
+        if !problem.is_free(m) {
+            return T::zero();
+        }
+        let jr = if q > T::zero() { T::zero() } else { -q };
+        fold(-c, jr, m, rhs)
+    };
     for i in 0..nt {
         let next = grid.index(grid.next(i), 0);
         let prev = grid.index(grid.prev(i), 0);
@@ -551,51 +564,44 @@ fn assemble<T: Real>(
             if !problem.is_free(k) {
                 buf.centre[k] = T::one();
                 buf.rhs[k] = T::zero();
+                buf.theta_next[k] = T::zero();
+                buf.theta_prev[k] = T::zero();
+                buf.z_next[k] = T::zero();
+                buf.z_prev[k] = T::zero();
                 continue;
             }
+            // The faces θ + 1, θ − 1, z − 1, z + 1 ([`node_faces`]).
+            let c = node_faces(problem, i, j);
             let mut rhs = -buf.residual[k];
-            // Raw Jacobian entries of the mass row: self, then each face.
-            let mut jp_self = T::zero();
-            // ∂R/∂r_k of the storage term s_new θ_k − s_old.
-            let mut jr_self = -problem.storage(k, j).0;
-            let (offset, slope, void_primary) = (&*buf.offset, &*buf.slope, &*buf.primary_is_void);
-            // Coefficient of node m's primary unknown given raw ∂R/∂P_m, ∂R/∂r_m; constants go to rhs.
-            let fold = |jp: T, jr: T, m: usize, rhs: &mut T| -> T {
-                if void_primary[m] != 0 {
-                    *rhs -= jp * offset[m];
-                    jp * slope[m] + jr
-                } else {
-                    *rhs -= jr * offset[m];
-                    jp + jr * slope[m]
-                }
+            buf.theta_next[k] = face(next + j, c[0], c[1], &mut rhs);
+            buf.theta_prev[k] = face(prev + j, c[2], c[3], &mut rhs);
+            let (below, above) = (j > 0, j + 1 < nz);
+            buf.z_prev[k] = if below {
+                face(k - 1, c[4], T::zero(), &mut rhs)
+            } else {
+                T::zero()
             };
-            let (next, prev) = (next + j, prev + j);
-            for_each_face(problem, i, j, |f| {
-                jp_self += f.conductance;
-                if f.node_is_upwind() {
-                    jr_self -= f.couette;
+            buf.z_next[k] = if above {
+                face(k + 1, c[5], T::zero(), &mut rhs)
+            } else {
+                T::zero()
+            };
+            // Raw ∂R/∂P_k (every face's conductance) and ∂R/∂r_k (the
+            // storage term s_new θ_k − s_old, and the Couette outflow
+            // where the node is upwind).
+            let mut jp_self = c[0] + c[2];
+            if below {
+                jp_self += c[4];
+            }
+            if above {
+                jp_self += c[5];
+            }
+            let mut jr_self = -problem.storage(k, j).0;
+            for q in [c[1], c[3]] {
+                if q > T::zero() {
+                    jr_self -= q;
                 }
-                let m = f.neighbour;
-                if !problem.is_free(m) {
-                    return;
-                }
-                let jr_nb = if f.node_is_upwind() {
-                    T::zero()
-                } else {
-                    -f.couette
-                };
-                let coef = fold(-f.conductance, jr_nb, m, &mut rhs);
-                // The axial neighbours are k ± 1.
-                if m == next {
-                    buf.theta_next[k] += coef;
-                } else if m == prev {
-                    buf.theta_prev[k] += coef;
-                } else if m > k {
-                    buf.z_next[k] += coef;
-                } else {
-                    buf.z_prev[k] += coef;
-                }
-            });
+            }
             buf.centre[k] = fold(jp_self, jr_self, k, &mut rhs);
             buf.rhs[k] = rhs;
         }

@@ -473,16 +473,27 @@ pub fn for_each_face<T: Real>(
     j: usize,
     f: impl FnMut(Face<T>),
 ) {
-    let k = problem.grid.index(i, j);
-    let mut local = [T::zero(); FACE_CACHE_PER_NODE];
-    let c = match problem.face_cache {
-        Some(cache) => &cache[k * FACE_CACHE_PER_NODE..(k + 1) * FACE_CACHE_PER_NODE],
-        None => {
-            face_coefficients(problem, i, j, &mut local);
-            &local[..]
+    faces_of(problem.grid, i, j, &node_faces(problem, i, j), f);
+}
+
+/// The [`FACE_CACHE_PER_NODE`] face coefficients of node `(i, j)` of
+/// `problem`: from `problem.face_cache` when it is set, else computed
+/// ([`face_coefficients`]).
+#[inline]
+pub fn node_faces<T: Real>(
+    problem: &FilmProblem<'_, T>,
+    i: usize,
+    j: usize,
+) -> [T; FACE_CACHE_PER_NODE] {
+    let mut c = [T::zero(); FACE_CACHE_PER_NODE];
+    match problem.face_cache {
+        Some(cache) => {
+            let k = problem.grid.index(i, j) * FACE_CACHE_PER_NODE;
+            c.copy_from_slice(&cache[k..k + FACE_CACHE_PER_NODE]);
         }
-    };
-    faces_of(problem.grid, i, j, c, f);
+        None => face_coefficients(problem, i, j, &mut c),
+    }
+    c
 }
 
 /// Calls `f` for each face of node `(i, j)` with its coefficients `c`
@@ -683,6 +694,8 @@ pub enum GapEntry<T> {
     Node {
         /// The node.
         k: usize,
+        /// Its grid column `i`.
+        column: usize,
         /// `12 A_k a₀ θ_k H_T'(H_k)/Δτ · slope_k`.
         value: T,
     },
@@ -693,6 +706,9 @@ pub enum GapEntry<T> {
     Face {
         /// The node the face's outflow leaves.
         k: usize,
+        /// Its grid column `i` (the neighbour's is `i` across an axial
+        /// face, `i + 1` across a circumferential one).
+        column: usize,
         /// Its neighbour.
         m: usize,
         /// Whether `m` is the axial (`z + 1`) neighbour, else the
@@ -747,7 +763,11 @@ pub fn for_each_gap_entry<T: Real, V: FnMut(GapEntry<T>)>(
             let k = grid.index(i, j);
             let content = content_gap_slope(problem.average_flow.as_ref(), gap[k]);
             let value = storage * grid.area(j) * (T::one() - r[k]) * content * slope[k];
-            visit(GapEntry::Node { k, value });
+            visit(GapEntry::Node {
+                k,
+                column: i,
+                value,
+            });
         }
     };
     nodes(0, &mut visit);
@@ -762,6 +782,7 @@ pub fn for_each_gap_entry<T: Real, V: FnMut(GapEntry<T>)>(
             let (on_k, on_m) = faces.circumferential_slopes((k, m), j, hf, (p, r));
             visit(GapEntry::Face {
                 k,
+                column: i,
                 m,
                 axial: false,
                 on_k: on_k * slope[k],
@@ -773,6 +794,7 @@ pub fn for_each_gap_entry<T: Real, V: FnMut(GapEntry<T>)>(
                 let both = dc * half * (p[k] - p[k + 1]);
                 visit(GapEntry::Face {
                     k,
+                    column: i,
                     m: k + 1,
                     axial: true,
                     on_k: both * slope[k],
@@ -799,39 +821,56 @@ pub fn residual_gap_derivative<T: Real, const N: usize>(
     out: &mut [T],
 ) {
     let grid = problem.grid;
-    let (n, nz) = (grid.len(), grid.n_z());
+    let n = grid.len();
     let out = &mut out[..N * n];
     // The directions of the last two grid columns asked for (the entries
     // come column by column, a face joining two neighbouring columns).
     let mut cached = [(usize::MAX, [T::zero(); N]); 2];
-    let mut direction_of = |k: usize| {
-        let i = k / nz;
-        match cached.iter().find(|(c, _)| *c == i) {
-            Some((_, d)) => *d,
-            None => {
-                let d = direction(i);
-                cached = [cached[1], (i, d)];
-                d
-            }
+    let mut direction_of = |i: usize| {
+        if cached[1].0 == i {
+            cached[1].1
+        } else if cached[0].0 == i {
+            cached[0].1
+        } else {
+            let d = direction(i);
+            cached = [cached[1], (i, d)];
+            d
         }
     };
-    for_each_gap_entry(problem, (p, r), slope, |entry| match entry {
-        GapEntry::Node { k, value } => {
-            for (c, d) in direction_of(k).into_iter().enumerate() {
-                out[c * n + k] = value * d;
+    // Inlined into the traversal: it runs three times per node.
+    for_each_gap_entry(
+        problem,
+        (p, r),
+        slope,
+        #[inline(always)]
+        |entry| match entry {
+            GapEntry::Node { k, column, value } => {
+                for (c, d) in direction_of(column).into_iter().enumerate() {
+                    out[c * n + k] = value * d;
+                }
             }
-        }
-        GapEntry::Face {
-            k, m, on_k, on_m, ..
-        } => {
-            let (at_k, at_m) = (direction_of(k), direction_of(m));
-            for c in 0..N {
-                let d = on_k * at_k[c] + on_m * at_m[c];
-                out[c * n + k] += d;
-                out[c * n + m] -= d;
+            GapEntry::Face {
+                k,
+                column,
+                m,
+                axial,
+                on_k,
+                on_m,
+            } => {
+                let at_k = direction_of(column);
+                let at_m = if axial {
+                    at_k
+                } else {
+                    direction_of(grid.next(column))
+                };
+                for c in 0..N {
+                    let d = on_k * at_k[c] + on_m * at_m[c];
+                    out[c * n + k] += d;
+                    out[c * n + m] -= d;
+                }
             }
-        }
-    });
+        },
+    );
     for column in out.chunks_exact_mut(n) {
         for (k, o) in column.iter_mut().enumerate() {
             if !problem.is_free(k) {
@@ -866,13 +905,14 @@ pub fn fill_gap_operator<T: Real>(
     let entries = &mut entries[..GAP_SLOTS * n];
     entries.fill(T::zero());
     for_each_gap_entry(problem, (p, r), slope, |entry| match entry {
-        GapEntry::Node { k, value } => entries[k] += value,
+        GapEntry::Node { k, value, .. } => entries[k] += value,
         GapEntry::Face {
             k,
             m,
             axial,
             on_k,
             on_m,
+            ..
         } => {
             // The slot of m in row k, and of k in row m.
             let (forward, back) = if axial { (3, 4) } else { (1, 2) };
@@ -1038,35 +1078,40 @@ pub fn node_residual<T: Real>(
     i: usize,
     j: usize,
 ) -> T {
-    let grid = problem.grid;
-    let k = grid.index(i, j);
-    let theta_k = T::one() - r[k];
-    let mut res = T::zero();
-    for_each_face(problem, i, j, |f| {
-        let nb = f.neighbour;
-        res += f.outflow(p[k], p[nb], theta_k, T::one() - r[nb]);
-    });
-    let (s_new, s_old) = problem.storage(k, j);
-    res + s_new * theta_k - s_old
+    residual_from_faces(problem, p, r, (i, j), &node_faces(problem, i, j))
 }
 
 /// [`node_residual`] from the node's face coefficients `c` (the
-/// [`FACE_CACHE_PER_NODE`] of a face cache).
+/// [`FACE_CACHE_PER_NODE`] of a face cache): the outflows through the faces
+/// in the order of [`for_each_face`], written out (the axial faces carry
+/// no Couette flow), then the storage term.
 #[inline]
 fn residual_from_faces<T: Real>(
     problem: &FilmProblem<'_, T>,
     p: &[T],
     r: &[T],
     (i, j): (usize, usize),
-    c: &[T],
+    c: &[T; FACE_CACHE_PER_NODE],
 ) -> T {
-    let k = problem.grid.index(i, j);
+    let grid = problem.grid;
+    let k = grid.index(i, j);
     let theta_k = T::one() - r[k];
-    let mut res = T::zero();
-    faces_of(problem.grid, i, j, c, |f| {
-        let nb = f.neighbour;
-        res += f.outflow(p[k], p[nb], theta_k, T::one() - r[nb]);
-    });
+    let circumferential = |m: usize, conductance: T, couette: T| {
+        let up = if couette > T::zero() {
+            theta_k
+        } else {
+            T::one() - r[m]
+        };
+        conductance * (p[k] - p[m]) + couette * up
+    };
+    let mut res = circumferential(grid.index(grid.next(i), j), c[0], c[1])
+        + circumferential(grid.index(grid.prev(i), j), c[2], c[3]);
+    if j > 0 {
+        res += c[4] * (p[k] - p[k - 1]);
+    }
+    if j + 1 < grid.n_z() {
+        res += c[5] * (p[k] - p[k + 1]);
+    }
     let (s_new, s_old) = problem.storage(k, j);
     res + s_new * theta_k - s_old
 }
