@@ -63,7 +63,15 @@
 //! the step a descent direction of `ψ` and the convergence superlinear
 //! (quadratic forcing). Measured on the default bearing, `ETA_MAX` = 0.1
 //! took 53/82/147 GMRES iterations at 96×24/192×48/384×96 for the same
-//! Newton counts as 10⁻² (65/115/171). One exception: a min step without
+//! Newton counts as 10⁻² (65/115/171). No linear solve goes below
+//! `EXACT_SHARE` of the tolerances in the merit's weighting (the film's
+//! tolerance for the mass rows, the load tolerance times the load weight
+//! for the position's rows; not for a border past the position, whose
+//! rows are measured otherwise): a linear residual that small already passes
+//! the convergence test, and the quadratic forcing `η ‖F‖ = ‖F‖²` of the
+//! last iteration would otherwise ask for ‖F‖² far below it (the safeguard
+//! against oversolving, Kelley 1995, §6.3; on the rigid `hp-steel-12500`
+//! cycle 15 % fewer GMRES iterations, the same Newton iterations). One exception: a min step without
 //! border whose start already satisfies every pair condition exactly
 //! (`Φ = 0`, a consistent active set) solves its system to `EXACT_SHARE`
 //! of the tolerance at once (`‖b − A u‖ ≤ ½ tol`): with the gap fixed that
@@ -214,8 +222,9 @@ const MIN_ITERATIONS: u32 = 12;
 /// solve of a Newton step; the forcing term is `min(ETA_MAX, ‖F‖)`.
 const ETA_MAX: f64 = 1e-1;
 
-/// Share of the tolerance a min step on a consistent active set solves its
-/// linear system to (module docs, "Inexact Newton").
+/// Share of the tolerances no linear solve goes below, and that a min step
+/// on a consistent active set solves its linear system to at once (module
+/// docs, "Inexact Newton").
 const EXACT_SHARE: f64 = 0.5;
 
 /// Per-node arrays, carved out of the caller's memory.
@@ -929,15 +938,27 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
             // norm ‖F‖ = √(2ψ); GMRES measures it relative to ‖b‖.
             let merit_norm = (now.psi + now.psi).sqrt();
             let b_norm = norm(&system_rhs[..dim]);
+            // The linear residual the convergence test cannot tell from
+            // zero: `EXACT_SHARE` of the tolerances in the merit's weighting
+            // (the film's for the mass rows, the load's times its weight for
+            // the position's rows), which bounds their max-norms. No solve
+            // goes below it (module docs); the rows of a wider border are
+            // measured otherwise ([`BorderedFilm::extra_residual`]), so
+            // there it is left out.
+            let share = cst::<T>(EXACT_SHARE);
+            let floor = match (coupled, len > 2) {
+                (false, _) => share * tol,
+                (true, false) => share * tol.min(tol_load * weight[0]),
+                (true, true) => T::zero(),
+            };
             // Min steps on a consistent active set (every pair condition
             // exact) with no border: the Newton system is the linear mass
             // balance itself, whose solution is the film if the set holds, so
-            // it is solved to the tolerance at once (`EXACT_SHARE` of it in
-            // the merit's norm, which bounds the max-norm of the mass rows).
+            // it is solved to the tolerance at once.
             let target = if pair == PairFunction::Minimum && !bordered && now.comp == T::zero() {
-                (cst::<T>(EXACT_SHARE) * tol).min(cst::<T>(ETA_MAX).min(merit_norm) * merit_norm)
+                floor
             } else {
-                cst::<T>(ETA_MAX).min(merit_norm) * merit_norm
+                (cst::<T>(ETA_MAX).min(merit_norm) * merit_norm).max(floor)
             };
             let forcing = if b_norm > T::zero() {
                 target / b_norm

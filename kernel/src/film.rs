@@ -1070,7 +1070,7 @@ impl PairFunction {
 
 /// Residual `R_k` of free node `(i, j)` for fields `p`, `r` (Dirichlet nodes
 /// must already hold their values, with `r = 0`).
-#[inline]
+#[inline(always)]
 pub fn node_residual<T: Real>(
     problem: &FilmProblem<'_, T>,
     p: &[T],
@@ -1085,7 +1085,7 @@ pub fn node_residual<T: Real>(
 /// [`FACE_CACHE_PER_NODE`] of a face cache): the outflows through the faces
 /// in the order of [`for_each_face`], written out (the axial faces carry
 /// no Couette flow), then the storage term.
-#[inline]
+#[inline(always)]
 fn residual_from_faces<T: Real>(
     problem: &FilmProblem<'_, T>,
     p: &[T],
