@@ -565,6 +565,7 @@ fn assemble<T: Real>(
         let jr = if q > T::zero() { T::zero() } else { -q };
         fold(-c, jr, m, rhs)
     };
+    let storage = problem.storage_rows();
     for i in 0..nt {
         let next = grid.index(grid.next(i), 0);
         let prev = grid.index(grid.prev(i), 0);
@@ -605,7 +606,7 @@ fn assemble<T: Real>(
             if above {
                 jp_self += c[5];
             }
-            let mut jr_self = -problem.storage(k, j).0;
+            let mut jr_self = -storage.at(k, j).0;
             for q in [c[1], c[3]] {
                 if q > T::zero() {
                     jr_self -= q;

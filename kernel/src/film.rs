@@ -288,7 +288,7 @@ pub fn fill_conditions<T: Real>(
     Ok(())
 }
 
-impl<T: Real> FilmProblem<'_, T> {
+impl<'a, T: Real> FilmProblem<'a, T> {
     /// Mean gap `H_T` at node `k` that carries the film content (`H` for smooth surfaces).
     #[inline]
     pub fn content_gap(&self, k: usize) -> T {
@@ -376,13 +376,57 @@ impl<T: Real> FilmProblem<'_, T> {
     /// `(0, 0)` when steady.
     #[inline]
     pub fn storage(&self, k: usize, j: usize) -> (T, T) {
+        self.storage_from(self.storage_factor(j), k)
+    }
+
+    /// [`FilmProblem::storage`] for a sweep over many nodes: its factor
+    /// `12 A_j/Δτ` (a division) once for the inner rows and once for the
+    /// edge rows instead of at every node.
+    #[inline]
+    pub fn storage_rows(&self) -> StorageRows<'_, 'a, T> {
+        StorageRows {
+            problem: self,
+            // Row 1 is inner, row 0 an edge: `Nz ≥ 3`.
+            factor: [self.storage_factor(1), self.storage_factor(0)],
+        }
+    }
+
+    /// The factor `12 A_j/Δτ` of row `j`'s storage term (0 when steady).
+    #[inline]
+    fn storage_factor(&self, j: usize) -> T {
+        match self.time {
+            TimeTerm::Steady => T::zero(),
+            TimeTerm::Transient { dt, .. } => cst::<T>(12.0) * self.grid.area(j) / dt,
+        }
+    }
+
+    /// The storage term of node `k` with the factor `s` of its row.
+    #[inline]
+    fn storage_from(&self, s: T, k: usize) -> (T, T) {
         match self.time {
             TimeTerm::Steady => (T::zero(), T::zero()),
-            TimeTerm::Transient { dt, lead, history } => {
-                let s = cst::<T>(12.0) * self.grid.area(j) / dt;
+            TimeTerm::Transient { lead, history, .. } => {
                 (s * lead * self.content_gap(k), s * history[k])
             }
         }
+    }
+}
+
+/// The storage terms of a problem with their row factors computed once
+/// ([`FilmProblem::storage_rows`]).
+#[derive(Debug, Clone, Copy)]
+pub struct StorageRows<'p, 'a, T> {
+    problem: &'p FilmProblem<'a, T>,
+    /// The factors of the inner rows and of the edge rows.
+    factor: [T; 2],
+}
+
+impl<T: Real> StorageRows<'_, '_, T> {
+    /// [`FilmProblem::storage`] of node `k` in row `j`, the same values.
+    #[inline]
+    pub fn at(&self, k: usize, j: usize) -> (T, T) {
+        let edge = usize::from(self.problem.grid.is_edge_row(j));
+        self.problem.storage_from(self.factor[edge], k)
     }
 }
 
@@ -1078,13 +1122,16 @@ pub fn node_residual<T: Real>(
     i: usize,
     j: usize,
 ) -> T {
-    residual_from_faces(problem, p, r, (i, j), &node_faces(problem, i, j))
+    let k = problem.grid.index(i, j);
+    let faces = node_faces(problem, i, j);
+    residual_from_faces(problem, p, r, (i, j), &faces, problem.storage(k, j))
 }
 
 /// [`node_residual`] from the node's face coefficients `c` (the
-/// [`FACE_CACHE_PER_NODE`] of a face cache): the outflows through the faces
-/// in the order of [`for_each_face`], written out (the axial faces carry
-/// no Couette flow), then the storage term.
+/// [`FACE_CACHE_PER_NODE`] of a face cache) and its storage term
+/// `(s_new, s_old)` ([`FilmProblem::storage`]): the outflows through the
+/// faces in the order of [`for_each_face`], written out (the axial faces
+/// carry no Couette flow), then the storage term.
 #[inline(always)]
 fn residual_from_faces<T: Real>(
     problem: &FilmProblem<'_, T>,
@@ -1092,6 +1139,7 @@ fn residual_from_faces<T: Real>(
     r: &[T],
     (i, j): (usize, usize),
     c: &[T; FACE_CACHE_PER_NODE],
+    (s_new, s_old): (T, T),
 ) -> T {
     let grid = problem.grid;
     let k = grid.index(i, j);
@@ -1112,7 +1160,6 @@ fn residual_from_faces<T: Real>(
     if j + 1 < grid.n_z() {
         res += c[5] * (p[k] - p[k + 1]);
     }
-    let (s_new, s_old) = problem.storage(k, j);
     res + s_new * theta_k - s_old
 }
 
@@ -1133,12 +1180,17 @@ pub fn for_each_residual<T: Real>(
 ) {
     let grid = problem.grid;
     let (nt, nz) = (grid.n_theta(), grid.n_z());
+    let storage = problem.storage_rows();
     if problem.face_cache.is_some() {
         for i in 0..nt {
             for j in 0..nz {
                 let k = grid.index(i, j);
                 if problem.is_free(k) {
-                    f(k, node_residual(problem, p, r, i, j));
+                    let faces = node_faces(problem, i, j);
+                    f(
+                        k,
+                        residual_from_faces(problem, p, r, (i, j), &faces, storage.at(k, j)),
+                    );
                 }
             }
         }
@@ -1185,7 +1237,10 @@ pub fn for_each_residual<T: Real>(
                 };
                 if problem.is_free(k) {
                     let c = [ahead.0, ahead.1, prev[jj].0, prev[jj].1, below, above];
-                    f(k, residual_from_faces(problem, p, r, (i, j), &c));
+                    f(
+                        k,
+                        residual_from_faces(problem, p, r, (i, j), &c, storage.at(k, j)),
+                    );
                 }
                 prev[jj] = (ahead.0, from_nb);
                 below = above;
@@ -1258,6 +1313,7 @@ fn norms_sweep<T: Real>(
 ) -> ResidualNorms<T> {
     let grid = problem.grid;
     let twelve: T = cst(12.0);
+    let storage = problem.storage_rows();
     let mut norms = ResidualNorms {
         mass: T::zero(),
         complementarity: T::zero(),
@@ -1270,7 +1326,8 @@ fn norms_sweep<T: Real>(
                 store(k, T::zero());
                 continue;
             }
-            let res = node_residual(problem, p, r, i, j);
+            let faces = node_faces(problem, i, j);
+            let res = residual_from_faces(problem, p, r, (i, j), &faces, storage.at(k, j));
             store(k, res);
             let m = res / (twelve * grid.area(j));
             let c = pair.value(p[k], r[k]);

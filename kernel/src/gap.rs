@@ -184,10 +184,16 @@ impl<T: Real> GapInputs<'_, T> {
     /// the elastic field: the same along z.
     #[inline]
     pub fn column_gap(&self, theta: T, trig: (T, T)) -> T {
-        let (s, c) = trig;
+        self.rigid_gap(self.profile.extra_gap(theta, self.radius), trig)
+    }
+
+    /// [`GapInputs::column_gap`] of a column whose profile gap
+    /// `h_prof(θ)` (m, [`BoreProfile::extra_gap`]) is `extra`.
+    #[inline]
+    pub fn rigid_gap(&self, extra: T, (s, c): (T, T)) -> T {
         let [ex, ey] = self.displacement;
         let inv_c = T::one() / self.clearance;
-        T::one() + (self.profile.extra_gap(theta, self.radius) - ex * c - ey * s) * inv_c
+        T::one() + (extra - ex * c - ey * s) * inv_c
     }
 }
 
@@ -202,6 +208,29 @@ pub fn fill_gap<T: Real>(
     inputs: &GapInputs<'_, T>,
     out: &mut [T],
 ) -> Result<(), KernelError> {
+    fill_gap_columns(
+        grid,
+        inputs,
+        |i| {
+            let th = grid.theta(i);
+            inputs.column_gap(th, th.sin_cos())
+        },
+        out,
+    )
+}
+
+/// [`fill_gap`] with the rigid gap of grid column `i` from `rigid(i)`
+/// ([`GapInputs::column_gap`]), for a caller that keeps the columns'
+/// trigonometry and profile.
+///
+/// # Errors
+/// Those of [`fill_gap`].
+pub fn fill_gap_columns<T: Real>(
+    grid: &Grid<T>,
+    inputs: &GapInputs<'_, T>,
+    rigid: impl Fn(usize) -> T,
+    out: &mut [T],
+) -> Result<(), KernelError> {
     let n = grid.len();
     check_len("gap", out, n)?;
     if let Some(el) = inputs.elastic {
@@ -209,8 +238,7 @@ pub fn fill_gap<T: Real>(
     }
     let inv_c = T::one() / inputs.clearance;
     for i in 0..grid.n_theta() {
-        let th = grid.theta(i);
-        let rigid = inputs.column_gap(th, th.sin_cos());
+        let rigid = rigid(i);
         for j in 0..grid.n_z() {
             let k = grid.index(i, j);
             let el = inputs.elastic.map_or(T::zero(), |e| e[k] * inv_c);

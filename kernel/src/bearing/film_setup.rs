@@ -23,12 +23,18 @@ use crate::film::{
     AverageFlow, FACE_CACHE_PER_NODE, FilmProblem, SolverSettings, TimeTerm, apply_dirichlet,
     fill_conditions, fill_face_cache, fill_gap_operator, residual_gap_derivative,
 };
-use crate::gap::{BoreProfile, GapInputs, fill_gap};
+use crate::gap::{BoreProfile, GapInputs, fill_gap_columns};
 use crate::grid::Grid;
 use crate::memory::Memory;
 use crate::models::{AsperityModel, CavitationModel};
 use crate::scalar::{Real, cst};
 use crate::supply::SupplyRegion;
+
+/// Scalars per grid column in a gap law's column table: `sin θ_i`,
+/// `cos θ_i` and the profile gap `h_prof(θ_i)` (m,
+/// [`BoreProfile::extra_gap`]), computed once per setup instead of at every
+/// move of the journal, residual and border column.
+const COLUMN_TABLE: usize = 3;
 
 /// The gap law of a bearing: geometry and asperity model.
 #[derive(Debug, Clone, Copy)]
@@ -40,14 +46,31 @@ pub(crate) struct GapLaw<'a, T, A> {
     asperity: &'a A,
     /// `1/p_ref`, Pa⁻¹: asperity pressure in the film's pressure unit.
     inv_p_ref: T,
+    /// The column table ([`COLUMN_TABLE`]).
+    columns: &'a [T],
 }
 
 impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
+    /// `(sin θ_i, cos θ_i)` of grid column `i`.
+    #[inline]
+    fn trig(&self, i: usize) -> (T, T) {
+        (
+            self.columns[COLUMN_TABLE * i],
+            self.columns[COLUMN_TABLE * i + 1],
+        )
+    }
+
+    /// The profile gap `h_prof(θ_i)` (m) of grid column `i`.
+    #[inline]
+    fn extra(&self, i: usize) -> T {
+        self.columns[COLUMN_TABLE * i + 2]
+    }
+
     /// Checks that border `x` leaves a positive film gap at every node: a
     /// positive rigid gap (uniform along z, so one node per column), unless
     /// the contact model keeps the film open by itself
     /// ([`AsperityModel::film_gap_floor`]) or an elastic field shapes the
-    /// gap (`elastic`; then [`fill_gap`] checks every node: a deforming bore may take
+    /// gap (`elastic`; then [`crate::gap::fill_gap`] checks every node: a deforming bore may take
     /// the journal past `|x| = 1`). A cylindrical bore also needs `|x| < 1`
     /// (its wall is the clearance circle, between the nodes too); a
     /// profiled one (lemon, crush relief) gives the journal room past
@@ -75,11 +98,8 @@ impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
         }
         let g = self.grid;
         for i in 0..g.n_theta() {
-            let th = g.theta(i);
-            let (s, c) = th.sin_cos();
-            let h = T::one() + self.profile.extra_gap(th, self.radius) / self.clearance
-                - x[0] * c
-                - x[1] * s;
+            let (s, c) = self.trig(i);
+            let h = T::one() + self.extra(i) / self.clearance - x[0] * c - x[1] * s;
             if h <= T::zero() || !h.is_finite() {
                 return Err(KernelError::FilmCollapse {
                     node: g.index(i, 0),
@@ -89,7 +109,7 @@ impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
         Ok(())
     }
 
-    /// The inputs of [`fill_gap`] at border `x` with elastic field `elastic`.
+    /// The inputs of [`crate::gap::fill_gap`] at border `x` with elastic field `elastic`.
     fn inputs<'e>(&'e self, x: [T; 2], elastic: Option<&'e [T]>) -> GapInputs<'e, T> {
         GapInputs {
             radius: self.radius,
@@ -124,11 +144,17 @@ impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
         mut asperity_pressure: Option<&mut [T]>,
     ) -> Result<[T; 2], KernelError> {
         self.check(x, elastic.is_some())?;
-        fill_gap(self.grid, &self.inputs(x, elastic), gap)?;
+        let inputs = self.inputs(x, elastic);
+        fill_gap_columns(
+            self.grid,
+            &inputs,
+            |i| inputs.rigid_gap(self.extra(i), self.trig(i)),
+            gap,
+        )?;
         let g = self.grid;
         let mut force = [T::zero(); 2];
         for i in 0..g.n_theta() {
-            let (s, c) = g.theta(i).sin_cos();
+            let (s, c) = self.trig(i);
             for j in 0..g.n_z() {
                 let k = g.index(i, j);
                 let (film, pa) = self.node(gap[k]);
@@ -177,9 +203,8 @@ impl<T: Real, A: AsperityModel<T>> GapLaw<'_, T, A> {
         let (inv_delta, inv_c) = (T::one() / delta, T::one() / self.clearance);
         let mut e = [T::zero(); 4];
         for i in 0..g.n_theta() {
-            let th = g.theta(i);
-            let (s, c) = th.sin_cos();
-            let rigid = inputs.column_gap(th, (s, c));
+            let (s, c) = self.trig(i);
+            let rigid = inputs.rigid_gap(self.extra(i), (s, c));
             // ∂(p_asp A/p_ref)/∂H_rigid summed over the column's rows.
             let mut column = T::zero();
             for j in 0..g.n_z() {
@@ -270,6 +295,8 @@ struct SetupBuffers<'a, T> {
     asperity_pressure: &'a mut [T],
     face_cache: &'a mut [T],
     work: &'a mut [T],
+    /// The column table ([`COLUMN_TABLE`]).
+    columns: &'a [T],
     conditions: &'a [u8],
     /// The fields are the last step's converged film ([`BorderedFilm::warm`]).
     warm: bool,
@@ -278,8 +305,9 @@ struct SetupBuffers<'a, T> {
 }
 
 impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
-    /// The gap law of this bearing at operating point `op`.
-    fn gap_law(&self, op: &OperatingPoint<T>) -> GapLaw<'_, T, A> {
+    /// The gap law of this bearing at operating point `op` with column
+    /// table `columns` ([`Bearing::column_table`]).
+    fn gap_law<'a>(&'a self, op: &OperatingPoint<T>, columns: &'a [T]) -> GapLaw<'a, T, A> {
         GapLaw {
             grid: &self.grid,
             radius: self.radius,
@@ -287,7 +315,25 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
             profile: &self.spec.profile,
             asperity: &self.asperity,
             inv_p_ref: T::one() / self.pressure_scale(op),
+            columns,
         }
+    }
+
+    /// The column table of this bearing's grid and bore profile
+    /// ([`COLUMN_TABLE`]) on memory taken from `mem` (`3 Nθ` reals, at most
+    /// the `N` of [`super::setup_memory`]: `Nz ≥ 3`).
+    ///
+    /// # Errors
+    /// [`KernelError::BufferTooSmall`] for short memory.
+    fn column_table<'m>(&self, mem: &mut Memory<'m, T>) -> Result<&'m [T], KernelError> {
+        let g = &self.grid;
+        let table = mem.take_reals(COLUMN_TABLE * g.n_theta())?;
+        for (i, column) in table.chunks_exact_mut(COLUMN_TABLE).enumerate() {
+            let th = g.theta(i);
+            let (s, c) = th.sin_cos();
+            column.copy_from_slice(&[s, c, self.spec.profile.extra_gap(th, self.radius)]);
+        }
+        Ok(table)
     }
 
     /// Fills the gap and contact pressure of `film` at border `x` (with the
@@ -305,7 +351,8 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
     ) -> Result<(), KernelError> {
         let mut mem = memory.reborrow();
         let field = elastic_field(elastic, film.deflection, &mut mem)?;
-        self.gap_law(op).fill(
+        let columns = self.column_table(&mut mem)?;
+        self.gap_law(op, columns).fill(
             x,
             field.as_deref(),
             film.gap,
@@ -354,6 +401,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
             asperity_pressure,
             face_cache: mem.take_reals(FACE_CACHE_PER_NODE * n)?,
             work: mem.take_reals(n)?,
+            columns: self.column_table(mem)?,
             conditions,
             warm,
             elastic,
@@ -404,7 +452,7 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
         let tolerance = (self.settings.load_tolerance * norm2(target)).max(film_precision);
         let mut setup = FilmSetup {
             ctx: FilmContext {
-                law: self.gap_law(op),
+                law: self.gap_law(op, buffers.columns),
                 supplies,
                 conditions: buffers.conditions,
                 ambient: self.spec.ambient_pressure / p_ref,
@@ -513,7 +561,7 @@ impl<'a, T: Real, A: AsperityModel<T>> FilmSetup<'a, T, A> {
             self.asperity_force[1] - self.target[1],
         ];
         for i in 0..g.n_theta() {
-            let (s, c) = g.theta(i).sin_cos();
+            let (s, c) = self.ctx.law.trig(i);
             for j in 0..g.n_z() {
                 let w = p[g.index(i, j)] * g.area(j);
                 f[0] += w * c;
@@ -527,7 +575,7 @@ impl<'a, T: Real, A: AsperityModel<T>> FilmSetup<'a, T, A> {
     pub(crate) fn fill_load_rows(&self, gx: &mut [T], gy: &mut [T]) {
         let g = self.ctx.law.grid;
         for i in 0..g.n_theta() {
-            let (s, c) = g.theta(i).sin_cos();
+            let (s, c) = self.ctx.law.trig(i);
             for j in 0..g.n_z() {
                 let (k, a) = (g.index(i, j), g.area(j));
                 gx[k] = a * c;
@@ -593,7 +641,7 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
         e: &mut [T],
     ) -> Result<(), KernelError> {
         // ∂R/∂x_c = D (∂H/∂x_c), ∂H/∂x = −(∂H/∂H_rigid) (cos θ, sin θ).
-        let g = self.ctx.law.grid;
+        let law = &self.ctx.law;
         let force = self.ctx.law.slopes(
             self.x,
             self.field.as_deref(),
@@ -608,7 +656,7 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
             (p, r),
             self.work,
             |i| {
-                let (s, c) = g.theta(i).sin_cos();
+                let (s, c) = law.trig(i);
                 [-c, -s]
             },
             columns,

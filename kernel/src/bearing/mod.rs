@@ -360,7 +360,8 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
 
     /// Memory [`Bearing::solve_position`] and [`Bearing::solve_load`] need:
     /// the cavitation model's (for a bordered solve), the face cache (`6 N`),
-    /// a perturbed gap (`N`) and the node mask (`N` flags).
+    /// the gap law's slopes (`N`), its column table (`N`) and the node mask
+    /// (`N` flags).
     pub fn memory(&self) -> MemReq {
         self.memory_with(&Elastic::RIGID)
     }
@@ -677,9 +678,9 @@ pub(crate) struct FilmRequest<'a, T> {
 }
 
 /// Memory of a film setup on `n` nodes besides the cavitation model's: face
-/// cache, perturbed gap, node mask.
+/// cache, the gap law's slopes, its column table (`3 Nθ ≤ n`), node mask.
 pub(crate) const fn setup_memory(n: usize) -> MemReq {
-    MemReq::reals((FACE_CACHE_PER_NODE + 1) * n).and(MemReq::flags(n))
+    MemReq::reals((FACE_CACHE_PER_NODE + 2) * n).and(MemReq::flags(n))
 }
 
 /// Checks a prescribed load: finite and non-zero.
