@@ -10,7 +10,10 @@
 //! p_asp = A::pressure(H c),   H ← A::deformed_gap(H c)/c
 //! ```
 //!
-//! and the face cache, once per position, not per residual. The border
+//! and the face cache, once per position, not per residual. Each grid
+//! column's `sin θ`, `cos θ` and profile gap `h_prof` (for the gap, the load
+//! balance, its rows and the border columns) come from a table filled once
+//! per setup (`COLUMN_TABLE`). The border
 //! columns `∂R/∂x = D ∂H/∂x` come from the gap law's slopes
 //! ([`GapLaw::slopes`]) and the residual's analytic gap derivative
 //! ([`crate::film::residual_gap_derivative`]).
