@@ -288,7 +288,7 @@ pub fn fill_conditions<T: Real>(
     Ok(())
 }
 
-impl<T: Real> FilmProblem<'_, T> {
+impl<'a, T: Real> FilmProblem<'a, T> {
     /// Mean gap `H_T` at node `k` that carries the film content (`H` for smooth surfaces).
     #[inline]
     pub fn content_gap(&self, k: usize) -> T {
@@ -376,13 +376,57 @@ impl<T: Real> FilmProblem<'_, T> {
     /// `(0, 0)` when steady.
     #[inline]
     pub fn storage(&self, k: usize, j: usize) -> (T, T) {
+        self.storage_from(self.storage_factor(j), k)
+    }
+
+    /// [`FilmProblem::storage`] for a sweep over many nodes: its factor
+    /// `12 A_j/Δτ` (a division) once for the inner rows and once for the
+    /// edge rows instead of at every node.
+    #[inline]
+    pub fn storage_rows(&self) -> StorageRows<'_, 'a, T> {
+        StorageRows {
+            problem: self,
+            // Row 1 is inner, row 0 an edge: `Nz ≥ 3`.
+            factor: [self.storage_factor(1), self.storage_factor(0)],
+        }
+    }
+
+    /// The factor `12 A_j/Δτ` of row `j`'s storage term (0 when steady).
+    #[inline]
+    fn storage_factor(&self, j: usize) -> T {
+        match self.time {
+            TimeTerm::Steady => T::zero(),
+            TimeTerm::Transient { dt, .. } => cst::<T>(12.0) * self.grid.area(j) / dt,
+        }
+    }
+
+    /// The storage term of node `k` with the factor `s` of its row.
+    #[inline]
+    fn storage_from(&self, s: T, k: usize) -> (T, T) {
         match self.time {
             TimeTerm::Steady => (T::zero(), T::zero()),
-            TimeTerm::Transient { dt, lead, history } => {
-                let s = cst::<T>(12.0) * self.grid.area(j) / dt;
+            TimeTerm::Transient { lead, history, .. } => {
                 (s * lead * self.content_gap(k), s * history[k])
             }
         }
+    }
+}
+
+/// The storage terms of a problem with their row factors computed once
+/// ([`FilmProblem::storage_rows`]).
+#[derive(Debug, Clone, Copy)]
+pub struct StorageRows<'p, 'a, T> {
+    problem: &'p FilmProblem<'a, T>,
+    /// The factors of the inner rows and of the edge rows.
+    factor: [T; 2],
+}
+
+impl<T: Real> StorageRows<'_, '_, T> {
+    /// [`FilmProblem::storage`] of node `k` in row `j`, the same values.
+    #[inline]
+    pub fn at(&self, k: usize, j: usize) -> (T, T) {
+        let edge = usize::from(self.problem.grid.is_edge_row(j));
+        self.problem.storage_from(self.factor[edge], k)
     }
 }
 
@@ -473,16 +517,27 @@ pub fn for_each_face<T: Real>(
     j: usize,
     f: impl FnMut(Face<T>),
 ) {
-    let k = problem.grid.index(i, j);
-    let mut local = [T::zero(); FACE_CACHE_PER_NODE];
-    let c = match problem.face_cache {
-        Some(cache) => &cache[k * FACE_CACHE_PER_NODE..(k + 1) * FACE_CACHE_PER_NODE],
-        None => {
-            face_coefficients(problem, i, j, &mut local);
-            &local[..]
+    faces_of(problem.grid, i, j, &node_faces(problem, i, j), f);
+}
+
+/// The [`FACE_CACHE_PER_NODE`] face coefficients of node `(i, j)` of
+/// `problem`: from `problem.face_cache` when it is set, else computed
+/// ([`face_coefficients`]).
+#[inline]
+pub fn node_faces<T: Real>(
+    problem: &FilmProblem<'_, T>,
+    i: usize,
+    j: usize,
+) -> [T; FACE_CACHE_PER_NODE] {
+    let mut c = [T::zero(); FACE_CACHE_PER_NODE];
+    match problem.face_cache {
+        Some(cache) => {
+            let k = problem.grid.index(i, j) * FACE_CACHE_PER_NODE;
+            c.copy_from_slice(&cache[k..k + FACE_CACHE_PER_NODE]);
         }
-    };
-    faces_of(problem.grid, i, j, c, f);
+        None => face_coefficients(problem, i, j, &mut c),
+    }
+    c
 }
 
 /// Calls `f` for each face of node `(i, j)` with its coefficients `c`
@@ -683,6 +738,8 @@ pub enum GapEntry<T> {
     Node {
         /// The node.
         k: usize,
+        /// Its grid column `i`.
+        column: usize,
         /// `12 A_k a₀ θ_k H_T'(H_k)/Δτ · slope_k`.
         value: T,
     },
@@ -693,6 +750,9 @@ pub enum GapEntry<T> {
     Face {
         /// The node the face's outflow leaves.
         k: usize,
+        /// Its grid column `i` (the neighbour's is `i` across an axial
+        /// face, `i + 1` across a circumferential one).
+        column: usize,
         /// Its neighbour.
         m: usize,
         /// Whether `m` is the axial (`z + 1`) neighbour, else the
@@ -747,7 +807,11 @@ pub fn for_each_gap_entry<T: Real, V: FnMut(GapEntry<T>)>(
             let k = grid.index(i, j);
             let content = content_gap_slope(problem.average_flow.as_ref(), gap[k]);
             let value = storage * grid.area(j) * (T::one() - r[k]) * content * slope[k];
-            visit(GapEntry::Node { k, value });
+            visit(GapEntry::Node {
+                k,
+                column: i,
+                value,
+            });
         }
     };
     nodes(0, &mut visit);
@@ -762,6 +826,7 @@ pub fn for_each_gap_entry<T: Real, V: FnMut(GapEntry<T>)>(
             let (on_k, on_m) = faces.circumferential_slopes((k, m), j, hf, (p, r));
             visit(GapEntry::Face {
                 k,
+                column: i,
                 m,
                 axial: false,
                 on_k: on_k * slope[k],
@@ -773,6 +838,7 @@ pub fn for_each_gap_entry<T: Real, V: FnMut(GapEntry<T>)>(
                 let both = dc * half * (p[k] - p[k + 1]);
                 visit(GapEntry::Face {
                     k,
+                    column: i,
                     m: k + 1,
                     axial: true,
                     on_k: both * slope[k],
@@ -799,39 +865,56 @@ pub fn residual_gap_derivative<T: Real, const N: usize>(
     out: &mut [T],
 ) {
     let grid = problem.grid;
-    let (n, nz) = (grid.len(), grid.n_z());
+    let n = grid.len();
     let out = &mut out[..N * n];
     // The directions of the last two grid columns asked for (the entries
     // come column by column, a face joining two neighbouring columns).
     let mut cached = [(usize::MAX, [T::zero(); N]); 2];
-    let mut direction_of = |k: usize| {
-        let i = k / nz;
-        match cached.iter().find(|(c, _)| *c == i) {
-            Some((_, d)) => *d,
-            None => {
-                let d = direction(i);
-                cached = [cached[1], (i, d)];
-                d
-            }
+    let mut direction_of = |i: usize| {
+        if cached[1].0 == i {
+            cached[1].1
+        } else if cached[0].0 == i {
+            cached[0].1
+        } else {
+            let d = direction(i);
+            cached = [cached[1], (i, d)];
+            d
         }
     };
-    for_each_gap_entry(problem, (p, r), slope, |entry| match entry {
-        GapEntry::Node { k, value } => {
-            for (c, d) in direction_of(k).into_iter().enumerate() {
-                out[c * n + k] = value * d;
+    // Inlined into the traversal: it runs three times per node.
+    for_each_gap_entry(
+        problem,
+        (p, r),
+        slope,
+        #[inline(always)]
+        |entry| match entry {
+            GapEntry::Node { k, column, value } => {
+                for (c, d) in direction_of(column).into_iter().enumerate() {
+                    out[c * n + k] = value * d;
+                }
             }
-        }
-        GapEntry::Face {
-            k, m, on_k, on_m, ..
-        } => {
-            let (at_k, at_m) = (direction_of(k), direction_of(m));
-            for c in 0..N {
-                let d = on_k * at_k[c] + on_m * at_m[c];
-                out[c * n + k] += d;
-                out[c * n + m] -= d;
+            GapEntry::Face {
+                k,
+                column,
+                m,
+                axial,
+                on_k,
+                on_m,
+            } => {
+                let at_k = direction_of(column);
+                let at_m = if axial {
+                    at_k
+                } else {
+                    direction_of(grid.next(column))
+                };
+                for c in 0..N {
+                    let d = on_k * at_k[c] + on_m * at_m[c];
+                    out[c * n + k] += d;
+                    out[c * n + m] -= d;
+                }
             }
-        }
-    });
+        },
+    );
     for column in out.chunks_exact_mut(n) {
         for (k, o) in column.iter_mut().enumerate() {
             if !problem.is_free(k) {
@@ -866,13 +949,14 @@ pub fn fill_gap_operator<T: Real>(
     let entries = &mut entries[..GAP_SLOTS * n];
     entries.fill(T::zero());
     for_each_gap_entry(problem, (p, r), slope, |entry| match entry {
-        GapEntry::Node { k, value } => entries[k] += value,
+        GapEntry::Node { k, value, .. } => entries[k] += value,
         GapEntry::Face {
             k,
             m,
             axial,
             on_k,
             on_m,
+            ..
         } => {
             // The slot of m in row k, and of k in row m.
             let (forward, back) = if axial { (3, 4) } else { (1, 2) };
@@ -1030,7 +1114,7 @@ impl PairFunction {
 
 /// Residual `R_k` of free node `(i, j)` for fields `p`, `r` (Dirichlet nodes
 /// must already hold their values, with `r = 0`).
-#[inline]
+#[inline(always)]
 pub fn node_residual<T: Real>(
     problem: &FilmProblem<'_, T>,
     p: &[T],
@@ -1038,36 +1122,44 @@ pub fn node_residual<T: Real>(
     i: usize,
     j: usize,
 ) -> T {
-    let grid = problem.grid;
-    let k = grid.index(i, j);
-    let theta_k = T::one() - r[k];
-    let mut res = T::zero();
-    for_each_face(problem, i, j, |f| {
-        let nb = f.neighbour;
-        res += f.outflow(p[k], p[nb], theta_k, T::one() - r[nb]);
-    });
-    let (s_new, s_old) = problem.storage(k, j);
-    res + s_new * theta_k - s_old
+    let k = problem.grid.index(i, j);
+    let faces = node_faces(problem, i, j);
+    residual_from_faces(problem, p, r, (i, j), &faces, problem.storage(k, j))
 }
 
 /// [`node_residual`] from the node's face coefficients `c` (the
-/// [`FACE_CACHE_PER_NODE`] of a face cache).
-#[inline]
+/// [`FACE_CACHE_PER_NODE`] of a face cache) and its storage term
+/// `(s_new, s_old)` ([`FilmProblem::storage`]): the outflows through the
+/// faces in the order of [`for_each_face`], written out (the axial faces
+/// carry no Couette flow), then the storage term.
+#[inline(always)]
 fn residual_from_faces<T: Real>(
     problem: &FilmProblem<'_, T>,
     p: &[T],
     r: &[T],
     (i, j): (usize, usize),
-    c: &[T],
+    c: &[T; FACE_CACHE_PER_NODE],
+    (s_new, s_old): (T, T),
 ) -> T {
-    let k = problem.grid.index(i, j);
+    let grid = problem.grid;
+    let k = grid.index(i, j);
     let theta_k = T::one() - r[k];
-    let mut res = T::zero();
-    faces_of(problem.grid, i, j, c, |f| {
-        let nb = f.neighbour;
-        res += f.outflow(p[k], p[nb], theta_k, T::one() - r[nb]);
-    });
-    let (s_new, s_old) = problem.storage(k, j);
+    let circumferential = |m: usize, conductance: T, couette: T| {
+        let up = if couette > T::zero() {
+            theta_k
+        } else {
+            T::one() - r[m]
+        };
+        conductance * (p[k] - p[m]) + couette * up
+    };
+    let mut res = circumferential(grid.index(grid.next(i), j), c[0], c[1])
+        + circumferential(grid.index(grid.prev(i), j), c[2], c[3]);
+    if j > 0 {
+        res += c[4] * (p[k] - p[k - 1]);
+    }
+    if j + 1 < grid.n_z() {
+        res += c[5] * (p[k] - p[k + 1]);
+    }
     res + s_new * theta_k - s_old
 }
 
@@ -1088,12 +1180,17 @@ pub fn for_each_residual<T: Real>(
 ) {
     let grid = problem.grid;
     let (nt, nz) = (grid.n_theta(), grid.n_z());
+    let storage = problem.storage_rows();
     if problem.face_cache.is_some() {
         for i in 0..nt {
             for j in 0..nz {
                 let k = grid.index(i, j);
                 if problem.is_free(k) {
-                    f(k, node_residual(problem, p, r, i, j));
+                    let faces = node_faces(problem, i, j);
+                    f(
+                        k,
+                        residual_from_faces(problem, p, r, (i, j), &faces, storage.at(k, j)),
+                    );
                 }
             }
         }
@@ -1140,7 +1237,10 @@ pub fn for_each_residual<T: Real>(
                 };
                 if problem.is_free(k) {
                     let c = [ahead.0, ahead.1, prev[jj].0, prev[jj].1, below, above];
-                    f(k, residual_from_faces(problem, p, r, (i, j), &c));
+                    f(
+                        k,
+                        residual_from_faces(problem, p, r, (i, j), &c, storage.at(k, j)),
+                    );
                 }
                 prev[jj] = (ahead.0, from_nb);
                 below = above;
@@ -1213,6 +1313,7 @@ fn norms_sweep<T: Real>(
 ) -> ResidualNorms<T> {
     let grid = problem.grid;
     let twelve: T = cst(12.0);
+    let storage = problem.storage_rows();
     let mut norms = ResidualNorms {
         mass: T::zero(),
         complementarity: T::zero(),
@@ -1225,7 +1326,8 @@ fn norms_sweep<T: Real>(
                 store(k, T::zero());
                 continue;
             }
-            let res = node_residual(problem, p, r, i, j);
+            let faces = node_faces(problem, i, j);
+            let res = residual_from_faces(problem, p, r, (i, j), &faces, storage.at(k, j));
             store(k, res);
             let m = res / (twelve * grid.area(j));
             let c = pair.value(p[k], r[k]);
