@@ -359,15 +359,17 @@ impl<'s, T: Real> Buffers<'s, T> {
 
 impl<'s, T: Real> BorderBuffers<'s, T> {
     fn carve(n: usize, len: usize, mem: &mut Memory<'s, T>) -> Result<Self, KernelError> {
+        // The compaction of `G` (none without a border).
+        let active = if len > 0 { n } else { 0 };
         Ok(Self {
             len,
             columns: mem.take_reals(n * len)?,
             solved: mem.take_reals(n * len)?,
             rows: mem.take_reals(n * len)?,
-            active: mem.take_indices(if len > 0 { n } else { 0 })?,
+            active: mem.take_indices(active)?,
             active_len: 0,
-            active_slope: mem.take_reals(if len > 0 { n } else { 0 })?,
-            void_offset: mem.take_reals(if len > 0 { n } else { 0 })?,
+            active_slope: mem.take_reals(active)?,
+            void_offset: mem.take_reals(active)?,
             solved_active: mem.take_reals(n * len)?,
             e: mem.take_reals(len * len)?,
             kept: mem.take_reals(len * len)?,
@@ -415,11 +417,7 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
 
     /// `v` at the `active` nodes, written into `out`.
     fn gather<'o>(&self, v: &[T], out: &'o mut [T]) -> &'o [T] {
-        let active = &self.active[..self.active_len];
-        for (o, &k) in out.iter_mut().zip(active) {
-            *o = v[k];
-        }
-        &out[..active.len()]
+        gather(&self.active[..self.active_len], v, out)
     }
 
     /// `kept = E − G X` on the entries that are not `stale`: every entry,
@@ -433,10 +431,11 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
         let n = self.active.len();
         let m = self.active_len;
         for (c, column) in self.solved.chunks_exact(n).enumerate() {
-            let out = &mut self.solved_active[c * m..(c + 1) * m];
-            for (o, &k) in out.iter_mut().zip(&self.active[..m]) {
-                *o = column[k];
-            }
+            gather(
+                &self.active[..m],
+                column,
+                &mut self.solved_active[c * m..(c + 1) * m],
+            );
         }
         let fresh = |q: usize, c: usize| !(stale && q >= 2 && c >= 2);
         for q in 0..len {
@@ -463,6 +462,14 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
         let n = self.active.len();
         &self.rows[q * n..q * n + self.active_len]
     }
+}
+
+/// `v` at the nodes `active`, written into `out`.
+fn gather<'o, T: Copy>(active: &[usize], v: &[T], out: &'o mut [T]) -> &'o [T] {
+    for (o, &k) in out.iter_mut().zip(active) {
+        *o = v[k];
+    }
+    &out[..active.len()]
 }
 
 /// A film problem with no border, for [`CavitationModel::solve`] (and,

@@ -496,6 +496,11 @@ impl<'a, T: Real, A: AsperityModel<T>> FilmSetup<'a, T, A> {
         self.ctx.law.grid
     }
 
+    /// `(sin θ_i, cos θ_i)` of grid column `i`, from the column table.
+    pub(crate) fn trig(&self, i: usize) -> (T, T) {
+        self.ctx.law.trig(i)
+    }
+
     /// The elastic field (m per node) for the monolithic elastic setup to
     /// move with its amplitudes; `None` for a setup without one.
     pub(crate) fn field_mut(&mut self) -> Option<&mut [T]> {

@@ -156,8 +156,6 @@ pub(crate) struct JacobianScratch<'a, T> {
     direction: &'a mut [T],
     /// `∂p_asp,k/∂H_rigid,k`, Pa.
     contact_slope: &'a mut [T],
-    /// `(cos θ_i, sin θ_i)` per grid column.
-    trig: &'a mut [T],
 }
 
 impl<'a, T: Real> JacobianScratch<'a, T> {
@@ -167,17 +165,10 @@ impl<'a, T: Real> JacobianScratch<'a, T> {
     /// [`KernelError::BufferTooSmall`] when `memory` is short of [`scratch_memory`].
     pub(crate) fn new(grid: &Grid<T>, memory: &mut Memory<'a, T>) -> Result<Self, KernelError> {
         let n = grid.len();
-        let trig = memory.take_reals(2 * grid.n_theta())?;
-        for (i, t) in trig.chunks_exact_mut(2).enumerate() {
-            let (s, c) = grid.theta(i).sin_cos();
-            t[0] = c;
-            t[1] = s;
-        }
         Ok(Self {
             operator: memory.take_reals(GAP_SLOTS * n)?,
             direction: memory.take_reals(n)?,
             contact_slope: memory.take_reals(n)?,
-            trig,
         })
     }
 }
@@ -185,7 +176,7 @@ impl<'a, T: Real> JacobianScratch<'a, T> {
 /// Memory of a [`ModalSetup`]'s own scratch on `grid`.
 fn scratch_memory<T: Real>(grid: &Grid<T>) -> MemReq {
     let n = grid.len();
-    MemReq::reals((GAP_SLOTS + 2) * n + 2 * grid.n_theta())
+    MemReq::reals((GAP_SLOTS + 2) * n)
 }
 
 impl<'a, T: Real, A: AsperityModel<T>> ModalSetup<'a, T, A> {
@@ -336,11 +327,11 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
         self.film.gap_operator(p, r, s.operator, s.contact_slope)?;
         // The gap change per unit of border unknown j at node k (clearances).
         let modes = &self.modes;
-        let trig = &*s.trig;
+        let film = &self.film;
         let inv_c = T::one() / modes.clearance;
         let dh = |j: usize, k: usize| match j {
-            0 => -trig[2 * (k / nz)],
-            1 => -trig[2 * (k / nz) + 1],
+            0 => -film.trig(k / nz).1,
+            1 => -film.trig(k / nz).0,
             _ => modes.shapes[(j - 2) * n + k] * inv_c / modes.scales[j - 2],
         };
         for (j, column) in columns.chunks_exact_mut(n).enumerate() {
@@ -368,13 +359,13 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
             if *slope == T::zero() {
                 continue;
             }
-            let i = k / nz;
+            let (sin, cos) = film.trig(k / nz);
             let area = grid.area(k % nz);
             let force = *slope * inv_p_ref * area;
             for j in 0..len {
                 let dhk = dh(j, k);
-                e[j] += force * trig[2 * i] * dhk;
-                e[len + j] += force * trig[2 * i + 1] * dhk;
+                e[j] += force * cos * dhk;
+                e[len + j] += force * sin * dhk;
                 for mode in 0..len - 2 {
                     e[(mode + 2) * len + j] += modes.weighted[mode * n + k] * *slope * dhk;
                 }
