@@ -1054,6 +1054,9 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                 let stale = coupled && wide_solved && !direct && len > 2;
                 if coupled {
                     let solve = if stale { 2 * n } else { len * n };
+                    if !stale {
+                        border.further_columns(bb.columns);
+                    }
                     bb.solved[..solve].copy_from_slice(&bb.columns[..solve]);
                     for column in bb.solved[..solve].chunks_exact_mut(n) {
                         attempt!('iterate, lu.solve(column));
@@ -1092,7 +1095,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                     let (vu, vx) = v.split_at(n);
                     stencil.apply(vu, &mut y[..n]);
                     if let Some(bb) = pre {
-                        add_columns(&mut y[..n], bb.columns, n, len, |c| vx[c]);
+                        border.add_column_product(bb.columns, vx, &mut y[..n]);
                         let vu_active = bb.gather(vu, gathered_apply);
                         for q in 0..len {
                             let e = &bb.e[q * len..(q + 1) * len];

@@ -56,6 +56,7 @@
 use crate::error::{KernelError, Solver};
 use crate::film::{FilmFields, FilmProblem, FilmReport};
 use crate::grid::Grid;
+use crate::krylov::add_columns;
 use crate::memory::{MemReq, Memory};
 use crate::models::CavitationModel;
 use crate::scalar::{Real, cst, to_f64};
@@ -147,9 +148,11 @@ pub trait BorderedFilm<T: Real> {
     /// `k` (`n` nodes).
     fn load_rows(&self, rows: &mut [T]);
 
-    /// Fills `columns[c n + k] = ∂R_k/∂x_c` at the fields `p`, `r` (0 at
-    /// Dirichlet nodes) and the border block `e[q len + c] = ∂f_q/∂x_c`
-    /// (`len` = [`BorderedFilm::border_len`]).
+    /// Linearises the border at the fields `p`, `r`: fills the position's
+    /// columns `columns[c n + k] = ∂R_k/∂x_c`, `c < 2` (0 at Dirichlet
+    /// nodes), and the border block `e[q len + c] = ∂f_q/∂x_c` (`len` =
+    /// [`BorderedFilm::border_len`]). The columns past the position are
+    /// written by [`BorderedFilm::further_columns`], on request.
     ///
     /// # Errors
     /// As [`BorderedFilm::set_border`], for a perturbed border at the wall.
@@ -160,6 +163,21 @@ pub trait BorderedFilm<T: Real> {
         columns: &mut [T],
         e: &mut [T],
     ) -> Result<(), KernelError>;
+
+    /// Fills the columns past the position's, `columns[c n + k]` for
+    /// `c ≥ 2`, at the last [`BorderedFilm::jacobian`]'s linearisation: only
+    /// where a solve needs them stored (a border of the journal position
+    /// alone has none). Products with the columns go through
+    /// [`BorderedFilm::add_column_product`], which needs none stored.
+    fn further_columns(&mut self, _columns: &mut [T]) {}
+
+    /// `y += Σ_c v_c ∂R/∂x_c` for border entries `v` at the last
+    /// [`BorderedFilm::jacobian`]'s linearisation (`columns` as it and
+    /// [`BorderedFilm::further_columns`] fill them; by default the product
+    /// with the stored columns).
+    fn add_column_product(&mut self, columns: &[T], v: &[T], y: &mut [T]) {
+        add_columns(y, columns, y.len(), v.len(), |c| v[c]);
+    }
 }
 
 /// What a bordered solve reports.

@@ -978,6 +978,16 @@ pub fn fill_gap_operator<T: Real>(
 /// residual's change along the gap change `dh` (per node, in the gap's
 /// units), along contiguous slices of each grid column.
 pub fn apply_gap_operator<T: Real>(grid: &Grid<T>, entries: &[T], dh: &[T], out: &mut [T]) {
+    gap_product::<T, false>(grid, entries, dh, out);
+}
+
+/// `out += D dh`, as [`apply_gap_operator`] but added to `out`.
+pub fn add_gap_operator<T: Real>(grid: &Grid<T>, entries: &[T], dh: &[T], out: &mut [T]) {
+    gap_product::<T, true>(grid, entries, dh, out);
+}
+
+/// `out = D dh`, or `out += D dh` when `ADD`.
+fn gap_product<T: Real, const ADD: bool>(grid: &Grid<T>, entries: &[T], dh: &[T], out: &mut [T]) {
     let nz = grid.n_z();
     let n = grid.len();
     let slot = |s: usize| &entries[s * n..(s + 1) * n];
@@ -1002,7 +1012,8 @@ pub fn apply_gap_operator<T: Real>(grid: &Grid<T>, entries: &[T], dh: &[T], out:
             .zip(d0)
             .zip(d1.iter().zip(d2))
         {
-            *o = *d0 * *h + *d1 * *a + *d2 * *b;
+            let product = *d0 * *h + *d1 * *a + *d2 * *b;
+            *o = if ADD { *o + product } else { product };
         }
         // The axial neighbours, inside the column only.
         let (d3, d4) = (&up[column.clone()], &down[column]);

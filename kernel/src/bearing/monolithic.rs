@@ -19,8 +19,12 @@
 //! * the columns `∂R/∂b_c = D ψ_c/(w_c c)` and `∂R/∂x = −D (cos θ, sin θ)`,
 //!   with `D = ∂R/∂H · ∂H/∂H_rigid` the residual's analytic 5-point gap
 //!   derivative ([`crate::film::fill_gap_operator`]) times the gap law's
-//!   slope, one pass over the faces per Newton iteration for every border
-//!   unknown;
+//!   slope, stored once per Newton iteration (one pass over the faces).
+//!   The position's columns are stored at every iteration, the modal ones
+//!   only where the film Jacobian is solved for them
+//!   ([`BorderedFilm::further_columns`]); a product with the border's
+//!   columns is one product with `D` of the combined gap change,
+//!   `B v = D (Σ_c v_c ∂H/∂x_c)` ([`BorderedFilm::add_column_product`]);
 //! * the block `∂f/∂(x, b)`: the asperity force and contact pressure move
 //!   with the gap, by the contact law's slope per node (a forward
 //!   difference of its node law, step [`crate::coupled::border_fd_step`]),
@@ -35,18 +39,20 @@
 //! the gap the deflection is still off by, meet their tolerances: the same
 //! criterion as the partitioned iteration's, so both find the same
 //! solution to it. One Newton iteration costs the rigid one's plus `m`
-//! products with `D`, `m` more solves with the factored (or
+//! products with `D` and `m` more solves with the factored (or
 //! preconditioning) film Jacobian (behind GMRES, once a step: the
-//! complementarity Newton keeps them while GMRES converges) and an
-//! `(m + 2)²` dense Schur complement, instead of a whole film solve per
-//! amplitude update.
+//! complementarity Newton keeps them while GMRES converges), an `(m + 2)²`
+//! dense Schur complement, and per GMRES iteration the combination of the
+//! `m` shapes, instead of a whole film solve per amplitude update.
 
 use super::film_setup::FilmSetup;
 use super::{Bearing, Equilibrium, FilmRequest, FilmState, setup_memory};
 use crate::coupled::{BorderedFilm, wall_cap};
 use crate::elastic::{Compliance, Elastic, ModalState};
 use crate::error::{InputField, KernelError};
-use crate::film::{ElasticCoupling, FilmFields, FilmProblem, GAP_SLOTS, apply_gap_operator};
+use crate::film::{
+    ElasticCoupling, FilmFields, FilmProblem, GAP_SLOTS, add_gap_operator, apply_gap_operator,
+};
 use crate::grid::Grid;
 use crate::krylov::{add_columns, dot_lanes};
 use crate::memory::{MemReq, Memory};
@@ -334,16 +340,9 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
             1 => -film.trig(k / nz).0,
             _ => modes.shapes[(j - 2) * n + k] * inv_c / modes.scales[j - 2],
         };
-        for (j, column) in columns.chunks_exact_mut(n).enumerate() {
-            if j < 2 {
-                for (k, d) in s.direction.iter_mut().enumerate() {
-                    *d = dh(j, k);
-                }
-            } else {
-                let unit = inv_c / modes.scales[j - 2];
-                for (d, v) in s.direction.iter_mut().zip(modes.mode(j - 2, n)) {
-                    *d = *v * unit;
-                }
+        for (j, column) in columns.chunks_exact_mut(n).take(2).enumerate() {
+            for (k, d) in s.direction.iter_mut().enumerate() {
+                *d = dh(j, k);
             }
             apply_gap_operator(&grid, s.operator, s.direction, column);
         }
@@ -372,6 +371,42 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
             }
         }
         Ok(())
+    }
+
+    /// The modal columns `D ψ_c/(w_c c)`, one product with `D` each.
+    fn further_columns(&mut self, columns: &mut [T]) {
+        let grid = *self.grid();
+        let n = grid.len();
+        let s = &mut self.scratch;
+        let inv_c = T::one() / self.modes.clearance;
+        for (c, column) in columns.chunks_exact_mut(n).skip(2).enumerate() {
+            let unit = inv_c / self.modes.scales[c];
+            for (d, v) in s.direction.iter_mut().zip(self.modes.mode(c, n)) {
+                *d = *v * unit;
+            }
+            apply_gap_operator(&grid, s.operator, s.direction, column);
+        }
+    }
+
+    /// `y += D dh` with the border's gap change `dh = Σ_c v_c ∂H/∂x_c`:
+    /// one product with `D` for the whole border instead of one per column.
+    fn add_column_product(&mut self, _columns: &[T], v: &[T], y: &mut [T]) {
+        let grid = *self.grid();
+        let (n, nz) = (grid.len(), grid.n_z());
+        let s = &mut self.scratch;
+        let inv_c = T::one() / self.modes.clearance;
+        s.direction.fill(T::zero());
+        add_columns(s.direction, self.modes.shapes, n, v.len() - 2, |c| {
+            v[c + 2] * inv_c / self.modes.scales[c]
+        });
+        for (i, column) in s.direction.chunks_exact_mut(nz).enumerate() {
+            let (sin, cos) = self.film.trig(i);
+            let position = v[0] * cos + v[1] * sin;
+            for d in column {
+                *d -= position;
+            }
+        }
+        add_gap_operator(&grid, s.operator, s.direction, y);
     }
 }
 
