@@ -527,8 +527,6 @@ struct Merit<T> {
     mass: T,
     comp: T,
     load: T,
-    /// [`BorderedFilm::extra_residual`].
-    extra: T,
 }
 
 /// The merit at `(p, r)` and the border's current position (`weight`
@@ -560,7 +558,6 @@ fn merit<T: Real, B: BorderedFilm<T>>(
         mass: norms.mass,
         comp: norms.complementarity,
         load,
-        extra: border.extra_residual(f),
     }
 }
 
@@ -893,10 +890,13 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
     // amplitudes) from an earlier iteration: kept as the preconditioner's
     // while GMRES converges with it (module docs).
     let mut wide_solved = false;
-    let converged = |m: &Merit<T>, coupled: bool| {
+    // The rows past the load balance are measured last, only once the rest
+    // has converged (`f`: the border residual of the merit `m`).
+    let converged = |m: &Merit<T>, coupled: bool, border: &B, f: &[T]| {
         m.mass <= tol
             && m.comp <= tol
-            && (!bordered || (coupled && m.load <= tol_load && m.extra <= tol_extra))
+            && (!bordered
+                || (coupled && m.load <= tol_load && border.extra_residual(f) <= tol_extra))
     };
     // A stalled bordered Newton: back to the start border for the caller's
     // fallback.
@@ -939,7 +939,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                 }
             };
         }
-        'iterate: while !converged(&now, coupled) {
+        'iterate: while !converged(&now, coupled, border, bb.residual) {
             if iterations >= settings.max_iterations {
                 let film_done = now.mass <= tol && now.comp <= tol;
                 return Err(KernelError::NotConverged {
@@ -950,7 +950,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                     },
                     iterations,
                     residual: to_f64(if film_done {
-                        (now.load / border.load_magnitude()).max(now.extra)
+                        (now.load / border.load_magnitude()).max(border.extra_residual(bb.residual))
                     } else {
                         now.mass.max(now.comp)
                     }),
@@ -960,7 +960,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                 coupled = true;
                 weight = load_weight;
                 now = merit(border, p, r, weight, pair, buf.residual, bb.residual);
-                if converged(&now, coupled) {
+                if converged(&now, coupled, border, bb.residual) {
                     break;
                 }
             }
@@ -1188,7 +1188,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                 halvings += 1;
             }
         }
-        if converged(&now, coupled) {
+        if converged(&now, coupled, border, bb.residual) {
             break;
         }
         // Min steps gave up: the same solve from its start with Fischer–Burmeister.
@@ -1219,7 +1219,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
             T::zero()
         },
         elastic_iterations: 0,
-        elastic_residual: now.extra,
+        elastic_residual: border.extra_residual(bb.residual),
     }))
 }
 
