@@ -66,8 +66,9 @@
 //! Newton counts as 10⁻² (65/115/171). No linear solve goes below
 //! `EXACT_SHARE` of the tolerances in the merit's weighting (the film's
 //! tolerance for the mass rows, the load tolerance times the load weight
-//! for the position's rows; not for a border past the position, whose
-//! rows are measured otherwise): a linear residual that small already passes
+//! for the position's rows, the elastic tolerance times its weight over
+//! `√m` for `m` rows past the position, whose measure is at most the sum
+//! of their magnitudes): a linear residual that small already passes
 //! the convergence test, and the quadratic forcing `η ‖F‖ = ‖F‖²` of the
 //! last iteration would otherwise ask for ‖F‖² far below it (the safeguard
 //! against oversolving, Kelley 1995, §6.3; on the rigid `hp-steel-12500`
@@ -1011,15 +1012,23 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
             // The linear residual the convergence test cannot tell from
             // zero: `EXACT_SHARE` of the tolerances in the merit's weighting
             // (the film's for the mass rows, the load's times its weight for
-            // the position's rows), which bounds their max-norms. No solve
-            // goes below it (module docs); the rows of a wider border are
-            // measured otherwise ([`BorderedFilm::extra_residual`]), so
-            // there it is left out.
+            // the position's rows), which bounds their max-norms. The `m`
+            // rows past the position are measured by at most the sum of
+            // their magnitudes ([`BorderedFilm::extra_residual`]), at most
+            // `√m` times their 2-norm, so there the share of the elastic
+            // tolerance is divided by `√m`. No solve goes below it (module
+            // docs).
             let share = cst::<T>(EXACT_SHARE);
             let floor = match (coupled, len > 2) {
                 (false, _) => share * tol,
                 (true, false) => share * tol.min(tol_load * weight[0]),
-                (true, true) => T::zero(),
+                (true, true) => {
+                    let rows: T = cst((len - 2) as f64);
+                    share
+                        * tol
+                            .min(tol_load * weight[0])
+                            .min(tol_extra * weight[1] / rows.sqrt())
+                }
             };
             // Min steps on a consistent active set (every pair condition
             // exact) with no border: the Newton system is the linear mass

@@ -141,7 +141,9 @@ pub trait BorderedFilm<T: Real> {
 
     /// The convergence measure of the border rows past the load balance
     /// (`f` a whole border residual): 0 without such rows; converged at
-    /// most the settings' `elastic_tolerance`.
+    /// most the settings' `elastic_tolerance`. At most `Σ_{q ≥ 2} |f_q|`:
+    /// a Newton solve bounds it by that sum when it chooses how far to
+    /// solve its linear systems.
     fn extra_residual(&self, f: &[T]) -> T;
 
     /// Fills `rows[q n + k] = ∂f_q/∂P_k` for every border row `q` and node

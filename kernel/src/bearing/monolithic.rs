@@ -124,7 +124,8 @@ impl<T: Real> Modes<'_, T> {
     }
 
     /// `max_k |Σ_c ψ_ck r_c / w_c| / c` for scaled rows `r`, in blocks of
-    /// nodes (each shape read in order).
+    /// nodes (each shape read in order). At most `Σ_c |r_c|`, since
+    /// `|ψ_ck| ≤ w_c c` ([`BorderedFilm::extra_residual`]'s bound).
     fn gap_residual(&self, r: &[T], n: usize) -> T {
         let mut worst = T::zero();
         let mut start = 0;
