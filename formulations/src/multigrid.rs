@@ -86,13 +86,16 @@
 //! third none (the same on the coarse grid of the nested start), which
 //! saves 3 % of the solve's instructions (5 % at 192 × 48). Where the
 //! journal moves (a prescribed load, an engine-cycle step) every column
-//! but the groove's changes and the refresh is a full setup. Work per cycle: two sweeps and a
-//! residual on the fine level and twice that on each coarser one, which a
-//! 2 × 2 coarsening keeps at about twice the fine level's; no vector is
-//! copied or cleared on the way (the GCR residual lives in the level's
-//! right-hand side, each cycle's result is swapped into its search
-//! direction): about 200 instructions per fine node and cycle at 768 × 192
-//! (callgrind; 294 before these changes, of which 60 in copies and fills).
+//! but the groove's changes and the refresh is a full setup.
+//!
+//! **Work per cycle**: two sweeps and a residual on the fine level and
+//! twice that on each coarser one, which a 2 × 2 coarsening keeps at about
+//! twice the fine level's; no vector is cleared and only the right-hand
+//! side is copied (into the fine level; the correction is formed in the
+//! caller's vector, the GCR residual lives in the level's right-hand side,
+//! each cycle's result is swapped into its search direction): about 200
+//! instructions per fine node and cycle at 768 × 192 (callgrind; 294 before
+//! these changes, of which 60 in copies and fills).
 //!
 //! **Residual of the first sweep.** The forward sweep from `x = 0` solves
 //! column `i` exactly with its circumferential neighbours at the values they
@@ -208,6 +211,28 @@ impl<'w, T: Real> Level<'w, T> {
 
     fn stencil(&self) -> Stencil<'_, T> {
         stencil_of(self.n_theta, self.n_z, &self.a)
+    }
+
+    /// This level with its correction in `x` instead of its own.
+    fn with_x<'a>(&'a mut self, x: &'a mut [T]) -> Level<'a, T> {
+        let [z0, z1] = &mut self.z;
+        let [v0, v1] = &mut self.v;
+        Level {
+            n_theta: self.n_theta,
+            n_z: self.n_z,
+            a: self.a.each_mut().map(|a| &mut **a),
+            x,
+            b: self.b,
+            r: self.r,
+            ksol: self.ksol,
+            z: [z0, z1],
+            v: [v0, v1],
+            inv_pivot: self.inv_pivot,
+            lower: self.lower,
+            upper: self.upper,
+            coupled: self.coupled,
+            changed: self.changed,
+        }
     }
 
     /// Takes column `i` of the fine matrix `a` (with its coupled rows:
@@ -580,25 +605,27 @@ impl<T: Real> Factorization<T> for MultigridFactors<'_, T> {
         Ok(())
     }
 
+    /// One cycle with the right-hand side copied into the fine level and
+    /// the correction formed in `rhs` itself (the cycle's first sweep
+    /// writes it without reading it).
     fn solve(&mut self, rhs: &mut [T]) -> Result<(), KernelError> {
         let n = self.levels[0].n_theta * self.levels[0].n_z;
         crate::linear::check_rhs(rhs, n)?;
-        self.levels[0].b.copy_from_slice(&rhs[..n]);
-        cycle(&mut self.levels, &mut self.coarsest)?;
-        rhs[..n].copy_from_slice(self.levels[0].x);
-        Ok(())
+        let Some((fine, rest)) = self.levels.split_first_mut() else {
+            return Ok(());
+        };
+        fine.b.copy_from_slice(&rhs[..n]);
+        cycle(&mut fine.with_x(&mut rhs[..n]), rest, &mut self.coarsest)
     }
 }
 
-/// One cycle on `levels[0]` from `x = 0` (module docs); `b` is left as it
-/// was.
+/// One cycle on `fine` (with the coarser levels `rest`) from `x = 0`
+/// (module docs); `b` is left as it was.
 fn cycle<T: Real>(
-    levels: &mut [Level<'_, T>],
+    fine: &mut Level<'_, T>,
+    rest: &mut [Level<'_, T>],
     coarsest: &mut BlockCyclicFactors<'_, T>,
 ) -> Result<(), KernelError> {
-    let Some((fine, rest)) = levels.split_first_mut() else {
-        return Ok(());
-    };
     if rest.is_empty() {
         fine.x.copy_from_slice(fine.b);
         return coarsest.solve(fine.x);
@@ -607,8 +634,8 @@ fn cycle<T: Real>(
     restrict_residual(fine, &mut rest[0]);
     if rest.len() > 1 && rest[0].n_theta * rest[0].n_z > KRYLOV_NODES {
         krylov_solve(rest, coarsest)?;
-    } else {
-        cycle(rest, coarsest)?;
+    } else if let Some((next, deeper)) = rest.split_first_mut() {
+        cycle(next, deeper, coarsest)?;
     }
     prolong(&rest[0], fine);
     fine.smooth(false, false);
@@ -623,10 +650,12 @@ fn krylov_solve<T: Real>(
     levels: &mut [Level<'_, T>],
     coarsest: &mut BlockCyclicFactors<'_, T>,
 ) -> Result<(), KernelError> {
+    let Some((level, rest)) = levels.split_first_mut() else {
+        return Ok(());
+    };
     let mut rho = [T::zero(); 2];
     for step in 0..2 {
-        cycle(levels, coarsest)?;
-        let level = &mut levels[0];
+        cycle(level, rest, coarsest)?;
         core::mem::swap(&mut level.x, &mut level.z[step]);
         level.stencil_apply_z(step);
         if step == 1 {
@@ -655,7 +684,6 @@ fn krylov_solve<T: Real>(
             axpy(level.ksol, alpha, level.z[1]);
         }
     }
-    let level = &mut levels[0];
     core::mem::swap(&mut level.x, &mut level.ksol);
     Ok(())
 }
