@@ -208,17 +208,16 @@ pub fn thomas<T: Real>(row: impl Fn(usize) -> (T, T, T, T), c: &mut [T], x: &mut
 }
 
 /// Writes `out_j = f_j − Σ_{a = ±1, b} s_j(a, b) x(i + a, j + b)` for every
-/// node `j` of column `i` of a level of `n` columns: the right-hand side of
-/// the column's line equation for the current values of its neighbours.
+/// node `j` of column `i`: the right-hand side of the column's line equation
+/// for the values `xn` of its neighbour column `i + 1` and `xp` of `i − 1`.
 #[inline]
-fn line_rhs<T: Real>((n, nz, i): (usize, usize, usize), st: &[T], f: &[T], x: &[T], out: &mut [T]) {
-    let (base, next, prev) = (i * nz, shift(i, 1, n) * nz, shift(i, -1, n) * nz);
-    let (xn, xp) = (&x[next..next + nz], &x[prev..prev + nz]);
-    let records = st[RECORD * base..RECORD * (base + nz)].chunks_exact(RECORD);
-    for (j, ((o, s), fj)) in out[..nz]
+fn line_rhs<T: Real>(st: &[T], f: &[T], (xn, xp): (&[T], &[T]), out: &mut [T]) {
+    let nz = out.len();
+    let (xn, xp) = (&xn[..nz], &xp[..nz]);
+    for (j, ((o, s), fj)) in out
         .iter_mut()
-        .zip(records)
-        .zip(&f[base..base + nz])
+        .zip(st.chunks_exact(RECORD))
+        .zip(f)
         .enumerate()
     {
         let mut acc = *fj - s[entry(1, 0)] * xn[j] - s[entry(-1, 0)] * xp[j];
@@ -234,28 +233,44 @@ fn line_rhs<T: Real>((n, nz, i): (usize, usize, usize), st: &[T], f: &[T], x: &[
 
 /// One axial-line Gauss–Seidel sweep of `A x = f` on a level of `n` columns
 /// (`forward`: increasing `θ`), with the line factors of the records;
-/// `scratch` holds `nz` scalars. Inactive nodes keep `x = 0` (their
-/// right-hand side is 0).
+/// `scratch` holds `2 nz` scalars. Inactive nodes keep `x = 0` (their
+/// right-hand side is 0). `from_zero` (a forward sweep only) takes `x = 0`
+/// on entry without reading it: the columns not swept yet are read as the
+/// zero column in the second half of `scratch` (the same products as with
+/// `x` cleared, without clearing it).
 fn line_gauss_seidel<T: Real>(
     (n, nz): (usize, usize),
     st: &[T],
     f: &[T],
     x: &mut [T],
     scratch: &mut [T],
-    forward: bool,
+    (forward, from_zero): (bool, bool),
 ) {
+    let (line, zero) = scratch[..2 * nz].split_at_mut(nz);
+    if from_zero {
+        zero.fill(T::zero());
+    }
     for step in 0..n {
         let i = if forward { step } else { n - 1 - step };
-        line_rhs((n, nz, i), st, f, x, scratch);
         let base = i * nz;
+        let (next, prev) = (shift(i, 1, n) * nz, shift(i, -1, n) * nz);
+        // Whether each neighbour column holds its value (from_zero: swept already).
+        let (has_next, has_prev) = (!from_zero || i + 1 == n, !from_zero || i > 0);
+        let xn = if has_next {
+            &x[next..next + nz]
+        } else {
+            &*zero
+        };
+        let xp = if has_prev {
+            &x[prev..prev + nz]
+        } else {
+            &*zero
+        };
         let records = &st[RECORD * base..RECORD * (base + nz)];
+        line_rhs(records, &f[base..base + nz], (xn, xp), line);
         let col = &mut x[base..base + nz];
         let mut x_prev = T::zero();
-        for ((xj, rhs), s) in col
-            .iter_mut()
-            .zip(&scratch[..nz])
-            .zip(records.chunks_exact(RECORD))
-        {
+        for ((xj, rhs), s) in col.iter_mut().zip(&*line).zip(records.chunks_exact(RECORD)) {
             x_prev = (*rhs - s[entry(0, -1)] * x_prev) * s[INV_PIVOT];
             *xj = x_prev;
         }
@@ -282,10 +297,15 @@ fn first_sweep_residual<T: Real>(
     out: &mut [T],
 ) {
     let out = &mut out[..nz];
-    out.fill(T::zero());
+    if i + 1 == n {
+        // No column is swept after the last one (nor after the only one).
+        out.fill(T::zero());
+    }
     let base = i * nz;
     let records = st[RECORD * base..RECORD * (base + nz)].chunks_exact(RECORD);
-    let mut late = |a: isize, column: usize| {
+    // `first`: `out` is not written yet and counts as 0 (`0 − acc`, as the
+    // accumulation into a cleared `out` would compute).
+    let mut late = |a: isize, column: usize, first: bool| {
         let xs = &x[column * nz..(column + 1) * nz];
         for (j, (o, s)) in out.iter_mut().zip(records.clone()).enumerate() {
             let mut acc = s[entry(a, 0)] * xs[j];
@@ -295,14 +315,14 @@ fn first_sweep_residual<T: Real>(
             if j + 1 < nz {
                 acc += s[entry(a, 1)] * xs[j + 1];
             }
-            *o -= acc;
+            *o = if first { T::zero() } else { *o } - acc;
         }
     };
     if i + 1 < n {
-        late(1, i + 1);
+        late(1, i + 1, true);
     }
     if i == 0 && n > 1 {
-        late(-1, n - 1);
+        late(-1, n - 1, false);
     }
 }
 
@@ -352,26 +372,31 @@ pub fn restrict<T: Real>(
 ) {
     let nc = coarse_columns(n);
     let coarse = &mut coarse[..nc * nz];
-    coarse.fill(T::zero());
     let values = &mut scratch[..nz];
+    // A coarse column is not cleared first: its first contribution is
+    // written as `0 + w v` (what adding it to a cleared column computes).
+    // Column `i`'s first parent was reached before unless `i = 0` (an even
+    // `i > 0` shares it with `i − 1`, an odd `i` with `i − 1` or `i − 2`);
+    // the second parent of an odd `i` is new unless it wraps round to 0.
+    let mut add = |c: usize, w: T, v: &[T], first: bool| {
+        for (dst, v) in coarse[c * nz..(c + 1) * nz].iter_mut().zip(v) {
+            *dst = if first { T::zero() } else { *dst } + w * *v;
+        }
+    };
     for i in 0..n {
         column(i, values);
         let [(c0, w0), (c1, w1)] = parents::<T>(i, n);
-        for (j, v) in values.iter().enumerate() {
-            coarse[c0 * nz + j] += w0 * *v;
-        }
+        add(c0, w0, values, i == 0);
         if w1 != T::zero() {
-            for (j, v) in values.iter().enumerate() {
-                coarse[c1 * nz + j] += w1 * *v;
-            }
+            add(c1, w1, values, i + 1 < n);
         }
     }
 }
 
 /// One V(1,1) cycle for `A x = f` from `x = 0` on a level of `n` columns and
 /// all coarser ones: `st`, `x`, `f` hold this level first, then the coarser
-/// levels (records of [`RECORD`] scalars per node); `scratch` holds `nz`
-/// scalars. The coarsest level gets `COARSEST_SWEEPS` line sweeps.
+/// levels (records of [`RECORD`] scalars per node); `scratch` holds `2 nz`
+/// scalars. `x` is written without being read (no clearing). The coarsest level gets `COARSEST_SWEEPS` line sweeps.
 pub fn v_cycle<T: Real>(
     (n, nz): (usize, usize),
     st: &[T],
@@ -383,14 +408,14 @@ pub fn v_cycle<T: Real>(
     let (st_l, st_c) = st.split_at(RECORD * m);
     let (x_l, x_c) = x.split_at_mut(m);
     let (f_l, f_c) = f.split_at_mut(m);
-    x_l.fill(T::zero());
     if n < MIN_COARSENED {
         for sweep in 0..COARSEST_SWEEPS {
-            line_gauss_seidel((n, nz), st_l, f_l, x_l, scratch, sweep % 2 == 0);
+            let forward = sweep % 2 == 0;
+            line_gauss_seidel((n, nz), st_l, f_l, x_l, scratch, (forward, sweep == 0));
         }
         return;
     }
-    line_gauss_seidel((n, nz), st_l, f_l, x_l, scratch, true);
+    line_gauss_seidel((n, nz), st_l, f_l, x_l, scratch, (true, true));
     let x_l_ro = &*x_l;
     restrict(
         (n, nz),
@@ -407,7 +432,7 @@ pub fn v_cycle<T: Real>(
             x_l[k] += v;
         }
     });
-    line_gauss_seidel((n, nz), st_l, f_l, x_l, scratch, false);
+    line_gauss_seidel((n, nz), st_l, f_l, x_l, scratch, (false, false));
 }
 
 #[cfg(test)]
