@@ -108,16 +108,23 @@ pub fn interpolate<T: Real>(from: &Grid<T>, src: &[T], to: &Grid<T>, dst: &mut [
         let num = i * ntf;
         let i0 = num / ntt;
         let s: T = from_usize::<T>(num % ntt) / from_usize(ntt);
-        let i1 = from.next(i0);
-        for j in 0..nzt {
-            let num = j * (nzf - 1);
-            let j0 = num / (nzt - 1);
-            let t: T = from_usize::<T>(num % (nzt - 1)) / from_usize(nzt - 1);
+        let (c0, c1) = (
+            &src[from.index(i0, 0)..][..nzf],
+            &src[from.index(from.next(i0), 0)..][..nzf],
+        );
+        // ζ_j = (j (nzf − 1)/(nzt − 1)) Δζ_from, the same split, counted up.
+        let (mut j0, mut rem) = (0, 0);
+        for out in &mut dst[to.index(i, 0)..][..nzt] {
+            let t: T = from_usize::<T>(rem) / from_usize(nzt - 1);
             let j1 = (j0 + 1).min(nzf - 1);
-            let at = |a: usize, b: usize| src[from.index(a, b)];
-            let lo = at(i0, j0) + (at(i1, j0) - at(i0, j0)) * s;
-            let hi = at(i0, j1) + (at(i1, j1) - at(i0, j1)) * s;
-            dst[to.index(i, j)] = lo + (hi - lo) * t;
+            let lo = c0[j0] + (c1[j0] - c0[j0]) * s;
+            let hi = c0[j1] + (c1[j1] - c0[j1]) * s;
+            *out = lo + (hi - lo) * t;
+            rem += nzf - 1;
+            while rem >= nzt - 1 && j0 + 1 < nzf {
+                rem -= nzt - 1;
+                j0 += 1;
+            }
         }
     }
 }
