@@ -25,7 +25,7 @@ pub const N_Z: usize = 8;
 pub const NODES: usize = N_THETA * N_Z;
 /// Scalars of the stepper's memory ([`bigend_kernel::stepper::Stepper::memory`]
 /// of [`bearing`]; a test checks it).
-pub const REALS: usize = 27_246;
+pub const REALS: usize = 28_014;
 /// Indices (LU pivots) of the stepper's memory.
 pub const INDICES: usize = 770;
 /// Flags (node codes) of the stepper's memory.

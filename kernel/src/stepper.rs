@@ -31,8 +31,22 @@
 //!
 //! `ω_ref` is fixed for the stepper (the crank speed, say): the
 //! dimensionless fields stay comparable from step to step, so the previous
-//! step is a good warm start. The start guess of the position is the linear
-//! extrapolation of the last two committed positions.
+//! step is a good warm start.
+//!
+//! **The start of a step** (from the second commit on) is the linear
+//! extrapolation of the last two commits, `y = y_n + ω (y_n − y_{n−1})`
+//! with the step ratio `ω`: the journal position (the last position if the
+//! extrapolation reaches too near the wall), and the film node by node in
+//! the unknown that is nonzero at both commits, cut at 0: the pressure
+//! where the film was full at both (`r = 0`), the void fraction where it
+//! was cavitated at both (`P = 0`); a node whose pair changed between the
+//! commits (the cavitation boundary passed it) keeps its last values.
+//! Every node keeps one of `P`, `r` at zero, so the start satisfies the
+//! pair conditions and its active set is the last commit's: the film moves
+//! with the position instead of lagging one step behind it. (An
+//! extrapolation of both fields, clamped at 0, left nodes with `P > 0` and
+//! `r > 0` near the moving boundary, whose min steps overshot: on a 4°
+//! cycle it took 2.6× the Newton iterations.)
 //!
 //! With a compliance ([`StepInputs::elastic`]) every step is the partitioned
 //! iteration of [`crate::elastic`]; the state's deflection is its start
@@ -142,6 +156,9 @@ pub struct Stepper<'m, T> {
     saved_pressure: &'m mut [T],
     saved_void: &'m mut [T],
     saved_deflection: &'m mut [T],
+    /// Film fields at the commit before the last (the film predictor).
+    older_pressure: &'m mut [T],
+    older_void: &'m mut [T],
     /// Positions `x = e/c` at the last two commits, and the last step, dimensionless.
     x_now: [T; 2],
     x_prev: [T; 2],
@@ -155,7 +172,7 @@ pub struct Stepper<'m, T> {
 }
 
 /// Scalars per node the stepper keeps besides the bearing's memory.
-const PER_NODE: usize = 6;
+const PER_NODE: usize = 8;
 
 impl<'m, T: Real> Stepper<'m, T> {
     /// Memory a stepper needs for `bearing` with rigid surfaces: its history
@@ -212,6 +229,8 @@ impl<'m, T: Real> Stepper<'m, T> {
             saved_pressure: memory.take_reals(n)?,
             saved_void: memory.take_reals(n)?,
             saved_deflection: memory.take_reals(n)?,
+            older_pressure: memory.take_reals(n)?,
+            older_void: memory.take_reals(n)?,
             x_now: [T::zero(); 2],
             x_prev: [T::zero(); 2],
             dt_prev: T::zero(),
@@ -349,6 +368,9 @@ impl<'m, T: Real> Stepper<'m, T> {
             };
             modal.predict(w);
         }
+        if self.levels >= 2 {
+            self.predict_film(dt / self.dt_prev, state);
+        }
         let result = bearing.solve_film(
             &request,
             &inputs.elastic,
@@ -394,6 +416,8 @@ impl<'m, T: Real> Stepper<'m, T> {
             done.dt / self.reference_speed,
         ));
         core::mem::swap(&mut self.content, &mut self.content_prev);
+        core::mem::swap(&mut self.saved_pressure, &mut self.older_pressure);
+        core::mem::swap(&mut self.saved_void, &mut self.older_void);
         self.save(bearing, state);
         if let Some(modal) = &mut self.modal {
             modal.commit();
@@ -479,6 +503,22 @@ impl<'m, T: Real> Stepper<'m, T> {
         }
     }
 
+    /// Writes the start of a step's film into `state` (module docs, "The
+    /// start of a step"): from the last two commits, with step ratio `w`.
+    fn predict_film(&self, w: T, state: &mut StepState<'_, T>) {
+        let n = self.saved_pressure.len();
+        let f = &mut state.film;
+        let committed = self.saved_pressure.iter().zip(self.saved_void.iter());
+        let older = self.older_pressure.iter().zip(self.older_void.iter());
+        for ((p, r), ((&p1, &r1), (&p0, &r0))) in f.pressure[..n]
+            .iter_mut()
+            .zip(f.void_fraction[..n].iter_mut())
+            .zip(committed.zip(older))
+        {
+            (*p, *r) = predicted_pair(w, (p1, r1), (p0, r0));
+        }
+    }
+
     /// Saves the state's film as the committed one, and its content as `m_n`.
     fn save<C: CavitationModel<T>, A: AsperityModel<T>>(
         &mut self,
@@ -512,5 +552,44 @@ impl<'m, T: Real> Stepper<'m, T> {
             modal.restore();
         }
         state.displacement = bearing.displacement_of(self.x_now);
+    }
+}
+
+/// The start `(P, r)` of one node (module docs, "The start of a step") from
+/// its values at the last two commits, `now` and `before`, with step ratio `w`.
+fn predicted_pair<T: Real>(w: T, now: (T, T), before: (T, T)) -> (T, T) {
+    let zero = T::zero();
+    let extrapolate = |a: T, b: T| (a + w * (a - b)).max(zero);
+    let ((p1, r1), (p0, r0)) = (now, before);
+    if p1 > zero && p0 > zero && r1 == zero && r0 == zero {
+        (extrapolate(p1, p0), zero)
+    } else if r1 > zero && r0 > zero && p1 == zero && p0 == zero {
+        (zero, extrapolate(r1, r0))
+    } else {
+        now
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::predicted_pair;
+
+    #[test]
+    fn the_film_start_extrapolates_within_a_pair_and_keeps_it() {
+        // Full at both commits: the pressure extrapolates, r stays 0.
+        assert_eq!(predicted_pair(0.5, (3.0, 0.0), (2.0, 0.0)), (3.5, 0.0));
+        // Cavitated at both: the void fraction extrapolates, cut at 0.
+        assert_eq!(predicted_pair(1.0, (0.0, 0.5), (0.0, 0.25)), (0.0, 0.75));
+        assert_eq!(predicted_pair(2.0, (0.0, 0.1), (0.0, 0.3)), (0.0, 0.0));
+        // Falling pressure is cut at 0, not carried below it.
+        assert_eq!(predicted_pair(1.0, (1.0, 0.0), (4.0, 0.0)), (0.0, 0.0));
+        // The boundary passed the node: its last values, both ways.
+        assert_eq!(predicted_pair(1.0, (0.0, 0.2), (1.5, 0.0)), (0.0, 0.2));
+        assert_eq!(predicted_pair(1.0, (1.5, 0.0), (0.0, 0.2)), (1.5, 0.0));
+        // Every start keeps a pair value at zero.
+        for (now, before) in [((2.0, 0.0), (1.0, 0.0)), ((0.0, 0.4), (0.0, 0.5))] {
+            let (p, r): (f64, f64) = predicted_pair(1.0, now, before);
+            assert!(p.min(r) == 0.0 && p >= 0.0 && r >= 0.0);
+        }
     }
 }
