@@ -79,7 +79,19 @@
 //! is the film unless the set changes, and the Eisenstat–Walker sequence
 //! would only spread the same GMRES work over more Newton iterations (the
 //! nested start of a cold position solve, [`bigend_kernel::bearing::nested`]:
-//! 3 instead of 5 fine iterations at 96 × 24).
+//! 3 instead of 5 fine iterations at 96 × 24). The same holds, nearly, for
+//! a bordered min step with the journal position as border (a load
+//! balance) once an earlier min step of the same solve has landed on a
+//! consistent set: the system is then the mass balance and load balance
+//! linearised in the position alone, whose change by then is small (a
+//! warm engine-cycle step: scaled mass residual 2·10⁻⁴, load residual
+//! 10⁻¹¹ of the load), so its quadratic remainder lies far below the
+//! tolerance, and the solve to `EXACT_SHARE` of it is the last iteration
+//! (10⁻¹¹ after it) where the quadratic forcing left 5·10⁻⁸ for one more.
+//! Not at a solve's first iteration, whose consistent set is the start's
+//! (the last step's, which the new load and time move), and not for a
+//! wider border (its rows have no floor). On the titanium rigid cycle
+//! (1° steps) 3654 → 3190 Newton and 9840 → 11 185 GMRES iterations.
 //!
 //! **Load balance in the same Newton system** ([`bigend_kernel::coupled`]).
 //! For a prescribed load the journal position `x = e/c` joins the unknowns
@@ -1024,12 +1036,18 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
             // Min steps on a consistent active set (every pair condition
             // exact) with no border: the Newton system is the linear mass
             // balance itself, whose solution is the film if the set holds, so
-            // it is solved to the tolerance at once.
-            let target = if pair == PairFunction::Minimum && !bordered && now.comp == T::zero() {
-                floor
-            } else {
-                (cst::<T>(ETA_MAX).min(merit_norm) * merit_norm).max(floor)
-            };
+            // it is solved to the tolerance at once. With the position as
+            // border, once a min step of this solve has landed on such a
+            // set: what is left of the nonlinearity is the gap's in the
+            // position, which by then has nearly stopped moving (module docs).
+            let settled = coupled && len == 2 && iterations > pass_start + 1;
+            let target =
+                if pair == PairFunction::Minimum && (!bordered || settled) && now.comp == T::zero()
+                {
+                    floor
+                } else {
+                    (cst::<T>(ETA_MAX).min(merit_norm) * merit_norm).max(floor)
+                };
             let forcing = if b_norm > T::zero() {
                 target / b_norm
             } else {
