@@ -48,7 +48,7 @@ use crate::flow_factors::{FlowFactors, dphi_c, phi_c};
 use crate::grid::Grid;
 use crate::memory::{MemReq, Memory};
 use crate::scalar::{Real, cst};
-use crate::supply::{NodeCondition, SupplyRegion, node_condition};
+use crate::supply::{NodeCondition, SupplyRegion, for_each_node_condition, node_condition};
 
 /// Time discretisation of the film equation.
 ///
@@ -270,22 +270,29 @@ pub fn fill_conditions<T: Real>(
     out: &mut [u8],
 ) -> Result<(), KernelError> {
     check_len("node conditions", out, grid.len())?;
-    for i in 0..grid.n_theta() {
-        for j in 0..grid.n_z() {
-            out[grid.index(i, j)] = match node_condition(grid, supplies, T::zero(), i, j) {
-                NodeCondition::Free => NODE_FREE,
-                NodeCondition::Edge(_) => NODE_EDGE,
-                NodeCondition::Supply { index, .. } => u8::try_from(index)
+    let mut result = Ok(());
+    for_each_node_condition(grid, supplies, T::zero(), |k, condition| {
+        out[k] = match condition {
+            NodeCondition::Free => NODE_FREE,
+            NodeCondition::Edge(_) => NODE_EDGE,
+            NodeCondition::Supply { index, .. } => {
+                match u8::try_from(index)
                     .ok()
                     .and_then(|i| NODE_SUPPLY.checked_add(i))
-                    .ok_or(KernelError::CapacityExceeded {
-                        which: "supply regions in a node mask",
-                        capacity: usize::from(u8::MAX - NODE_SUPPLY),
-                    })?,
-            };
-        }
-    }
-    Ok(())
+                {
+                    Some(code) => code,
+                    None => {
+                        result = Err(KernelError::CapacityExceeded {
+                            which: "supply regions in a node mask",
+                            capacity: usize::from(u8::MAX - NODE_SUPPLY),
+                        });
+                        NODE_FREE
+                    }
+                }
+            }
+        };
+    });
+    result
 }
 
 impl<'a, T: Real> FilmProblem<'a, T> {
@@ -343,18 +350,43 @@ impl<'a, T: Real> FilmProblem<'a, T> {
     #[inline]
     pub fn condition(&self, i: usize, j: usize) -> NodeCondition<T> {
         match self.conditions {
-            Some(mask) => match mask[self.grid.index(i, j)] {
-                NODE_FREE => NodeCondition::Free,
-                NODE_EDGE => NodeCondition::Edge(self.ambient),
-                code => {
-                    let index = usize::from(code - NODE_SUPPLY);
-                    NodeCondition::Supply {
-                        index,
-                        pressure: self.supplies[index].pressure,
-                    }
+            Some(mask) => self.decode(mask[self.grid.index(i, j)]),
+            None => self.scanned_condition(self.grid.index(i, j)),
+        }
+    }
+
+    /// [`FilmProblem::condition`] of flat node `k`.
+    #[inline]
+    pub fn condition_at(&self, k: usize) -> NodeCondition<T> {
+        match self.conditions {
+            Some(mask) => self.decode(mask[k]),
+            None => self.scanned_condition(k),
+        }
+    }
+
+    /// The condition of flat node `k` by scanning the supplies: the path
+    /// without a node mask, kept out of line so that the sweeps with one
+    /// (every solve's) inline the mask lookup alone.
+    #[cold]
+    #[inline(never)]
+    fn scanned_condition(&self, k: usize) -> NodeCondition<T> {
+        let nz = self.grid.n_z();
+        node_condition(self.grid, self.supplies, self.ambient, k / nz, k % nz)
+    }
+
+    /// The condition of node-mask code `code` ([`fill_conditions`]).
+    #[inline]
+    fn decode(&self, code: u8) -> NodeCondition<T> {
+        match code {
+            NODE_FREE => NodeCondition::Free,
+            NODE_EDGE => NodeCondition::Edge(self.ambient),
+            code => {
+                let index = usize::from(code - NODE_SUPPLY);
+                NodeCondition::Supply {
+                    index,
+                    pressure: self.supplies[index].pressure,
                 }
-            },
-            None => node_condition(self.grid, self.supplies, self.ambient, i, j),
+            }
         }
     }
 
@@ -364,10 +396,7 @@ impl<'a, T: Real> FilmProblem<'a, T> {
     pub fn is_free(&self, k: usize) -> bool {
         match self.conditions {
             Some(mask) => mask[k] == NODE_FREE,
-            None => {
-                let nz = self.grid.n_z();
-                self.condition(k / nz, k % nz) == NodeCondition::Free
-            }
+            None => self.scanned_condition(k) == NodeCondition::Free,
         }
     }
 
@@ -1389,15 +1418,14 @@ pub fn boundary_flows<T: Real>(problem: &FilmProblem<'_, T>, p: &[T], r: &[T]) -
     };
     for i in 0..grid.n_theta() {
         for j in 0..grid.n_z() {
-            if problem.condition(i, j) != NodeCondition::Free {
+            let k = grid.index(i, j);
+            if !problem.is_free(k) {
                 continue;
             }
-            let k = grid.index(i, j);
             for_each_face(problem, i, j, |f| {
                 let nb = f.neighbour;
-                let (ni, nj) = (nb / grid.n_z(), nb % grid.n_z());
                 let out = f.outflow(p[k], p[nb], T::one() - r[k], T::one() - r[nb]);
-                match problem.condition(ni, nj) {
+                match problem.condition_at(nb) {
                     NodeCondition::Free => {}
                     NodeCondition::Edge(_) => flows.side_out += out,
                     NodeCondition::Supply { .. } => {

@@ -12,7 +12,9 @@
 //! groove ends at the bearing edge; the corner node is the edge's).
 //!
 //! Regions live in a fixed-capacity [`Supplies`] list; the per-node lookup
-//! [`node_condition`] scans it, so no mask storage is needed.
+//! [`node_condition`] scans it, so no mask storage is needed, and a sweep
+//! over every node ([`for_each_node_condition`], the node mask of a film
+//! setup) looks each region's nearest node up once.
 
 use crate::error::{InputField, KernelError};
 use crate::grid::{AxialBoundary, Grid, wrap_angle};
@@ -126,7 +128,8 @@ pub fn node_condition<T: Real>(
         return NodeCondition::Edge(ambient);
     }
     for (index, s) in supplies.iter().enumerate() {
-        if covers(grid, &s.shape, i, j) {
+        let cover = Cover::of(grid, &s.shape);
+        if cover.covers(grid, i, cover.offset(grid, i), j) {
             return NodeCondition::Supply {
                 index,
                 pressure: s.pressure,
@@ -136,23 +139,99 @@ pub fn node_condition<T: Real>(
     NodeCondition::Free
 }
 
-/// Whether a supply shape floods node `(i, j)`.
-fn covers<T: Real>(grid: &Grid<T>, shape: &SupplyShape<T>, i: usize, j: usize) -> bool {
-    match *shape {
-        SupplyShape::AxialGroove { angle } => grid.nearest_theta_index(angle) == i,
-        SupplyShape::Hole {
-            angle,
-            zeta,
-            radius,
-        } => {
-            let dth = wrap_angle(grid.theta(i) - angle);
-            let dz = grid.zeta(j) - zeta;
-            if dth * dth + dz * dz <= radius * radius {
-                return true;
+/// Calls `visit(k, condition)` for every node `k` of `grid`, column by
+/// column, with the conditions of [`node_condition`]: each region's
+/// nearest node once per sweep and its angular offset once per column,
+/// instead of at every node.
+pub fn for_each_node_condition<T: Real>(
+    grid: &Grid<T>,
+    supplies: &[SupplyRegion<T>],
+    ambient: T,
+    mut visit: impl FnMut(usize, NodeCondition<T>),
+) {
+    let mut covers: heapless::Vec<(Cover<T>, T), MAX_SUPPLIES> = heapless::Vec::new();
+    for s in supplies {
+        if covers.push((Cover::of(grid, &s.shape), T::zero())).is_err() {
+            // More regions than a list holds: node by node.
+            for i in 0..grid.n_theta() {
+                for j in 0..grid.n_z() {
+                    visit(
+                        grid.index(i, j),
+                        node_condition(grid, supplies, ambient, i, j),
+                    );
+                }
             }
-            // The nearest node always belongs to the hole.
-            let jn = nearest_axial_index(grid, zeta);
-            grid.nearest_theta_index(angle) == i && jn == j
+            return;
+        }
+    }
+    let ambient_edges = grid.axial_boundary() == AxialBoundary::Ambient;
+    for i in 0..grid.n_theta() {
+        for (cover, offset) in covers.iter_mut() {
+            *offset = cover.offset(grid, i);
+        }
+        for j in 0..grid.n_z() {
+            let condition = if ambient_edges && grid.is_edge_row(j) {
+                NodeCondition::Edge(ambient)
+            } else {
+                covers
+                    .iter()
+                    .zip(supplies)
+                    .position(|((cover, offset), _)| cover.covers(grid, i, *offset, j))
+                    .map_or(NodeCondition::Free, |index| NodeCondition::Supply {
+                        index,
+                        pressure: supplies[index].pressure,
+                    })
+            };
+            visit(grid.index(i, j), condition);
+        }
+    }
+}
+
+/// A supply shape with its grid lookups done: the node nearest to its
+/// centre (column, and row for a hole).
+#[derive(Debug, Clone, Copy)]
+struct Cover<T> {
+    shape: SupplyShape<T>,
+    column: usize,
+    row: usize,
+}
+
+impl<T: Real> Cover<T> {
+    /// The lookups of `shape` on `grid`.
+    fn of(grid: &Grid<T>, shape: &SupplyShape<T>) -> Self {
+        let (column, row) = match *shape {
+            SupplyShape::AxialGroove { angle } => (grid.nearest_theta_index(angle), 0),
+            SupplyShape::Hole { angle, zeta, .. } => (
+                grid.nearest_theta_index(angle),
+                nearest_axial_index(grid, zeta),
+            ),
+        };
+        Self {
+            shape: *shape,
+            column,
+            row,
+        }
+    }
+
+    /// The angular offset of grid column `i` from a hole's centre,
+    /// wrapped into `(−π, π]` (0 for a groove).
+    fn offset(&self, grid: &Grid<T>, i: usize) -> T {
+        match self.shape {
+            SupplyShape::AxialGroove { .. } => T::zero(),
+            SupplyShape::Hole { angle, .. } => wrap_angle(grid.theta(i) - angle),
+        }
+    }
+
+    /// Whether the shape floods node `(i, j)`, whose column's offset is
+    /// `offset` ([`Cover::offset`]).
+    fn covers(&self, grid: &Grid<T>, i: usize, offset: T, j: usize) -> bool {
+        match self.shape {
+            SupplyShape::AxialGroove { .. } => self.column == i,
+            SupplyShape::Hole { zeta, radius, .. } => {
+                let dz = grid.zeta(j) - zeta;
+                // The nearest node always belongs to the hole.
+                offset * offset + dz * dz <= radius * radius || (self.column == i && self.row == j)
+            }
         }
     }
 }
@@ -171,6 +250,51 @@ fn nearest_axial_index<T: Real>(grid: &Grid<T>, zeta: T) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_sweep_has_the_conditions_of_the_node_lookup() {
+        // Overlapping regions (the first one wins), a hole across the
+        // seam θ = 0 and one on the edge rows, on both axial boundaries.
+        for boundary in [AxialBoundary::Ambient, AxialBoundary::Sealed] {
+            let g = Grid::<f64>::new(16, 7, 1.0, boundary).unwrap();
+            let mut s = Supplies::new();
+            for (angle, zeta, radius) in [(6.2, 0.1, 0.5), (0.3, -0.2, 0.6), (3.0, 0.5, 0.3)] {
+                let shape = SupplyShape::Hole {
+                    angle,
+                    zeta,
+                    radius,
+                };
+                push_supply(
+                    &mut s,
+                    SupplyRegion {
+                        shape,
+                        pressure: angle,
+                    },
+                )
+                .unwrap();
+            }
+            let shape = SupplyShape::AxialGroove { angle: 0.4 };
+            push_supply(
+                &mut s,
+                SupplyRegion {
+                    shape,
+                    pressure: 9.0,
+                },
+            )
+            .unwrap();
+            let mut visited = 0;
+            for_each_node_condition(&g, &s, 0.5, |k, condition| {
+                let (i, j) = (k / g.n_z(), k % g.n_z());
+                assert_eq!(
+                    condition,
+                    node_condition(&g, &s, 0.5, i, j),
+                    "node {i}, {j}"
+                );
+                visited += 1;
+            });
+            assert_eq!(visited, g.len());
+        }
+    }
 
     #[test]
     fn groove_hole_and_edges() {
