@@ -43,7 +43,13 @@
 //! commits (the cavitation boundary passed it) keeps its last values.
 //! Every node keeps one of `P`, `r` at zero, so the start satisfies the
 //! pair conditions and its active set is the last commit's: the film moves
-//! with the position instead of lagging one step behind it. (An
+//! with the position instead of lagging one step behind it. If the solve
+//! from it fails, the step is solved once more from the last commit's film
+//! (at the same predicted position), the start of a step without the film
+//! prediction, before the step reports its error: near the wall an
+//! extrapolated film can send the journal's first Newton steps into it
+//! (a 4° cycle at ε ≈ 0.95 stalled there and was halved, where the
+//! committed film's start converged). (An
 //! extrapolation of both fields, clamped at 0, left nodes with `P > 0` and
 //! `r > 0` near the moving boundary, whose min steps overshot: on a 4°
 //! cycle it took 2.6× the Newton iterations.)
@@ -368,16 +374,37 @@ impl<'m, T: Real> Stepper<'m, T> {
             };
             modal.predict(w);
         }
-        if self.levels >= 2 {
+        let predicted = self.levels >= 2;
+        if predicted {
             self.predict_film(dt / self.dt_prev, state);
         }
-        let result = bearing.solve_film(
+        let mut result = bearing.solve_film(
             &request,
             &inputs.elastic,
             self.modal.as_mut(),
             &mut state.film,
             &mut self.memory,
         );
+        if result.is_err() && predicted {
+            // The solve from the extrapolated film failed: once more from
+            // the last commit's (module docs, "The start of a step").
+            let saved = (
+                &*self.saved_pressure,
+                &*self.saved_void,
+                &*self.saved_deflection,
+            );
+            put_back(saved, self.modal.as_mut(), state);
+            if let Some(modal) = &mut self.modal {
+                modal.predict(dt / self.dt_prev);
+            }
+            result = bearing.solve_film(
+                &request,
+                &inputs.elastic,
+                self.modal.as_mut(),
+                &mut state.film,
+                &mut self.memory,
+            );
+        }
         match result {
             Ok(Equilibrium { solution, balance }) => {
                 state.displacement = solution.displacement;
@@ -544,14 +571,29 @@ impl<'m, T: Real> Stepper<'m, T> {
         bearing: &Bearing<T, C, A>,
         state: &mut StepState<'_, T>,
     ) {
-        let n = bearing.grid().len();
-        state.film.pressure[..n].copy_from_slice(self.saved_pressure);
-        state.film.void_fraction[..n].copy_from_slice(self.saved_void);
-        state.film.deflection[..n].copy_from_slice(self.saved_deflection);
-        if let Some(modal) = &mut self.modal {
-            modal.restore();
-        }
+        let saved = (
+            &*self.saved_pressure,
+            &*self.saved_void,
+            &*self.saved_deflection,
+        );
+        put_back(saved, self.modal.as_mut(), state);
         state.displacement = bearing.displacement_of(self.x_now);
+    }
+}
+
+/// Puts the committed pressure, void fraction and deflection `saved` back
+/// into `state`, and the modal amplitudes `modal` at their commit.
+fn put_back<T: Real>(
+    (pressure, void, deflection): (&[T], &[T], &[T]),
+    modal: Option<&mut ModalState<'_, T>>,
+    state: &mut StepState<'_, T>,
+) {
+    let n = pressure.len();
+    state.film.pressure[..n].copy_from_slice(pressure);
+    state.film.void_fraction[..n].copy_from_slice(void);
+    state.film.deflection[..n].copy_from_slice(deflection);
+    if let Some(modal) = modal {
+        modal.restore();
     }
 }
 
