@@ -91,7 +91,10 @@
 //! (10⁻¹¹ after it) where the quadratic forcing left 5·10⁻⁸ for one more.
 //! Not at a solve's first iteration, whose consistent set is the start's
 //! (the last step's, which the new load and time move), and not for a
-//! wider border (its rows have no floor). On the titanium rigid cycle
+//! wider border: with the modal amplitudes too (titanium cycle, 1° steps),
+//! 3725 → 3203 Newton but 12 736 → 14 867 GMRES iterations at 31 modes
+//! and 3762 → 3205 Newton, 13 123 → 15 239 GMRES at 11 modes, CPU time
+//! within the noise at 31 modes and 3 % more at 11. On the titanium rigid cycle
 //! (1° steps) 3654 → 3190 Newton and 9840 → 11 185 GMRES iterations.
 //!
 //! **Load balance in the same Newton system** ([`bigend_kernel::coupled`]).
