@@ -1210,7 +1210,7 @@ const RESIDUAL_ROWS: usize = 32;
 /// Calls `f(k, R_k)` for every free node `k` of `problem` with the values
 /// of [`node_residual`]. Without a face cache each face is computed once
 /// for both of its nodes (the order of the nodes is then by blocks of
-/// [`RESIDUAL_ROWS`] axial rows, each block column by column); with one,
+/// 32 axial rows, each block column by column); with one,
 /// the nodes come in flat order.
 pub fn for_each_residual<T: Real>(
     problem: &FilmProblem<'_, T>,
