@@ -127,7 +127,7 @@ pub enum Command {
         #[arg(long, value_name = "NAMES", group = "axes")]
         linear: Option<String>,
         /// Compliances to compare, comma-separated (known: rigid, case: the
-        /// case's own [elastic]) [default: the case's].
+        /// case's own elastic table) [default: the case's].
         #[arg(long, value_name = "NAMES", group = "axes")]
         elastic: Option<String>,
         /// Output folder [default: out/NAME/compare, NAME = case.name of the case file].

@@ -63,7 +63,7 @@ pub enum SolveError {
         kernel: KernelError,
     },
     /// The run would need more memory than `solver.memory_limit_gib`
-    /// ([`check_memory`]).
+    /// (checked before the solve starts).
     #[error(
         "grid {grid} needs {needed_gib:.1} GiB of memory{what} (limit solver.memory_limit_gib = {limit_gib} GiB); use a coarser grid, or solver.linear = \"multigrid\" (memory proportional to the node count), or raise solver.memory_limit_gib on a machine that has the memory"
     )]

@@ -11,7 +11,7 @@
 //!   the film-grid compliance [`modal::FilmCompliance`] and its truncation error.
 //! * [`bore_shape`]: an imported bore shape (extra radial gap) on the film grid.
 //! * [`ring`]: the built-in thin-ring model of the big-end eye.
-//! * [`build`]: from a case's `[elastic]` table to [`ElasticData`].
+//! * [`build()`]: from a case's `[elastic]` table to [`ElasticData`].
 
 pub mod bore_shape;
 pub mod build;
