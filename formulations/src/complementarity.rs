@@ -1088,9 +1088,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                         border.further_columns(bb.columns);
                     }
                     bb.solved[..solve].copy_from_slice(&bb.columns[..solve]);
-                    for column in bb.solved[..solve].chunks_exact_mut(n) {
-                        attempt!('iterate, lu.solve(column));
-                    }
+                    attempt!('iterate, lu.solve_columns(&mut bb.solved[..solve], n));
                     wide_solved = true;
                     // With kept columns, the Schur block between the wide
                     // unknowns is kept too: it is a preconditioner's then.

@@ -105,19 +105,38 @@
 //! more for `i = 0`), `r_{n_θ−1} = 0`, exactly but for rounding; a row
 //! whose line pivot vanished (not relaxed) gets its full residual.
 //!
-//! Memory: `16 N · 4/3` scalars and `(N + n_θ) · 4/3` flags for the
-//! levels, plus the block-cyclic factors of the coarsest level.
+//! **Several right-hand sides.** [`Factorization::solve_columns`] (the
+//! border columns `X = M⁻¹ B` of a coupled Newton step: the journal
+//! position's two, a compliance's modal ones) runs one cycle on up to
+//! [`LANES`] columns at once, interleaved node by node (lane `l` of node `k`
+//! at `k L + l`): every sweep, restriction, prolongation, stencil product
+//! and GCR step does for each lane what the cycle of one vector does, in
+//! the same order, so each column's result is that of
+//! [`Factorization::solve`] to the bit (unit test). The line smoother's
+//! chains along z are one dependent sequence per column, the coefficients
+//! the same for every lane: with four lanes each step of the chain is one
+//! vector operation for four right-hand sides. Instructions for one cycle
+//! at 96 × 24 (callgrind): 390 k for one vector, 530 k for two, 660 k for
+//! four (165 k each, of which the coarsest direct solve, lane by lane, is
+//! 14 %).
+//!
+//! Memory: `(8 + 8 LANES) N · 4/3` scalars (eight coefficient and factor
+//! arrays, eight vectors of [`LANES`] lanes) and `(N + n_θ) · 4/3` flags
+//! for the levels, plus the block-cyclic factors of the coarsest level.
 
 use bigend_kernel::Real;
 use bigend_kernel::error::KernelError;
 use bigend_kernel::grid::Grid;
-use bigend_kernel::krylov::{axpy, dot};
 use bigend_kernel::memory::{MemReq, Memory};
 use heapless::Vec;
 
 use crate::linear::{
     BlockCyclic, BlockCyclicFactors, Factorization, LinearSolver, Refresh, Stencil,
 };
+
+/// Right-hand sides solved together by [`Factorization::solve_columns`]
+/// (module docs, "Several right-hand sides").
+pub const LANES: usize = 4;
 
 /// A level with at most this many nodes is solved directly.
 pub const COARSEST_NODES: usize = 64;
@@ -185,6 +204,7 @@ impl<'w, T: Real> Level<'w, T> {
         memory: &mut Memory<'m, T>,
     ) -> Result<Self, KernelError> {
         let n = n_theta * n_z;
+        let lanes = n * LANES;
         Ok(Self {
             n_theta,
             n_z,
@@ -195,12 +215,12 @@ impl<'w, T: Real> Level<'w, T> {
                 memory.take_reals(n)?,
                 memory.take_reals(n)?,
             ],
-            x: memory.take_reals(n)?,
-            b: memory.take_reals(n)?,
-            r: memory.take_reals(n)?,
-            ksol: memory.take_reals(n)?,
-            z: [memory.take_reals(n)?, memory.take_reals(n)?],
-            v: [memory.take_reals(n)?, memory.take_reals(n)?],
+            x: memory.take_reals(lanes)?,
+            b: memory.take_reals(lanes)?,
+            r: memory.take_reals(lanes)?,
+            ksol: memory.take_reals(lanes)?,
+            z: [memory.take_reals(lanes)?, memory.take_reals(lanes)?],
+            v: [memory.take_reals(lanes)?, memory.take_reals(lanes)?],
             inv_pivot: memory.take_reals(n)?,
             lower: memory.take_reals(n)?,
             upper: memory.take_reals(n)?,
@@ -289,16 +309,17 @@ impl<'w, T: Real> Level<'w, T> {
     /// A column's elimination forms each row's right-hand side as it goes
     /// and writes `y_j` to `r` (scratch here: the cycle reads a level's
     /// residual only between its two sweeps), then the back substitution.
-    fn smooth(&mut self, forward: bool, from_zero: bool) {
+    fn smooth<const L: usize>(&mut self, forward: bool, from_zero: bool) {
         let (nt, nz) = (self.n_theta, self.n_z);
         let [_, _, _, tn, tp] = &self.a;
         let (x, b, t) = (&mut *self.x, &*self.b, &mut *self.r);
         let (inv, low, up) = (&*self.inv_pivot, &*self.lower, &*self.upper);
+        let span = nz * L;
         for step in 0..nt {
             let i = if forward { step } else { nt - 1 - step };
             let row = i * nz;
-            let next = if i + 1 == nt { 0 } else { row + nz };
-            let prev = if i == 0 { (nt - 1) * nz } else { row - nz };
+            let next = if i + 1 == nt { 0 } else { i + 1 };
+            let prev = if i == 0 { nt - 1 } else { i - 1 };
             // Whether each circumferential neighbour holds a value yet.
             let (has_next, has_prev) = match (from_zero, forward) {
                 (false, _) => (true, true),
@@ -306,48 +327,84 @@ impl<'w, T: Real> Level<'w, T> {
                 (true, false) => (i + 1 < nt, i == 0),
             };
             let range = row..row + nz;
-            let (b, t, tn, tp) = (
-                &b[range.clone()],
-                &mut t[range.clone()],
-                &tn[range.clone()],
-                &tp[range.clone()],
-            );
-            let (inv, low, up) = (&inv[range.clone()], &low[range.clone()], &up[range.clone()]);
+            let (tn, tp) = (&tn[range.clone()], &tp[range.clone()]);
+            let (inv, low, up) = (&inv[range.clone()], &low[range.clone()], &up[range]);
+            let lanes = |c: usize| c * span..(c + 1) * span;
+            let b = b[lanes(i)].as_chunks::<L>().0;
+            let t = t[lanes(i)].as_chunks_mut::<L>().0;
             {
-                let (xn, xp) = (&x[next..next + nz], &x[prev..prev + nz]);
+                let xn = x[lanes(next)].as_chunks::<L>().0;
+                let xp = x[lanes(prev)].as_chunks::<L>().0;
+                let line = Line {
+                    b,
+                    xn,
+                    xp,
+                    tn,
+                    tp,
+                    inv,
+                    low,
+                };
                 match (has_next, has_prev) {
-                    (true, true) => {
-                        eliminate(t, inv, low, |j| b[j] - tn[j] * xn[j] - tp[j] * xp[j])
-                    }
-                    (true, false) => eliminate(t, inv, low, |j| b[j] - tn[j] * xn[j]),
-                    (false, true) => eliminate(t, inv, low, |j| b[j] - tp[j] * xp[j]),
-                    (false, false) => eliminate(t, inv, low, |j| b[j]),
+                    (true, true) => line.eliminate::<true, true>(t),
+                    (true, false) => line.eliminate::<true, false>(t),
+                    (false, true) => line.eliminate::<false, true>(t),
+                    (false, false) => line.eliminate::<false, false>(t),
                 }
             }
-            let mut after = T::zero();
-            for ((xc, y), u) in x[range].iter_mut().zip(t.iter()).zip(up).rev() {
-                after = *y - *u * after;
+            let mut after = [T::zero(); L];
+            let xc = x[lanes(i)].as_chunks_mut::<L>().0;
+            for ((xc, y), u) in xc.iter_mut().zip(t.iter()).zip(up).rev() {
+                for l in 0..L {
+                    after[l] = y[l] - *u * after[l];
+                }
                 *xc = after;
             }
         }
     }
 
-    /// `v[step] = A z[step]`.
-    fn stencil_apply_z(&mut self, step: usize) {
+    /// `v[step] = A z[step]` (`L` lanes).
+    fn stencil_apply_z<const L: usize>(&mut self, step: usize) {
         let Self { a, z, v, .. } = self;
-        stencil_of(self.n_theta, self.n_z, a).apply(z[step], v[step]);
+        stencil_of(self.n_theta, self.n_z, a).apply_lanes::<L>(z[step], v[step]);
     }
 }
 
-/// The elimination of a line solve ([`Level::smooth`]): `y_j = t_j / d_j −
-/// l_j y_{j−1}` into `y`, with the right-hand side `t_j = rhs(j)` formed as
-/// it is needed.
-#[inline]
-fn eliminate<T: Real>(y: &mut [T], inv: &[T], low: &[T], rhs: impl Fn(usize) -> T) {
-    let mut last = T::zero();
-    for (j, ((y, inv), low)) in y.iter_mut().zip(inv).zip(low).enumerate() {
-        last = rhs(j) * *inv - *low * last;
-        *y = last;
+/// One column's line solve of [`Level::smooth`] in `L` lanes: its
+/// right-hand side `b`, the circumferential neighbours' values `xn`, `xp`
+/// and coefficients `tn`, `tp`, and its line factors.
+struct Line<'a, T, const L: usize> {
+    b: &'a [[T; L]],
+    xn: &'a [[T; L]],
+    xp: &'a [[T; L]],
+    tn: &'a [T],
+    tp: &'a [T],
+    inv: &'a [T],
+    low: &'a [T],
+}
+
+impl<T: Real, const L: usize> Line<'_, T, L> {
+    /// The elimination: `y_j = t_j / d_j − l_j y_{j−1}` into `y`, with the
+    /// right-hand side `t_j = b_j − e_j x_{i+1,j} − w_j x_{i−1,j}` formed as
+    /// it is needed, without the neighbours that hold no value yet
+    /// (`NEXT`, `PREV` false).
+    #[inline]
+    fn eliminate<const NEXT: bool, const PREV: bool>(&self, y: &mut [[T; L]]) {
+        let mut last = [T::zero(); L];
+        let values = y.iter_mut().zip(self.b).zip(self.xn).zip(self.xp);
+        let factors = self.tn.iter().zip(self.tp).zip(self.inv).zip(self.low);
+        for ((((y, b), xn), xp), (((tn, tp), inv), low)) in values.zip(factors) {
+            for l in 0..L {
+                let mut t = b[l];
+                if NEXT {
+                    t -= *tn * xn[l];
+                }
+                if PREV {
+                    t -= *tp * xp[l];
+                }
+                last[l] = t * *inv - *low * last[l];
+            }
+            *y = last;
+        }
     }
 }
 
@@ -378,7 +435,7 @@ fn stencil_of<'a, T>(n_theta: usize, n_z: usize, a: &'a [&mut [T]; 5]) -> Stenci
 /// leave a residual, `r_i = −e_i x_{i+1}` for `i < n_θ − 1` (and
 /// `− w_0 x_{n_θ−1}` more for `i = 0`), `r_{n_θ−1} = 0`. A row whose
 /// line pivot vanished (`1/d_j = 0`, not relaxed) gets its full residual.
-fn restrict_residual<T: Real>(fine: &mut Level<'_, T>, coarse: &mut Level<'_, T>) {
+fn restrict_residual<T: Real, const L: usize>(fine: &mut Level<'_, T>, coarse: &mut Level<'_, T>) {
     let (nt, nz, nzc) = (fine.n_theta, fine.n_z, coarse.n_z);
     let Level {
         a,
@@ -391,50 +448,66 @@ fn restrict_residual<T: Real>(fine: &mut Level<'_, T>, coarse: &mut Level<'_, T>
     } = fine;
     let stencil = stencil_of(nt, nz, a);
     let column = |c: usize| c * nz..(c + 1) * nz;
+    let lanes = |c: usize, nz: usize| c * nz * L..(c + 1) * nz * L;
     for i in 0..nt {
-        let rc = &mut r[column(i)];
+        let rc = r[lanes(i, nz)].as_chunks_mut::<L>().0;
         if i + 1 < nt {
-            let (e, xn) = (&stencil.theta_next[column(i)], &x[column(i + 1)]);
-            for j in 0..nz {
-                rc[j] = -(e[j] * xn[j]);
+            let e = &stencil.theta_next[column(i)];
+            let xn = x[lanes(i + 1, nz)].as_chunks::<L>().0;
+            for ((rc, e), xn) in rc.iter_mut().zip(e).zip(xn) {
+                for l in 0..L {
+                    rc[l] = -(*e * xn[l]);
+                }
             }
         } else {
-            rc.fill(T::zero());
+            rc.fill([T::zero(); L]);
         }
         if i == 0 && nt > 1 {
-            let (w, xp) = (&stencil.theta_prev[column(i)], &x[column(nt - 1)]);
-            for j in 0..nz {
-                rc[j] -= w[j] * xp[j];
+            let w = &stencil.theta_prev[column(i)];
+            let xp = x[lanes(nt - 1, nz)].as_chunks::<L>().0;
+            for ((rc, w), xp) in rc.iter_mut().zip(w).zip(xp) {
+                for l in 0..L {
+                    rc[l] -= *w * xp[l];
+                }
             }
         }
         let pivots = &inv_pivot[column(i)];
         if pivots.contains(&T::zero()) {
             for j in (0..nz).filter(|&j| pivots[j] == T::zero()) {
-                rc[j] = b[i * nz + j] - stencil.row(i, j, x);
+                for (l, rc) in rc[j].iter_mut().enumerate() {
+                    let k = (i * nz + j) * L + l;
+                    *rc = b[k] - stencil.row_lane::<L>(i, j, x, l);
+                }
             }
         }
-        let aggregates = &mut coarse.b[(i / 2) * nzc..(i / 2 + 1) * nzc];
+        let aggregates = coarse.b[lanes(i / 2, nzc)].as_chunks_mut::<L>().0;
         if i % 2 == 0 {
-            aggregates.fill(T::zero());
+            aggregates.fill([T::zero(); L]);
         }
-        for (j, &c) in coupled[column(i)].iter().enumerate() {
+        for (j, (&c, rc)) in coupled[column(i)].iter().zip(&*rc).enumerate() {
             if c != 0 {
-                aggregates[j / 2] += rc[j];
+                for l in 0..L {
+                    aggregates[j / 2][l] += rc[l];
+                }
             }
         }
     }
 }
 
 /// `fine.x += P coarse.x`.
-fn prolong<T: Real>(coarse: &Level<'_, T>, fine: &mut Level<'_, T>) {
+fn prolong<T: Real, const L: usize>(coarse: &Level<'_, T>, fine: &mut Level<'_, T>) {
     let (nz, nzc) = (fine.n_z, coarse.n_z);
     for i in 0..fine.n_theta {
-        let range = i * nz..(i + 1) * nz;
-        let (x, coupled) = (&mut fine.x[range.clone()], &fine.coupled[range]);
-        let aggregates = &coarse.x[(i / 2) * nzc..(i / 2 + 1) * nzc];
-        for j in 0..nz {
-            if coupled[j] != 0 {
-                x[j] += aggregates[j / 2];
+        let x = fine.x[i * nz * L..(i + 1) * nz * L].as_chunks_mut::<L>().0;
+        let coupled = &fine.coupled[i * nz..(i + 1) * nz];
+        let aggregates = coarse.x[(i / 2) * nzc * L..(i / 2 + 1) * nzc * L]
+            .as_chunks::<L>()
+            .0;
+        for (j, (x, &c)) in x.iter_mut().zip(coupled).enumerate() {
+            if c != 0 {
+                for l in 0..L {
+                    x[l] += aggregates[j / 2][l];
+                }
             }
         }
     }
@@ -542,8 +615,9 @@ impl<T: Real> LinearSolver<T> for Multigrid {
         let sizes = level_sizes(grid.n_theta(), grid.n_z());
         let mut req = MemReq::default();
         for &(nt, nz) in &sizes {
+            // Eight coefficient arrays, eight vectors of `LANES` lanes.
             req = req
-                .and(MemReq::reals(16 * nt * nz))
+                .and(MemReq::reals((8 + 8 * LANES) * nt * nz))
                 .and(MemReq::flags(nt * nz + nt));
         }
         let &(nt, nz) = sizes.last().unwrap_or(&(grid.n_theta(), grid.n_z()));
@@ -614,74 +688,167 @@ impl<T: Real> Factorization<T> for MultigridFactors<'_, T> {
         let Some((fine, rest)) = self.levels.split_first_mut() else {
             return Ok(());
         };
-        fine.b.copy_from_slice(&rhs[..n]);
-        cycle(&mut fine.with_x(&mut rhs[..n]), rest, &mut self.coarsest)
+        fine.b[..n].copy_from_slice(&rhs[..n]);
+        cycle::<T, 1>(&mut fine.with_x(&mut rhs[..n]), rest, &mut self.coarsest)
+    }
+
+    /// The columns in groups of up to [`LANES`], each group one cycle of
+    /// interleaved vectors (module docs, "Several right-hand sides"): the
+    /// result of [`Factorization::solve`] on each column, to the bit.
+    fn solve_columns(&mut self, columns: &mut [T], n: usize) -> Result<(), KernelError> {
+        let count = crate::linear::check_columns(columns, n)?;
+        let nodes = self.levels[0].n_theta * self.levels[0].n_z;
+        if count > 0 {
+            crate::linear::check_rhs(&columns[..n], nodes)?;
+        }
+        for group in columns.chunks_mut(LANES * n) {
+            match group.len() / n {
+                1 => self.solve(group)?,
+                2 => self.solve_lanes::<2>(group, n)?,
+                3 => self.solve_lanes::<3>(group, n)?,
+                _ => self.solve_lanes::<LANES>(group, n)?,
+            }
+        }
+        Ok(())
+    }
+}
+
+impl<T: Real> MultigridFactors<'_, T> {
+    /// One cycle on the `L` columns of `columns` (column `l` at `l n`),
+    /// interleaved into the fine level's vectors.
+    fn solve_lanes<const L: usize>(
+        &mut self,
+        columns: &mut [T],
+        n: usize,
+    ) -> Result<(), KernelError> {
+        let Some((fine, rest)) = self.levels.split_first_mut() else {
+            return Ok(());
+        };
+        let nodes = fine.n_theta * fine.n_z;
+        for (k, b) in fine.b[..nodes * L].chunks_exact_mut(L).enumerate() {
+            for (l, b) in b.iter_mut().enumerate() {
+                *b = columns[l * n + k];
+            }
+        }
+        cycle::<T, L>(fine, rest, &mut self.coarsest)?;
+        for (k, x) in fine.x[..nodes * L].chunks_exact(L).enumerate() {
+            for (l, x) in x.iter().enumerate() {
+                columns[l * n + k] = *x;
+            }
+        }
+        Ok(())
     }
 }
 
 /// One cycle on `fine` (with the coarser levels `rest`) from `x = 0`
-/// (module docs); `b` is left as it was.
-fn cycle<T: Real>(
+/// (module docs), on `L` interleaved vectors; `b` is left as it was.
+fn cycle<T: Real, const L: usize>(
     fine: &mut Level<'_, T>,
     rest: &mut [Level<'_, T>],
     coarsest: &mut BlockCyclicFactors<'_, T>,
 ) -> Result<(), KernelError> {
     if rest.is_empty() {
-        fine.x.copy_from_slice(fine.b);
-        return coarsest.solve(fine.x);
+        // The direct solve lane by lane, through the level's scratch `r`.
+        let n = fine.n_theta * fine.n_z;
+        for l in 0..L {
+            let lane = &mut fine.r[..n];
+            for (v, b) in lane.iter_mut().zip(fine.b.iter().skip(l).step_by(L)) {
+                *v = *b;
+            }
+            coarsest.solve(lane)?;
+            for (x, v) in fine.x.iter_mut().skip(l).step_by(L).zip(lane.iter()) {
+                *x = *v;
+            }
+        }
+        return Ok(());
     }
-    fine.smooth(true, true);
-    restrict_residual(fine, &mut rest[0]);
+    fine.smooth::<L>(true, true);
+    restrict_residual::<T, L>(fine, &mut rest[0]);
     if rest.len() > 1 && rest[0].n_theta * rest[0].n_z > KRYLOV_NODES {
-        krylov_solve(rest, coarsest)?;
+        krylov_solve::<T, L>(rest, coarsest)?;
     } else if let Some((next, deeper)) = rest.split_first_mut() {
-        cycle(next, deeper, coarsest)?;
+        cycle::<T, L>(next, deeper, coarsest)?;
     }
-    prolong(&rest[0], fine);
-    fine.smooth(false, false);
+    prolong::<T, L>(&rest[0], fine);
+    fine.smooth::<L>(false, false);
     Ok(())
 }
 
-/// The K-cycle's solve of `levels[0]` (`A x = b`, into `x`): two steps of
-/// GCR, each preconditioned by one [`cycle`] from that level. The GCR
-/// residual is kept in `b` (overwritten); each cycle's result is swapped
-/// into its search direction, not copied.
-fn krylov_solve<T: Real>(
+/// `a · b` in each of `L` interleaved lanes, each summed in node order as
+/// [`dot`] sums one vector.
+fn dots<T: Real, const L: usize>(a: &[T], b: &[T]) -> [T; L] {
+    let mut sum = [T::zero(); L];
+    for (a, b) in a.as_chunks::<L>().0.iter().zip(b.as_chunks::<L>().0) {
+        for l in 0..L {
+            sum[l] += a[l] * b[l];
+        }
+    }
+    sum
+}
+
+/// `y += a x` in each of `L` interleaved lanes, with lane `l`'s factor `a[l]`.
+fn axpys<T: Real, const L: usize>(y: &mut [T], a: [T; L], x: &[T]) {
+    for (y, x) in y
+        .as_chunks_mut::<L>()
+        .0
+        .iter_mut()
+        .zip(x.as_chunks::<L>().0)
+    {
+        for l in 0..L {
+            y[l] += a[l] * x[l];
+        }
+    }
+}
+
+/// The K-cycle's solve of `levels[0]` (`A x = b`, into `x`) on `L`
+/// interleaved vectors: two steps of GCR in each lane, each preconditioned
+/// by one [`cycle`] from that level. The GCR residual is kept in `b`
+/// (overwritten); each cycle's result is swapped into its search direction,
+/// not copied.
+fn krylov_solve<T: Real, const L: usize>(
     levels: &mut [Level<'_, T>],
     coarsest: &mut BlockCyclicFactors<'_, T>,
 ) -> Result<(), KernelError> {
     let Some((level, rest)) = levels.split_first_mut() else {
         return Ok(());
     };
-    let mut rho = [T::zero(); 2];
-    for step in 0..2 {
-        cycle(level, rest, coarsest)?;
-        core::mem::swap(&mut level.x, &mut level.z[step]);
-        level.stencil_apply_z(step);
-        if step == 1 {
-            // Orthogonalise A z₂ against A z₁.
-            if rho[0] > T::zero() {
-                let beta = dot(level.v[1], level.v[0]) / rho[0];
-                let [z0, z1] = &mut level.z;
-                axpy(z1, -beta, z0);
-                let [v0, v1] = &mut level.v;
-                axpy(v1, -beta, v0);
-            }
-        }
-        rho[step] = dot(level.v[step], level.v[step]);
-        let alpha = if rho[step] > T::zero() {
-            dot(level.v[step], level.b) / rho[step]
+    let len = level.n_theta * level.n_z * L;
+    let ratio = |num: T, den: T| {
+        if den > T::zero() {
+            num / den
         } else {
             T::zero()
-        };
+        }
+    };
+    let mut rho = [[T::zero(); L]; 2];
+    for step in 0..2 {
+        cycle::<T, L>(level, rest, coarsest)?;
+        core::mem::swap(&mut level.x, &mut level.z[step]);
+        level.stencil_apply_z::<L>(step);
+        if step == 1 {
+            // Orthogonalise A z₂ against A z₁.
+            let cross = dots::<T, L>(&level.v[1][..len], &level.v[0][..len]);
+            let beta: [T; L] = core::array::from_fn(|l| -ratio(cross[l], rho[0][l]));
+            let [z0, z1] = &mut level.z;
+            axpys::<T, L>(&mut z1[..len], beta, &z0[..len]);
+            let [v0, v1] = &mut level.v;
+            axpys::<T, L>(&mut v1[..len], beta, &v0[..len]);
+        }
+        rho[step] = dots::<T, L>(&level.v[step][..len], &level.v[step][..len]);
+        let along = dots::<T, L>(&level.v[step][..len], &level.b[..len]);
+        let alpha: [T; L] = core::array::from_fn(|l| ratio(along[l], rho[step][l]));
         if step == 0 {
-            for (s, z) in level.ksol.iter_mut().zip(level.z[0].iter()) {
-                *s = alpha * *z;
+            let z = level.z[0][..len].as_chunks::<L>().0;
+            for (s, z) in level.ksol[..len].as_chunks_mut::<L>().0.iter_mut().zip(z) {
+                for l in 0..L {
+                    s[l] = alpha[l] * z[l];
+                }
             }
             // The residual the second step starts from.
-            axpy(level.b, -alpha, level.v[0]);
+            let minus: [T; L] = core::array::from_fn(|l| -alpha[l]);
+            axpys::<T, L>(&mut level.b[..len], minus, &level.v[0][..len]);
         } else {
-            axpy(level.ksol, alpha, level.z[1]);
+            axpys::<T, L>(&mut level.ksol[..len], alpha, &level.z[1][..len]);
         }
     }
     core::mem::swap(&mut level.x, &mut level.ksol);
@@ -827,6 +994,39 @@ mod tests {
             u
         });
         assert_eq!(refreshed, fresh);
+    }
+
+    /// Several columns solved together (groups of [`LANES`], 3 and 2, on a
+    /// grid whose second level takes the K-cycle's GCR steps, with a row
+    /// the smoother does not relax) give each column's own solve to the bit.
+    #[test]
+    fn columns_together_equal_columns_one_by_one() {
+        let (nt, nz) = (96, 24);
+        let mut a = poisson(nt, nz, 0.6, 2.0);
+        let k = 40 * nz + 7;
+        for coefficients in &mut a {
+            coefficients[k] = 0.0;
+        }
+        let n = nt * nz;
+        let st = stencil(nt, nz, &a);
+        for count in [1, 2, 3, 4, 7] {
+            let columns: Vec<f64> = (0..count * n)
+                .map(|k| (k as f64 * 0.61).sin() + (k % 5) as f64)
+                .collect();
+            let (together, alone) = with_factors(&st, |mg| {
+                let mut together = columns.clone();
+                mg.solve_columns(&mut together, n).unwrap();
+                let mut alone = columns.clone();
+                for column in alone.chunks_exact_mut(n) {
+                    mg.solve(column).unwrap();
+                }
+                (together, alone)
+            });
+            assert_eq!(together, alone, "{count} columns");
+        }
+        let mut short = vec![0.0; n + 1];
+        let e = with_factors(&st, |mg| mg.solve_columns(&mut short, n).unwrap_err());
+        assert!(matches!(e, KernelError::BufferTooSmall { .. }), "{e:?}");
     }
 
     /// Without circumferential coupling every column is one tridiagonal

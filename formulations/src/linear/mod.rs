@@ -79,9 +79,15 @@ impl<T: Real> Stencil<'_, T> {
     ///
     /// Column by column ([`Stencil::apply_column`]).
     pub fn apply(&self, x: &[T], y: &mut [T]) {
-        let nz = self.n_z;
-        for i in 0..self.n_theta {
-            self.apply_column(i, x, &mut y[i * nz..(i + 1) * nz]);
+        self.apply_lanes::<1>(x, y);
+    }
+
+    /// `y = A x` for `L` vectors at once, stored by node (lane `l` of node
+    /// `k` at `k L + l`): each lane summed as [`Stencil::apply`] sums it.
+    pub fn apply_lanes<const L: usize>(&self, x: &[T], y: &mut [T]) {
+        let span = self.n_z * L;
+        for (i, y) in y[..self.len() * L].chunks_exact_mut(span).enumerate() {
+            self.apply_column_lanes::<L>(i, x, y);
         }
     }
 
@@ -89,16 +95,24 @@ impl<T: Real> Stencil<'_, T> {
     /// [`Stencil::apply_column`]).
     #[must_use]
     pub fn row(&self, i: usize, j: usize, x: &[T]) -> T {
+        self.row_lane::<1>(i, j, x, 0)
+    }
+
+    /// Row `(i, j)` of `A x` in lane `lane` of `L` vectors stored by node
+    /// ([`Stencil::apply_lanes`]).
+    #[must_use]
+    pub fn row_lane<const L: usize>(&self, i: usize, j: usize, x: &[T], lane: usize) -> T {
         let (nt, nz) = (self.n_theta, self.n_z);
         let k = i * nz + j;
         let (next, prev) = ((i + 1) % nt * nz + j, (i + nt - 1) % nt * nz + j);
+        let at = |node: usize| x[node * L + lane];
         let mut y =
-            self.centre[k] * x[k] + self.theta_next[k] * x[next] + self.theta_prev[k] * x[prev];
+            self.centre[k] * at(k) + self.theta_next[k] * at(next) + self.theta_prev[k] * at(prev);
         if j + 1 < nz {
-            y += self.z_next[k] * x[k + 1];
+            y += self.z_next[k] * at(k + 1);
         }
         if j > 0 {
-            y += self.z_prev[k] * x[k - 1];
+            y += self.z_prev[k] * at(k - 1);
         }
         y
     }
@@ -110,27 +124,49 @@ impl<T: Real> Stencil<'_, T> {
     /// each row sums its terms in the order centre, `θ + 1`, `θ − 1`,
     /// `z + 1`, `z − 1`.
     pub fn apply_column(&self, i: usize, x: &[T], y: &mut [T]) {
+        self.apply_column_lanes::<1>(i, x, y);
+    }
+
+    /// [`Stencil::apply_column`] for `L` vectors stored by node
+    /// ([`Stencil::apply_lanes`]): `y` holds the column's `n_z L` values.
+    pub fn apply_column_lanes<const L: usize>(&self, i: usize, x: &[T], y: &mut [T]) {
         let (nt, nz) = (self.n_theta, self.n_z);
-        fn col<T>(a: &[T], i: usize, nz: usize) -> &[T] {
-            &a[i * nz..(i + 1) * nz]
+        let span = nz * L;
+        fn col<T>(a: &[T], i: usize, len: usize) -> &[T] {
+            &a[i * len..(i + 1) * len]
         }
         let (next, prev) = ((i + 1) % nt, (i + nt - 1) % nt);
-        let (xc, xn, xp) = (col(x, i, nz), col(x, next, nz), col(x, prev, nz));
+        let (xc, xn, xp) = (col(x, i, span), col(x, next, span), col(x, prev, span));
         let (c, tn, tp) = (
             col(self.centre, i, nz),
             col(self.theta_next, i, nz),
             col(self.theta_prev, i, nz),
         );
         let (zn, zp) = (col(self.z_next, i, nz), col(self.z_prev, i, nz));
-        let yc = &mut y[..nz];
-        for j in 0..nz {
-            yc[j] = c[j] * xc[j] + tn[j] * xn[j] + tp[j] * xp[j];
+        let (xc, xn, xp) = (
+            xc.as_chunks::<L>().0,
+            xn.as_chunks::<L>().0,
+            xp.as_chunks::<L>().0,
+        );
+        let yc = y[..span].as_chunks_mut::<L>().0;
+        let neighbours = xc.iter().zip(xn).zip(xp);
+        for ((y, c), (((xc, xn), xp), (tn, tp))) in
+            yc.iter_mut().zip(c).zip(neighbours.zip(tn.iter().zip(tp)))
+        {
+            for l in 0..L {
+                y[l] = *c * xc[l] + *tn * xn[l] + *tp * xp[l];
+            }
         }
-        for j in 0..nz.saturating_sub(1) {
-            yc[j] += zn[j] * xc[j + 1];
+        let last = nz.saturating_sub(1);
+        for ((y, zn), above) in yc[..last].iter_mut().zip(zn).zip(&xc[1..]) {
+            for l in 0..L {
+                y[l] += *zn * above[l];
+            }
         }
-        for j in 1..nz {
-            yc[j] += zp[j] * xc[j - 1];
+        for ((y, zp), below) in yc.iter_mut().skip(1).zip(&zp[1..]).zip(xc) {
+            for l in 0..L {
+                y[l] += *zp * below[l];
+            }
         }
     }
 }
@@ -193,6 +229,23 @@ pub trait Factorization<T> {
     /// # Errors
     /// [`KernelError::Linear`] when nothing has been factored or `rhs` is short.
     fn solve(&mut self, rhs: &mut [T]) -> Result<(), KernelError>;
+
+    /// Overwrites each column of `columns` (column `c` at `c n`, `n` the
+    /// matrix's unknowns) with `A⁻¹` of it, as [`Factorization::solve`]
+    /// does one at a time (the default); a solver may take several columns
+    /// in one pass, with the same result to the bit.
+    ///
+    /// # Errors
+    /// As [`Factorization::solve`]; [`KernelError::BufferTooSmall`] when
+    /// `columns` is not a whole number of columns.
+    fn solve_columns(&mut self, columns: &mut [T], n: usize) -> Result<(), KernelError> {
+        if check_columns(columns, n)? > 0 {
+            for column in columns.chunks_exact_mut(n) {
+                self.solve(column)?;
+            }
+        }
+        Ok(())
+    }
 }
 
 /// Checks that a right-hand side holds the `n` unknowns.
@@ -201,6 +254,24 @@ pub trait Factorization<T> {
 /// [`KernelError::BufferTooSmall`] when it is short.
 pub fn check_rhs<T>(rhs: &[T], n: usize) -> Result<(), KernelError> {
     bigend_kernel::error::check_len("right-hand side", rhs, n)
+}
+
+/// The number of columns of `n` unknowns in `columns`.
+///
+/// # Errors
+/// [`KernelError::BufferTooSmall`] when `columns` is not a whole number of
+/// them (or not empty with `n = 0`).
+pub fn check_columns<T>(columns: &[T], n: usize) -> Result<usize, KernelError> {
+    let len = columns.len();
+    match (len.checked_div(n), len.checked_rem(n)) {
+        (Some(count), Some(0)) => Ok(count),
+        _ if len == 0 => Ok(0),
+        _ => Err(KernelError::BufferTooSmall {
+            which: "columns",
+            needed: len.div_ceil(n.max(1)) * n.max(1),
+            got: len,
+        }),
+    }
 }
 
 /// The dense block-tridiagonal-cyclic LU ([`bigend_kernel::linalg`]).
