@@ -52,7 +52,9 @@
 //! ([`crate::multigrid::Multigrid`], `O(N)` per cycle) preconditions
 //! flexible GMRES ([`bigend_kernel::krylov`]) on the bordered system; the
 //! sparse LU keeps its factors of an earlier iteration as that
-//! preconditioner while GMRES converges ([`crate::linear::Refresh`]). GMRES
+//! preconditioner while GMRES converges ([`crate::linear::Refresh`]), and
+//! the multigrid its hierarchy while, besides, the active set holds (see
+//! "Kept preconditioners" below). GMRES
 //! runs on the rows scaled as in the merit `ψ` (mass rows by `1/(12 A_k)`,
 //! load rows by the load weight below; the preconditioner undoes the
 //! scaling), because the linearised residual of the pair rows is zero after
@@ -96,6 +98,27 @@
 //! and 3762 → 3205 Newton, 13 123 → 15 239 GMRES at 11 modes, CPU time
 //! within the noise at 31 modes and 3 % more at 11. On the titanium rigid cycle
 //! (1° steps) 3654 → 3190 Newton and 9840 → 11 185 GMRES iterations.
+//!
+//! **Kept preconditioners.** A kept factorisation is a preconditioner of
+//! GMRES, whose operator is always the current Jacobian, so keeping it
+//! changes the linear solves' work, never the Newton step's accuracy. The
+//! multigrid hierarchy ([`Refresh::Preconditioner`]) is rebuilt when a node
+//! changed its primary unknown since the last iteration (`δP` ↔ `δr`: the
+//! rows of the reduced Jacobian change kind, elliptic or not, and the
+//! hierarchy built for the other set preconditions badly) or when GMRES
+//! did not converge within [`LinearSolver::KRYLOV_MAX`] with it, and kept
+//! otherwise: within a step the journal's move changes every row of the
+//! Jacobian, but only a little once the set has settled. Kept regardless
+//! of the set, GMRES failed so often that the titanium rigid 1° cycle took
+//! 36 178 GMRES iterations instead of 11 185 (and 3329 Newton instead of
+//! 3190). With a border, the position's columns `X = M⁻¹ B` of the
+//! preconditioner `M` are solved when `M` is factored and kept with it:
+//! the preconditioner is then the bordered matrix `[M, M X; G, E]` of
+//! `X` and the current `G`, `E`, whose Schur complement `E − G X` is
+//! updated at every iteration; the operator's `B` is the current one.
+//! The columns past the position (modal amplitudes) are kept, too, while
+//! GMRES converges with them, and then re-solved before the factorisation
+//! is ([`BorderBuffers::update_schur`]).
 //!
 //! **Load balance in the same Newton system** ([`bigend_kernel::coupled`]).
 //! For a prescribed load the journal position `x = e/c` joins the unknowns
@@ -595,16 +618,19 @@ fn fill_row_weights<T: Real>(problem: &FilmProblem<'_, T>, weight: &mut [T]) {
 
 /// Assembles the reduced Newton system `A u = b` at `(p, r)` into `buf`,
 /// with the pair conditions written by `pair`; `buf.residual` must hold the
-/// mass residual at `(p, r)` ([`merit`]).
+/// mass residual at `(p, r)` ([`merit`]). Returns whether every node kept
+/// the primary unknown of the last assembly into `buf` (the active set
+/// held; module docs, "Kept preconditioners").
 fn assemble<T: Real>(
     problem: &FilmProblem<'_, T>,
     p: &[T],
     r: &[T],
     pair: PairFunction,
     buf: &mut Buffers<'_, T>,
-) {
+) -> bool {
     let grid = problem.grid;
     let (nt, nz) = (grid.n_theta(), grid.n_z());
+    let mut same = true;
     // Elimination coefficients of every node first (a row needs its neighbours').
     for k in 0..nt * nz {
         if !problem.is_free(k) {
@@ -616,6 +642,7 @@ fn assemble<T: Real>(
         }
         let phi = pair.value(p[k], r[k]);
         let (a, b) = pair.gradient(p[k], r[k]);
+        same &= buf.primary_is_void[k] == u8::from(b.abs() < a.abs());
         if b.abs() >= a.abs() {
             // Primary δP, δr = (−Φ − a δP)/b.
             buf.primary_is_void[k] = 0;
@@ -702,6 +729,7 @@ fn assemble<T: Real>(
             buf.rhs[k] = rhs;
         }
     }
+    same
 }
 
 impl<T: Real, L: LinearSolver<T> + Clone> CavitationModel<T> for Complementarity<L> {
@@ -900,12 +928,16 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
     let mut iterations = 0u32;
     let mut factorizations = 0u32;
     let mut krylov_iterations = 0u32;
-    // Whether `lu` holds the Jacobian of an earlier iteration.
+    // Whether `lu` holds the Jacobian of an earlier iteration (kept as the
+    // preconditioner; module docs, "Kept preconditioners").
     let mut factored = false;
     // Whether `bb.solved` holds `X` of the columns past the position (modal
     // amplitudes) from an earlier iteration: kept as the preconditioner's
     // while GMRES converges with it (module docs).
     let mut wide_solved = false;
+    // Whether `bb.solved` holds `X` of the position's columns solved with
+    // the factorisation in `lu` (kept with it).
+    let mut position_solved = false;
     // The rows past the load balance are measured last, only once the rest
     // has converged (`f`: the border residual of the merit `m`).
     let converged = |m: &Merit<T>, coupled: bool, border: &B, f: &[T]| {
@@ -985,7 +1017,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
             }
             iterations += 1;
             let problem = border.problem();
-            assemble(&problem, p, r, pair, &mut buf);
+            let same_set = assemble(&problem, p, r, pair, &mut buf);
             system_rhs[..n].copy_from_slice(buf.rhs);
             system_rhs[n..].fill(T::zero());
             // The border rows and columns of this iterate.
@@ -1066,7 +1098,12 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                 T::one()
             };
             let stencil = buf.stencil(&grid);
-            if L::REFRESH != Refresh::WhileKrylovConverges {
+            // A new factorisation for a direct solver, and for the multigrid
+            // where the active set moved (module docs, "Kept
+            // preconditioners"); the others are kept while GMRES converges.
+            if L::REFRESH == Refresh::EveryIteration
+                || (L::REFRESH == Refresh::Preconditioner && !same_set)
+            {
                 factored = false;
             }
             let mut fresh = false;
@@ -1083,15 +1120,22 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                 let direct = fresh && L::REFRESH != Refresh::Preconditioner;
                 let stale = coupled && wide_solved && !direct && len > 2;
                 if coupled {
+                    // The position's columns with the factorisation that
+                    // solved them, the columns past it while GMRES converges.
+                    let keep_position = position_solved && !fresh;
+                    let from = if keep_position { 2 * n } else { 0 };
                     let solve = if stale { 2 * n } else { len * n };
                     if !stale {
                         border.further_columns(bb.columns);
                     }
-                    bb.solved[..solve].copy_from_slice(&bb.columns[..solve]);
-                    for column in bb.solved[..solve].chunks_exact_mut(n) {
+                    if from < solve {
+                        bb.solved[from..solve].copy_from_slice(&bb.columns[from..solve]);
+                    }
+                    for column in bb.solved[from.min(solve)..solve].chunks_exact_mut(n) {
                         attempt!('iterate, lu.solve(column));
                     }
                     wide_solved = true;
+                    position_solved = true;
                     // With kept columns, the Schur block between the wide
                     // unknowns is kept too: it is a preconditioner's then.
                     bb.update_schur(stale);
