@@ -118,7 +118,7 @@
 //! updated at every iteration; the operator's `B` is the current one.
 //! The columns past the position (modal amplitudes) are kept, too, while
 //! GMRES converges with them, and then re-solved before the factorisation
-//! is ([`BorderBuffers::update_schur`]).
+//! is.
 //!
 //! **Load balance in the same Newton system** ([`bigend_kernel::coupled`]).
 //! For a prescribed load the journal position `x = e/c` joins the unknowns
