@@ -70,8 +70,9 @@
 //!
 //! The cycle is not one fixed linear map (the GCR steps depend on their
 //! input), so GMRES runs in its flexible form ([`bigend_kernel::krylov`]);
-//! the hierarchy is refreshed from each Newton iteration's Jacobian, in
-//! `O(N)` ([`Refresh::Preconditioner`]).
+//! the hierarchy is refreshed in `O(N)` from the Jacobian of a Newton
+//! iteration whose active set moved, and kept otherwise while GMRES
+//! converges with it ([`Refresh::Preconditioner`]).
 //!
 //! **Refresh.** [`Factorization::factor`] recomputes only what depends on a
 //! column (one `i`, its `n_z` rows) that differs from the matrix it

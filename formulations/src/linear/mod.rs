@@ -182,8 +182,10 @@ pub enum Refresh {
     /// refactored and solved directly. Pays where a factorisation costs many
     /// solves.
     WhileKrylovConverges,
-    /// An approximate inverse (multigrid) built at every Newton iteration,
-    /// the preconditioner of GMRES.
+    /// An approximate inverse (multigrid), the preconditioner of GMRES:
+    /// rebuilt at a Newton iteration whose active set moved or where GMRES
+    /// did not converge with it, kept otherwise (`complementarity` module
+    /// docs, "Kept preconditioners").
     Preconditioner,
 }
 
