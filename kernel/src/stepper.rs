@@ -366,17 +366,13 @@ impl<'m, T: Real> Stepper<'m, T> {
                 field: InputField::Compliance,
             });
         }
+        // The step ratio of the extrapolations, from the second commit on.
+        let ratio = (self.levels >= 2).then(|| dt / self.dt_prev);
         if let Some(modal) = &mut self.modal {
-            let w = if self.levels >= 2 {
-                dt / self.dt_prev
-            } else {
-                T::zero()
-            };
-            modal.predict(w);
+            modal.predict(ratio.unwrap_or(T::zero()));
         }
-        let predicted = self.levels >= 2;
-        if predicted {
-            self.predict_film(dt / self.dt_prev, state);
+        if let Some(w) = ratio {
+            self.predict_film(w, state);
         }
         let mut result = bearing.solve_film(
             &request,
@@ -385,7 +381,7 @@ impl<'m, T: Real> Stepper<'m, T> {
             &mut state.film,
             &mut self.memory,
         );
-        if result.is_err() && predicted {
+        if let (Err(_), Some(w)) = (&result, ratio) {
             // The solve from the extrapolated film failed: once more from
             // the last commit's (module docs, "The start of a step").
             let saved = (
@@ -395,7 +391,7 @@ impl<'m, T: Real> Stepper<'m, T> {
             );
             put_back(saved, self.modal.as_mut(), state);
             if let Some(modal) = &mut self.modal {
-                modal.predict(dt / self.dt_prev);
+                modal.predict(w);
             }
             result = bearing.solve_film(
                 &request,
@@ -582,7 +578,9 @@ impl<'m, T: Real> Stepper<'m, T> {
 }
 
 /// Puts the committed pressure, void fraction and deflection `saved` back
-/// into `state`, and the modal amplitudes `modal` at their commit.
+/// into `state`, and the modal amplitudes `modal` at their commit (a free
+/// function: the retry of a step calls it while its request borrows the
+/// stepper's history).
 fn put_back<T: Real>(
     (pressure, void, deflection): (&[T], &[T], &[T]),
     modal: Option<&mut ModalState<'_, T>>,
