@@ -144,7 +144,10 @@ use bigend_kernel::film::{
     residual_norms_into,
 };
 use bigend_kernel::grid::Grid;
-use bigend_kernel::krylov::{add_columns, dot, dot_lanes, gmres, gmres_memory, norm};
+use bigend_kernel::krylov::{
+    Strided, add_columns, dot, dot_lanes, gmres, gmres_memory, norm, row_products,
+    subtract_products,
+};
 use bigend_kernel::linalg::{lu_factor_in_place, lu_solve_in_place};
 use bigend_kernel::memory::{MemReq, Memory};
 use bigend_kernel::models::CavitationModel;
@@ -441,7 +444,9 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
     /// columns only (module docs). `X` is gathered onto the active nodes
     /// first; the products run in blocks of [`SCHUR_BLOCK`] nodes, so that
     /// the rows and columns of a block stay in cache across its `len²`
-    /// products, instead of one pass over every column per row.
+    /// products, instead of one pass over every column per row, and within
+    /// a block in register tiles of 2 × 2 products
+    /// ([`subtract_products`]: each product as [`dot_lanes`] computes it).
     fn update_schur(&mut self, stale: bool) {
         let len = self.len;
         let n = self.active.len();
@@ -459,24 +464,40 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
                 self.kept[q * len + c] = self.e[q * len + c];
             }
         }
+        // The fresh entries as blocks `rows × columns` of `S`: all of it, or
+        // the position's two rows and, below them, its two columns.
+        let blocks: &[(usize, usize, usize)] = if stale {
+            &[(0, 2, len), (2, len - 2, 2)]
+        } else {
+            &[(0, len, len)]
+        };
         let mut start = 0;
         while start < m {
             let end = (start + SCHUR_BLOCK).min(m);
-            for q in 0..len {
-                let row = &self.rows[q * n + start..q * n + end];
-                for c in (0..len).filter(|c| fresh(q, *c)) {
-                    let x = &self.solved_active[c * m + start..c * m + end];
-                    self.kept[q * len + c] -= dot_lanes(row, x);
-                }
+            for &(first, rows, columns) in blocks {
+                let g = Strided {
+                    data: &self.rows[first * n + start..],
+                    stride: n,
+                    count: rows,
+                };
+                let x = Strided {
+                    data: &self.solved_active[start..],
+                    stride: m,
+                    count: columns,
+                };
+                subtract_products(&mut self.kept[first * len..], len, g, x, end - start);
             }
             start = end;
         }
     }
 
-    /// Row `q` of `G` on the active nodes.
-    fn row(&self, q: usize) -> &[T] {
-        let n = self.active.len();
-        &self.rows[q * n..q * n + self.active_len]
+    /// The rows of `G` on the active nodes.
+    fn active_rows(&self) -> Strided<'_, T> {
+        Strided {
+            data: &self.rows,
+            stride: self.active.len(),
+            count: self.len,
+        }
     }
 }
 
@@ -822,9 +843,7 @@ fn bordered_solve<T: Real, F: Factorization<T>>(
     lu.solve(u)?;
     if let Some(bb) = border {
         let u_active = bb.gather(u, gathered);
-        for (q, xq) in x.iter_mut().enumerate() {
-            *xq -= dot_lanes(bb.row(q), u_active);
-        }
+        row_products(bb.active_rows(), u_active, |q, g| x[q] -= g);
         lu_solve_in_place(bb.schur, len, bb.pivots, x);
         add_columns(u, bb.solved, n, len, |c| -x[c]);
     }
@@ -1127,10 +1146,10 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                     if let Some(bb) = pre {
                         border.add_column_product(bb.columns, vx, &mut y[..n]);
                         let vu_active = bb.gather(vu, gathered_apply);
-                        for q in 0..len {
-                            let e = &bb.e[q * len..(q + 1) * len];
-                            y[n + q] = dot_lanes(bb.row(q), vu_active) + dot(e, vx);
-                        }
+                        let border_rows = &mut y[n..];
+                        row_products(bb.active_rows(), vu_active, |q, g| {
+                            border_rows[q] = g + dot(&bb.e[q * len..(q + 1) * len], vx);
+                        });
                     }
                     for (k, yk) in y.iter_mut().enumerate() {
                         *yk *= row_weight(weights, k);

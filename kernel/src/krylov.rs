@@ -174,34 +174,163 @@ pub fn dot<T: Real>(a: &[T], b: &[T]) -> T {
     a.iter().zip(b).fold(T::zero(), |s, (x, y)| s + *x * *y)
 }
 
+/// Partial sums of [`dot_lanes`] and of the products built on it.
+const LANES: usize = 8;
+
 /// `a · b` with eight interleaved partial sums, which the compiler keeps in
 /// vector lanes (the plain [`dot`] is one sequential chain): several times
 /// faster on long vectors, rounded differently. For the many dense products
 /// of a wide bordered system (its Schur complement).
 ///
-/// The partial sums are added as `((s₀ + s₄) + (s₂ + s₆)) + ((s₁ + s₅) +
-/// (s₃ + s₇))`: the pairwise sums of the vector registers that hold them
-/// (two, four or eight lanes wide, for either precision), so that the loop
-/// needs no lane shuffles.
+/// Partial sum `s_l` adds the terms `a_i b_i` with `i ≡ l (mod 8)` in
+/// order, over the whole chunks of eight; the partial sums are then added
+/// as `((s₀ + s₄) + (s₂ + s₆)) + ((s₁ + s₅) + (s₃ + s₇))`, and the
+/// remaining `n mod 8` terms, in order, last. [`row_products`] and
+/// [`subtract_products`] compute each of their products exactly so.
 pub fn dot_lanes<T: Real>(a: &[T], b: &[T]) -> T {
-    const LANES: usize = 8;
     let n = a.len().min(b.len());
-    let (a, b) = (&a[..n], &b[..n]);
-    let mut s = [T::zero(); LANES];
-    let head = n / LANES * LANES;
-    for (x, y) in a[..head]
-        .chunks_exact(LANES)
-        .zip(b[..head].chunks_exact(LANES))
-    {
-        for l in 0..LANES {
-            s[l] += x[l] * y[l];
+    let [[s]] = lane_sums([&a[..n]], [&b[..n]]);
+    finish(s, &a[..n], &b[..n])
+}
+
+/// The [`LANES`] partial sums of [`dot_lanes`] over the whole chunks of
+/// the `R × C` pairs `(a_i, b_j)`, all of one length: each vector chunk
+/// loaded once for its `R` or `C` products (a register tile). Returned,
+/// not reduced here: with the reduction in the same function the compiler
+/// pairs the lanes into half-width registers (SSE instead of AVX), and
+/// kept apart it holds every partial sum in full-width registers.
+#[inline(never)]
+fn lane_sums<T: Real, const R: usize, const C: usize>(
+    a: [&[T]; R],
+    b: [&[T]; C],
+) -> [[[T; LANES]; C]; R] {
+    let mut s = [[[T::zero(); LANES]; C]; R];
+    let Some(n) = a.first().or(b.first()).map(|v| v.len() / LANES) else {
+        return s;
+    };
+    // (`from_fn`, not `map`: the compiler then knows every length is `n`
+    // and checks no index in the loop.)
+    let a: [&[[T; LANES]]; R] = core::array::from_fn(|i| &a[i].as_chunks().0[..n]);
+    let b: [&[[T; LANES]]; C] = core::array::from_fn(|j| &b[j].as_chunks().0[..n]);
+    for k in 0..n {
+        let x: [[T; LANES]; R] = core::array::from_fn(|i| a[i][k]);
+        let y: [[T; LANES]; C] = core::array::from_fn(|j| b[j][k]);
+        for (si, xi) in s.iter_mut().zip(&x) {
+            for (sij, yj) in si.iter_mut().zip(&y) {
+                for l in 0..LANES {
+                    sij[l] += xi[l] * yj[l];
+                }
+            }
         }
     }
+    s
+}
+
+/// [`dot_lanes`] from the partial sums `s` of `a · b`: their sum, then the
+/// terms after the whole chunks.
+fn finish<T: Real>(s: [T; LANES], a: &[T], b: &[T]) -> T {
+    let head = a.len() / LANES * LANES;
     let rest = a[head..]
         .iter()
         .zip(&b[head..])
         .fold(T::zero(), |r, (x, y)| r + *x * *y);
     (((s[0] + s[4]) + (s[2] + s[6])) + ((s[1] + s[5]) + (s[3] + s[7]))) + rest
+}
+
+/// Vectors stored `stride` apart: the first `len` entries of vector
+/// `i < count` are `data[i stride .. i stride + len]` (a block of them
+/// from entry `start` on: the same with `data` from `start`).
+#[derive(Debug, Clone, Copy)]
+pub struct Strided<'a, T> {
+    /// The storage, vector `i` from `i stride`.
+    pub data: &'a [T],
+    /// The distance between the starts of consecutive vectors.
+    pub stride: usize,
+    /// The number of vectors.
+    pub count: usize,
+}
+
+impl<'a, T> Strided<'a, T> {
+    /// The first `len` entries of vector `i`.
+    fn head(&self, i: usize, len: usize) -> &'a [T] {
+        &self.data[i * self.stride..i * self.stride + len]
+    }
+}
+
+/// `emit(i, j, a_i · b_j)` for every pair of the vectors `a` and `b`
+/// over their first `len` entries, each product as [`dot_lanes`]
+/// computes it, in register tiles of `R × C` pairs (row by row of tiles,
+/// the leftover rows and columns one at a time).
+fn for_each_product<T: Real, const R: usize, const C: usize>(
+    a: Strided<'_, T>,
+    b: Strided<'_, T>,
+    len: usize,
+    mut emit: impl FnMut(usize, usize, T),
+) {
+    let rows = a.count / R * R;
+    let columns = b.count / C * C;
+    for i in (0..rows).step_by(R) {
+        for j in (0..columns).step_by(C) {
+            product_tile::<T, R, C>(a, b, i, j, len, &mut emit);
+        }
+        for j in columns..b.count {
+            product_tile::<T, R, 1>(a, b, i, j, len, &mut emit);
+        }
+    }
+    for i in rows..a.count {
+        for j in (0..columns).step_by(C) {
+            product_tile::<T, 1, C>(a, b, i, j, len, &mut emit);
+        }
+        for j in columns..b.count {
+            product_tile::<T, 1, 1>(a, b, i, j, len, &mut emit);
+        }
+    }
+}
+
+/// The products of the `R × C` tile from vectors `(i, j)` for
+/// [`for_each_product`].
+fn product_tile<T: Real, const R: usize, const C: usize>(
+    a: Strided<'_, T>,
+    b: Strided<'_, T>,
+    i: usize,
+    j: usize,
+    len: usize,
+    emit: &mut impl FnMut(usize, usize, T),
+) {
+    let x: [&[T]; R] = core::array::from_fn(|r| a.head(i + r, len));
+    let y: [&[T]; C] = core::array::from_fn(|c| b.head(j + c, len));
+    let s = lane_sums(x, y);
+    for (r, (sr, xr)) in s.into_iter().zip(x).enumerate() {
+        for (c, (src, yc)) in sr.into_iter().zip(y).enumerate() {
+            emit(i + r, j + c, finish(src, xr, yc));
+        }
+    }
+}
+
+/// `each(i, a_i · v)` for the vectors `a` over the length of `v`, each
+/// product as [`dot_lanes`] computes it (four vectors per pass over `v`).
+/// For the border rows' products with one vector.
+pub fn row_products<T: Real>(a: Strided<'_, T>, v: &[T], mut each: impl FnMut(usize, T)) {
+    let single = Strided {
+        data: v,
+        stride: 0,
+        count: 1,
+    };
+    for_each_product::<T, 4, 1>(a, single, v.len(), |i, _, s| each(i, s));
+}
+
+/// `out[i stride + j] −= a_i · b_j` for the vectors `a` and `b` over
+/// their first `len` entries, each product as [`dot_lanes`] computes it,
+/// in register tiles of 2 × 2 products (each chunk of a vector loaded once
+/// for two products). For a Schur complement `E − G X` in blocks of nodes.
+pub fn subtract_products<T: Real>(
+    out: &mut [T],
+    stride: usize,
+    a: Strided<'_, T>,
+    b: Strided<'_, T>,
+    len: usize,
+) {
+    for_each_product::<T, 2, 2>(a, b, len, |i, j, s| out[i * stride + j] -= s);
 }
 
 /// `y += Σ_c a_c column_c` over the columns `column_c =

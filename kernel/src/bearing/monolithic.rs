@@ -54,7 +54,7 @@ use crate::film::{
     ElasticCoupling, FilmFields, FilmProblem, GAP_SLOTS, add_gap_operator, apply_gap_operator,
 };
 use crate::grid::Grid;
-use crate::krylov::{add_columns, dot_lanes};
+use crate::krylov::{Strided, add_columns, row_products};
 use crate::memory::{MemReq, Memory};
 use crate::models::{AsperityModel, CavitationModel};
 use crate::scalar::Real;
@@ -116,11 +116,6 @@ impl<T: Real> Modes<'_, T> {
                 }
             }
         }
-    }
-
-    /// The weights of mode `c`.
-    fn weights(&self, c: usize, n: usize) -> &[T] {
-        &self.weighted[c * n..(c + 1) * n]
     }
 
     /// `max_k |Σ_c ψ_ck r_c / w_c| / c` for scaled rows `r`, in blocks of
@@ -236,9 +231,12 @@ impl<'a, T: Real, A: AsperityModel<T>> ModalSetup<'a, T, A> {
                 *l = p_ref * *p + *a;
             }
             if load.iter().any(|l| *l != T::zero()) {
-                for (c, o) in out.iter_mut().enumerate() {
-                    *o += dot_lanes(&self.modes.weights(c, n)[start..end], load);
-                }
+                let weights = Strided {
+                    data: &self.modes.weighted[start..],
+                    stride: n,
+                    count: out.len(),
+                };
+                row_products(weights, load, |c, w| out[c] += w);
             }
             start = end;
         }
