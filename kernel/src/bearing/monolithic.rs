@@ -352,20 +352,31 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
         for c in 0..len - 2 {
             e[(c + 2) * len + c + 2] = -T::one();
         }
+        // Row by row of `E`, a contiguous update per row at each node in
+        // contact, the node's gap changes `dh` (in the scratch direction)
+        // computed once for all rows.
         let inv_p_ref = T::one() / modes.p_ref;
+        let (position_rows, modal_rows) = e.split_at_mut(2 * len);
+        let (fx_row, fy_row) = position_rows.split_at_mut(len);
+        let dh_k = &mut s.direction[..len];
         for (k, slope) in s.contact_slope.iter().enumerate() {
             if *slope == T::zero() {
                 continue;
             }
+            for (j, d) in dh_k.iter_mut().enumerate() {
+                *d = dh(j, k);
+            }
             let (sin, cos) = film.trig(k / nz);
             let area = grid.area(k % nz);
             let force = *slope * inv_p_ref * area;
-            for j in 0..len {
-                let dhk = dh(j, k);
-                e[j] += force * cos * dhk;
-                e[len + j] += force * sin * dhk;
-                for mode in 0..len - 2 {
-                    e[(mode + 2) * len + j] += modes.weighted[mode * n + k] * *slope * dhk;
+            let rows = [(&mut *fx_row, force * cos), (&mut *fy_row, force * sin)];
+            let modal = modal_rows
+                .chunks_exact_mut(len)
+                .enumerate()
+                .map(|(mode, row)| (row, modes.weighted[mode * n + k] * *slope));
+            for (row, factor) in rows.into_iter().chain(modal) {
+                for (ej, d) in row.iter_mut().zip(&*dh_k) {
+                    *ej += factor * *d;
                 }
             }
         }
