@@ -145,8 +145,7 @@ use bigend_kernel::film::{
 };
 use bigend_kernel::grid::Grid;
 use bigend_kernel::krylov::{
-    Strided, add_columns, dot, dot_lanes, gmres, gmres_memory, norm, row_products,
-    subtract_products,
+    Strided, add_columns, dot, gmres, gmres_memory, norm, row_products, subtract_products,
 };
 use bigend_kernel::linalg::{lu_factor_in_place, lu_solve_in_place};
 use bigend_kernel::memory::{MemReq, Memory};
@@ -421,8 +420,14 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
             }
         }
         self.active_len = count;
-        for ((row, rhs), f) in self.rows.chunks_exact_mut(n).zip(rhs).zip(&*self.residual) {
-            *rhs = -*f - dot_lanes(row, self.void_offset);
+        let rows = Strided {
+            data: self.rows,
+            stride: n,
+            count: self.len,
+        };
+        let residual = &*self.residual;
+        row_products(rows, self.void_offset, |q, g| rhs[q] = -residual[q] - g);
+        for row in self.rows.chunks_exact_mut(n) {
             // In place: `active[i] ≥ i`.
             for (i, (&k, b)) in self.active[..count]
                 .iter()
@@ -446,7 +451,8 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
     /// the rows and columns of a block stay in cache across its `len²`
     /// products, instead of one pass over every column per row, and within
     /// a block in register tiles of 2 × 2 products
-    /// ([`subtract_products`]: each product as [`dot_lanes`] computes it).
+    /// ([`subtract_products`]: each product as
+    /// [`dot_lanes`](bigend_kernel::krylov::dot_lanes) computes it).
     fn update_schur(&mut self, stale: bool) {
         let len = self.len;
         let n = self.active.len();

@@ -27,6 +27,20 @@
 //! Memory ([`gmres_memory`]): `2 max_iterations + 1` vectors of length `n`
 //! (the two bases) and `(max_iterations + 1)(max_iterations + 3)`
 //! scalars for `H̄`, the rotations and `g`.
+//!
+//! **Dense kernels** of wide bordered systems (and of the Gram–Schmidt
+//! products above): [`dot_lanes`] keeps eight partial sums
+//!
+//! ```text
+//! s_l = Σ_{i ≡ l (mod 8)} a_i b_i,   a · b ≈ ((s₀ + s₄) + (s₂ + s₆)) + ((s₁ + s₅) + (s₃ + s₇)) + rest,
+//! ```
+//!
+//! in vector registers. [`row_products`] (`G v` for the rows `g_q` of a
+//! border, four rows per pass over `v`) and [`subtract_products`]
+//! (`S −= G X`, tiles of 2 × 2 products, each chunk of `g_q` and `x_c`
+//! loaded once for two products) compute each of their products exactly
+//! as [`dot_lanes`] would, so the tiles change the instruction count, not
+//! the result. [`add_columns`] adds four columns per pass over `y`.
 
 use crate::Real;
 use crate::error::{KernelError, check_len};
