@@ -457,13 +457,12 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
         let len = self.len;
         let n = self.active.len();
         let m = self.active_len;
-        for (c, column) in self.solved.chunks_exact(n).enumerate() {
-            gather(
-                &self.active[..m],
-                column,
-                &mut self.solved_active[c * m..(c + 1) * m],
-            );
-        }
+        gather_columns(
+            &self.active[..m],
+            self.solved,
+            n,
+            &mut self.solved_active[..len * m],
+        );
         let fresh = |q: usize, c: usize| !(stale && q >= 2 && c >= 2);
         for q in 0..len {
             for c in (0..len).filter(|c| fresh(q, *c)) {
@@ -513,6 +512,35 @@ fn gather<'o, T: Copy>(active: &[usize], v: &[T], out: &'o mut [T]) -> &'o [T] {
         *o = v[k];
     }
     &out[..active.len()]
+}
+
+/// The columns of `from` (`n` apart) at the nodes `active`, written
+/// `active.len()` apart into `out`: four columns per pass over `active`.
+fn gather_columns<T: Copy>(active: &[usize], from: &[T], n: usize, out: &mut [T]) {
+    let m = active.len();
+    if m == 0 {
+        return;
+    }
+    let mut sources = from.chunks_exact(4 * n);
+    let mut targets = out.chunks_exact_mut(4 * m);
+    for (source, target) in (&mut sources).zip(&mut targets) {
+        let (s0, rest) = source.split_at(n);
+        let (s1, rest) = rest.split_at(n);
+        let (s2, s3) = rest.split_at(n);
+        let (t0, rest) = target.split_at_mut(m);
+        let (t1, rest) = rest.split_at_mut(m);
+        let (t2, t3) = rest.split_at_mut(m);
+        for (i, &k) in active.iter().enumerate() {
+            t0[i] = s0[k];
+            t1[i] = s1[k];
+            t2[i] = s2[k];
+            t3[i] = s3[k];
+        }
+    }
+    let sources = sources.remainder().chunks_exact(n);
+    for (source, target) in sources.zip(targets.into_remainder().chunks_exact_mut(m)) {
+        gather(active, source, target);
+    }
 }
 
 /// A film problem with no border, for [`CavitationModel::solve`] (and,
