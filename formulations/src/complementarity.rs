@@ -427,16 +427,7 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
         };
         let residual = &*self.residual;
         row_products(rows, self.void_offset, |q, g| rhs[q] = -residual[q] - g);
-        for row in self.rows.chunks_exact_mut(n) {
-            // In place: `active[i] ≥ i`.
-            for (i, (&k, b)) in self.active[..count]
-                .iter()
-                .zip(&*self.active_slope)
-                .enumerate()
-            {
-                row[i] = row[k] * *b;
-            }
-        }
+        compact_rows(self.rows, n, &self.active[..count], self.active_slope);
     }
 
     /// `v` at the `active` nodes, written into `out`.
@@ -540,6 +531,35 @@ fn gather_columns<T: Copy>(active: &[usize], from: &[T], n: usize, out: &mut [T]
     let sources = sources.remainder().chunks_exact(n);
     for (source, target) in sources.zip(targets.into_remainder().chunks_exact_mut(m)) {
         gather(active, source, target);
+    }
+}
+
+/// Each row of `rows` (`n` apart) compacted in place to its entries at the
+/// nodes `active` (ascending, so `active[i] ≥ i`) times `scale`:
+/// `row[i] = row[active[i]] · scale[i]`, four rows per pass over `active`.
+fn compact_rows<T: Real>(rows: &mut [T], n: usize, active: &[usize], scale: &[T]) {
+    let compact = |row: &mut [T]| {
+        for (i, (&k, b)) in active.iter().zip(scale).enumerate() {
+            row[i] = row[k] * *b;
+        }
+    };
+    if n == 0 {
+        return;
+    }
+    let mut quads = rows.chunks_exact_mut(4 * n);
+    for quad in &mut quads {
+        let (r0, rest) = quad.split_at_mut(n);
+        let (r1, rest) = rest.split_at_mut(n);
+        let (r2, r3) = rest.split_at_mut(n);
+        for (i, (&k, b)) in active.iter().zip(scale).enumerate() {
+            r0[i] = r0[k] * *b;
+            r1[i] = r1[k] * *b;
+            r2[i] = r2[k] * *b;
+            r3[i] = r3[k] * *b;
+        }
+    }
+    for row in quads.into_remainder().chunks_exact_mut(n) {
+        compact(row);
     }
 }
 
