@@ -490,7 +490,7 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
     /// The rows of `G` on the active nodes.
     fn active_rows(&self) -> Strided<'_, T> {
         Strided {
-            data: &self.rows,
+            data: self.rows,
             stride: self.active.len(),
             count: self.len,
         }
