@@ -167,7 +167,9 @@ use bigend_kernel::film::{
     residual_norms_into,
 };
 use bigend_kernel::grid::Grid;
-use bigend_kernel::krylov::{add_columns, dot, dot_lanes, gmres, gmres_memory, norm};
+use bigend_kernel::krylov::{
+    Strided, add_columns, dot, gmres, gmres_memory, norm, row_products, subtract_products,
+};
 use bigend_kernel::linalg::{lu_factor_in_place, lu_solve_in_place};
 use bigend_kernel::memory::{MemReq, Memory};
 use bigend_kernel::models::CavitationModel;
@@ -441,17 +443,14 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
             }
         }
         self.active_len = count;
-        for ((row, rhs), f) in self.rows.chunks_exact_mut(n).zip(rhs).zip(&*self.residual) {
-            *rhs = -*f - dot_lanes(row, self.void_offset);
-            // In place: `active[i] ≥ i`.
-            for (i, (&k, b)) in self.active[..count]
-                .iter()
-                .zip(&*self.active_slope)
-                .enumerate()
-            {
-                row[i] = row[k] * *b;
-            }
-        }
+        let rows = Strided {
+            data: self.rows,
+            stride: n,
+            count: self.len,
+        };
+        let residual = &*self.residual;
+        row_products(rows, self.void_offset, |q, g| rhs[q] = -residual[q] - g);
+        compact_rows(self.rows, n, &self.active[..count], self.active_slope);
     }
 
     /// `v` at the `active` nodes, written into `out`.
@@ -464,42 +463,60 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
     /// columns only (module docs). `X` is gathered onto the active nodes
     /// first; the products run in blocks of [`SCHUR_BLOCK`] nodes, so that
     /// the rows and columns of a block stay in cache across its `len²`
-    /// products, instead of one pass over every column per row.
+    /// products, instead of one pass over every column per row, and within
+    /// a block in register tiles of 2 × 2 products
+    /// ([`subtract_products`]: each product as
+    /// [`dot_lanes`](bigend_kernel::krylov::dot_lanes) computes it).
     fn update_schur(&mut self, stale: bool) {
         let len = self.len;
         let n = self.active.len();
         let m = self.active_len;
-        for (c, column) in self.solved.chunks_exact(n).enumerate() {
-            gather(
-                &self.active[..m],
-                column,
-                &mut self.solved_active[c * m..(c + 1) * m],
-            );
-        }
+        gather_columns(
+            &self.active[..m],
+            self.solved,
+            n,
+            &mut self.solved_active[..len * m],
+        );
         let fresh = |q: usize, c: usize| !(stale && q >= 2 && c >= 2);
         for q in 0..len {
             for c in (0..len).filter(|c| fresh(q, *c)) {
                 self.kept[q * len + c] = self.e[q * len + c];
             }
         }
+        // The fresh entries as blocks `rows × columns` of `S`: all of it, or
+        // the position's two rows and, below them, its two columns.
+        let blocks: &[(usize, usize, usize)] = if stale {
+            &[(0, 2, len), (2, len - 2, 2)]
+        } else {
+            &[(0, len, len)]
+        };
         let mut start = 0;
         while start < m {
             let end = (start + SCHUR_BLOCK).min(m);
-            for q in 0..len {
-                let row = &self.rows[q * n + start..q * n + end];
-                for c in (0..len).filter(|c| fresh(q, *c)) {
-                    let x = &self.solved_active[c * m + start..c * m + end];
-                    self.kept[q * len + c] -= dot_lanes(row, x);
-                }
+            for &(first, rows, columns) in blocks {
+                let g = Strided {
+                    data: &self.rows[first * n + start..],
+                    stride: n,
+                    count: rows,
+                };
+                let x = Strided {
+                    data: &self.solved_active[start..],
+                    stride: m,
+                    count: columns,
+                };
+                subtract_products(&mut self.kept[first * len..], len, g, x, end - start);
             }
             start = end;
         }
     }
 
-    /// Row `q` of `G` on the active nodes.
-    fn row(&self, q: usize) -> &[T] {
-        let n = self.active.len();
-        &self.rows[q * n..q * n + self.active_len]
+    /// The rows of `G` on the active nodes.
+    fn active_rows(&self) -> Strided<'_, T> {
+        Strided {
+            data: self.rows,
+            stride: self.active.len(),
+            count: self.len,
+        }
     }
 }
 
@@ -509,6 +526,64 @@ fn gather<'o, T: Copy>(active: &[usize], v: &[T], out: &'o mut [T]) -> &'o [T] {
         *o = v[k];
     }
     &out[..active.len()]
+}
+
+/// The columns of `from` (`n` apart) at the nodes `active`, written
+/// `active.len()` apart into `out`: four columns per pass over `active`.
+fn gather_columns<T: Copy>(active: &[usize], from: &[T], n: usize, out: &mut [T]) {
+    let m = active.len();
+    if m == 0 {
+        return;
+    }
+    let mut sources = from.chunks_exact(4 * n);
+    let mut targets = out.chunks_exact_mut(4 * m);
+    for (source, target) in (&mut sources).zip(&mut targets) {
+        let (s0, rest) = source.split_at(n);
+        let (s1, rest) = rest.split_at(n);
+        let (s2, s3) = rest.split_at(n);
+        let (t0, rest) = target.split_at_mut(m);
+        let (t1, rest) = rest.split_at_mut(m);
+        let (t2, t3) = rest.split_at_mut(m);
+        for (i, &k) in active.iter().enumerate() {
+            t0[i] = s0[k];
+            t1[i] = s1[k];
+            t2[i] = s2[k];
+            t3[i] = s3[k];
+        }
+    }
+    let sources = sources.remainder().chunks_exact(n);
+    for (source, target) in sources.zip(targets.into_remainder().chunks_exact_mut(m)) {
+        gather(active, source, target);
+    }
+}
+
+/// Each row of `rows` (`n` apart) compacted in place to its entries at the
+/// nodes `active` (ascending, so `active[i] ≥ i`) times `scale`:
+/// `row[i] = row[active[i]] · scale[i]`, four rows per pass over `active`.
+fn compact_rows<T: Real>(rows: &mut [T], n: usize, active: &[usize], scale: &[T]) {
+    let compact = |row: &mut [T]| {
+        for (i, (&k, b)) in active.iter().zip(scale).enumerate() {
+            row[i] = row[k] * *b;
+        }
+    };
+    if n == 0 {
+        return;
+    }
+    let mut quads = rows.chunks_exact_mut(4 * n);
+    for quad in &mut quads {
+        let (r0, rest) = quad.split_at_mut(n);
+        let (r1, rest) = rest.split_at_mut(n);
+        let (r2, r3) = rest.split_at_mut(n);
+        for (i, (&k, b)) in active.iter().zip(scale).enumerate() {
+            r0[i] = r0[k] * *b;
+            r1[i] = r1[k] * *b;
+            r2[i] = r2[k] * *b;
+            r3[i] = r3[k] * *b;
+        }
+    }
+    for row in quads.into_remainder().chunks_exact_mut(n) {
+        compact(row);
+    }
 }
 
 /// A film problem with no border, for [`CavitationModel::solve`] (and,
@@ -850,9 +925,7 @@ fn bordered_solve<T: Real, F: Factorization<T>>(
     lu.solve(u)?;
     if let Some(bb) = border {
         let u_active = bb.gather(u, gathered);
-        for (q, xq) in x.iter_mut().enumerate() {
-            *xq -= dot_lanes(bb.row(q), u_active);
-        }
+        row_products(bb.active_rows(), u_active, |q, g| x[q] -= g);
         lu_solve_in_place(bb.schur, len, bb.pivots, x);
         add_columns(u, bb.solved, n, len, |c| -x[c]);
     }
@@ -1169,10 +1242,10 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                     if let Some(bb) = pre {
                         border.add_column_product(bb.columns, vx, &mut y[..n]);
                         let vu_active = bb.gather(vu, gathered_apply);
-                        for q in 0..len {
-                            let e = &bb.e[q * len..(q + 1) * len];
-                            y[n + q] = dot_lanes(bb.row(q), vu_active) + dot(e, vx);
-                        }
+                        let border_rows = &mut y[n..];
+                        row_products(bb.active_rows(), vu_active, |q, g| {
+                            border_rows[q] = g + dot(&bb.e[q * len..(q + 1) * len], vx);
+                        });
                     }
                     for (k, yk) in y.iter_mut().enumerate() {
                         *yk *= row_weight(weights, k);

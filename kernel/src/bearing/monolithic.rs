@@ -54,7 +54,7 @@ use crate::film::{
     ElasticCoupling, FilmFields, FilmProblem, GAP_SLOTS, add_gap_operator, apply_gap_operator,
 };
 use crate::grid::Grid;
-use crate::krylov::{add_columns, dot_lanes};
+use crate::krylov::{Strided, add_columns, row_products};
 use crate::memory::{MemReq, Memory};
 use crate::models::{AsperityModel, CavitationModel};
 use crate::scalar::Real;
@@ -116,11 +116,6 @@ impl<T: Real> Modes<'_, T> {
                 }
             }
         }
-    }
-
-    /// The weights of mode `c`.
-    fn weights(&self, c: usize, n: usize) -> &[T] {
-        &self.weighted[c * n..(c + 1) * n]
     }
 
     /// `max_k |Σ_c ψ_ck r_c / w_c| / c` for scaled rows `r`, in blocks of
@@ -236,9 +231,12 @@ impl<'a, T: Real, A: AsperityModel<T>> ModalSetup<'a, T, A> {
                 *l = p_ref * *p + *a;
             }
             if load.iter().any(|l| *l != T::zero()) {
-                for (c, o) in out.iter_mut().enumerate() {
-                    *o += dot_lanes(&self.modes.weights(c, n)[start..end], load);
-                }
+                let weights = Strided {
+                    data: &self.modes.weighted[start..],
+                    stride: n,
+                    count: out.len(),
+                };
+                row_products(weights, load, |c, w| out[c] += w);
             }
             start = end;
         }
@@ -354,20 +352,31 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
         for c in 0..len - 2 {
             e[(c + 2) * len + c + 2] = -T::one();
         }
+        // Row by row of `E`, a contiguous update per row at each node in
+        // contact, the node's gap changes `dh` (in the scratch direction)
+        // computed once for all rows.
         let inv_p_ref = T::one() / modes.p_ref;
+        let (position_rows, modal_rows) = e.split_at_mut(2 * len);
+        let (fx_row, fy_row) = position_rows.split_at_mut(len);
+        let dh_k = &mut s.direction[..len];
         for (k, slope) in s.contact_slope.iter().enumerate() {
             if *slope == T::zero() {
                 continue;
             }
+            for (j, d) in dh_k.iter_mut().enumerate() {
+                *d = dh(j, k);
+            }
             let (sin, cos) = film.trig(k / nz);
             let area = grid.area(k % nz);
             let force = *slope * inv_p_ref * area;
-            for j in 0..len {
-                let dhk = dh(j, k);
-                e[j] += force * cos * dhk;
-                e[len + j] += force * sin * dhk;
-                for mode in 0..len - 2 {
-                    e[(mode + 2) * len + j] += modes.weighted[mode * n + k] * *slope * dhk;
+            let rows = [(&mut *fx_row, force * cos), (&mut *fy_row, force * sin)];
+            let modal = modal_rows
+                .chunks_exact_mut(len)
+                .enumerate()
+                .map(|(mode, row)| (row, modes.weighted[mode * n + k] * *slope));
+            for (row, factor) in rows.into_iter().chain(modal) {
+                for (ej, d) in row.iter_mut().zip(&*dh_k) {
+                    *ej += factor * *d;
                 }
             }
         }
