@@ -1419,18 +1419,29 @@ pub struct BoundaryFlows<T> {
     pub side_out: T,
 }
 
-/// Computes the boundary flows of a film state.
+/// Computes the boundary flows of a film state: the outflows of the free
+/// nodes through their faces to fixed neighbours. A free node whose four
+/// neighbours are all free has no such face and is passed over before its
+/// faces are formed (the same sums in the same order: it would add
+/// nothing), so the sweep costs a mask test per node and the faces of the
+/// nodes along the edges and supplies only.
 pub fn boundary_flows<T: Real>(problem: &FilmProblem<'_, T>, p: &[T], r: &[T]) -> BoundaryFlows<T> {
     let grid = problem.grid;
+    let nz = grid.n_z();
     let mut flows = BoundaryFlows {
         supply_net: T::zero(),
         supply_out: T::zero(),
         side_out: T::zero(),
     };
     for i in 0..grid.n_theta() {
-        for j in 0..grid.n_z() {
+        let (next, prev) = (grid.index(grid.next(i), 0), grid.index(grid.prev(i), 0));
+        for j in 0..nz {
             let k = grid.index(i, j);
-            if !problem.is_free(k) {
+            let inner = problem.is_free(next + j)
+                && problem.is_free(prev + j)
+                && (j == 0 || problem.is_free(k - 1))
+                && (j + 1 == nz || problem.is_free(k + 1));
+            if inner || !problem.is_free(k) {
                 continue;
             }
             for_each_face(problem, i, j, |f| {
