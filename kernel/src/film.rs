@@ -834,8 +834,13 @@ pub fn for_each_gap_entry<T: Real, V: FnMut(GapEntry<T>)>(
     let nodes = |i: usize, visit: &mut V| {
         for j in 0..nz {
             let k = grid.index(i, j);
-            let content = content_gap_slope(problem.average_flow.as_ref(), gap[k]);
-            let value = storage * grid.area(j) * (T::one() - r[k]) * content * slope[k];
+            // Steady: no storage term, and its entries are 0 without forming them.
+            let value = if storage == T::zero() {
+                T::zero()
+            } else {
+                let content = content_gap_slope(problem.average_flow.as_ref(), gap[k]);
+                storage * grid.area(j) * (T::one() - r[k]) * content * slope[k]
+            };
             visit(GapEntry::Node {
                 k,
                 column: i,
@@ -1343,16 +1348,38 @@ pub fn residual_norms_into<T: Real>(
 }
 
 /// The sweep of [`residual_norms`], handing `store(k, R_k)` every node's
-/// residual (0 at the fixed nodes).
+/// residual (0 at the fixed nodes): [`norms_sweep_with`] with the pair
+/// function chosen once for the sweep instead of at every node.
 fn norms_sweep<T: Real>(
     problem: &FilmProblem<'_, T>,
     p: &[T],
     r: &[T],
     pair: PairFunction,
+    store: impl FnMut(usize, T),
+) -> ResidualNorms<T> {
+    match pair {
+        PairFunction::FischerBurmeister => {
+            norms_sweep_with(problem, p, r, fischer_burmeister, store)
+        }
+        PairFunction::Minimum => norms_sweep_with(problem, p, r, |a: T, b: T| a.min(b), store),
+    }
+}
+
+/// [`norms_sweep`] with the pair function `phi` ([`PairFunction::value`]);
+/// the scale `12 A_j` of the mass residual is formed once for the inner
+/// rows and once for the edge rows (the same products as at every node).
+#[inline(always)]
+fn norms_sweep_with<T: Real>(
+    problem: &FilmProblem<'_, T>,
+    p: &[T],
+    r: &[T],
+    phi: impl Fn(T, T) -> T,
     mut store: impl FnMut(usize, T),
 ) -> ResidualNorms<T> {
     let grid = problem.grid;
     let twelve: T = cst(12.0);
+    // Row 1 is inner, row 0 an edge: `Nz ≥ 3`.
+    let scale = [twelve * grid.area(1), twelve * grid.area(0)];
     let storage = problem.storage_rows();
     let mut norms = ResidualNorms {
         mass: T::zero(),
@@ -1369,8 +1396,8 @@ fn norms_sweep<T: Real>(
             let faces = node_faces(problem, i, j);
             let res = residual_from_faces(problem, p, r, (i, j), &faces, storage.at(k, j));
             store(k, res);
-            let m = res / (twelve * grid.area(j));
-            let c = pair.value(p[k], r[k]);
+            let m = res / scale[usize::from(grid.is_edge_row(j))];
+            let c = phi(p[k], r[k]);
             norms.mass = norms.mass.max(m.abs());
             norms.complementarity = norms.complementarity.max(c.abs());
             norms.sum_of_squares += m * m + c * c;
