@@ -675,6 +675,31 @@ fn merit<T: Real, B: BorderedFilm<T>>(
     }
 }
 
+/// The merit's weights of the Newton system's rows (module docs,
+/// "Linear solvers and inexact Newton"): the film's `n` rows first, then the
+/// border's, the position's two by `border[0]` and the rest by `border[1]`.
+#[derive(Clone, Copy)]
+struct RowWeights<'w, T> {
+    nodes: &'w [T],
+    border: [T; 2],
+}
+
+impl<T: Real> RowWeights<'_, T> {
+    /// `v_k ← op(v_k, w_k)` on the rows of `v` (the film's, then as many of
+    /// the border's as `v` has), one pass over the film rows that the
+    /// compiler vectorises.
+    #[inline(always)]
+    fn scale(self, v: &mut [T], op: impl Fn(T, T) -> T) {
+        let (film, border) = v.split_at_mut(self.nodes.len().min(v.len()));
+        for (vk, wk) in film.iter_mut().zip(self.nodes) {
+            *vk = op(*vk, *wk);
+        }
+        for (q, vq) in border.iter_mut().enumerate() {
+            *vq = op(*vq, self.border[usize::from(q >= 2)]);
+        }
+    }
+}
+
 /// The merit's row weights of `problem`: `1/(12 A_k)` on free nodes, 1 on
 /// fixed ones (they depend on the grid and the node conditions only).
 fn fill_row_weights<T: Real>(problem: &FilmProblem<'_, T>, weight: &mut [T]) {
@@ -1115,14 +1140,11 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
             }
             let dim = if coupled { n + len } else { n };
             // Merit weights: rows scaled as in ψ (the preconditioner undoes them).
-            let row_weight = |w: &[T], k: usize| match k.checked_sub(n) {
-                None => w[k],
-                Some(0 | 1) => weight[0],
-                Some(_) => weight[1],
+            let row_weights = RowWeights {
+                nodes: &*buf.weight,
+                border: weight,
             };
-            for (k, v) in system_rhs[..dim].iter_mut().enumerate() {
-                *v *= row_weight(buf.weight, k);
-            }
+            row_weights.scale(&mut system_rhs[..dim], |v, w| v * w);
             // Inexact Newton: the linearised residual, which is the weighted
             // residual of the reduced system (the pair rows are eliminated
             // exactly), at most η ‖F‖ with η = min(ETA_MAX, ‖F‖) in the merit's
@@ -1223,11 +1245,8 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                     );
                 }
                 let pre = if coupled { Some(&bb) } else { None };
-                let weights = &*buf.weight;
                 let mut precondition = |v: &mut [T]| -> Result<(), KernelError> {
-                    for (k, vk) in v.iter_mut().enumerate() {
-                        *vk /= row_weight(weights, k);
-                    }
+                    row_weights.scale(v, |v, w| v / w);
                     bordered_solve(&mut lu, pre, gathered_solve, v)
                 };
                 if fresh && L::REFRESH != Refresh::Preconditioner {
@@ -1247,9 +1266,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                             border_rows[q] = g + dot(&bb.e[q * len..(q + 1) * len], vx);
                         });
                     }
-                    for (k, yk) in y.iter_mut().enumerate() {
-                        *yk *= row_weight(weights, k);
-                    }
+                    row_weights.scale(y, |y, w| y * w);
                     Ok(())
                 };
                 let report = attempt!('iterate, gmres(
