@@ -96,8 +96,10 @@ impl<T: Real> DamageLaw<T> for CavitationDamageIndex<T> {
         for k in 0..n {
             let before = state[k];
             let after = self.vapour_volume(step, k);
-            let film = step.is_film(k);
-            if film && before > T::zero() && after == T::zero() && step.dt > T::zero() {
+            // The node's condition last: it is dearer than the test
+            // (the supply regions' covers), and a collapse is rare.
+            let collapse = before > T::zero() && after == T::zero() && step.dt > T::zero();
+            if collapse && step.is_film(k) {
                 index[k] += before / step.dt;
                 events[k] += T::one();
             }
