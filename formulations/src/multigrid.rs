@@ -33,8 +33,8 @@
 //! The tridiagonal block of every column is factored once per hierarchy
 //! (Thomas, from `j = 0`): `d_j = c_j − s_j u_{j−1}`, `u_j = n_j / d_j`,
 //! `l_j = s_j / d_j`; a sweep then takes `y_j = t_j / d_j − l_j y_{j−1}` up
-//! and `x_j = y_j − u_j x_{j+1}` down, as many operations per node as a
-//! point sweep. Along θ this is Gauss–Seidel in the flow direction, which
+//! and `x_j = y_j − u_j x_{j+1}` down (two rows per step: "Short chains" below), about as
+//! many operations per node as a point sweep. Along θ this is Gauss–Seidel in the flow direction, which
 //! solves the transport rows of the cavitated zone (first-order upwind in θ,
 //! no axial coupling among themselves) nearly exactly; along z it is exact,
 //! which pays where the axial couplings dominate (a narrow shell, thin films
@@ -42,6 +42,30 @@
 //! GMRES took 13 556 iterations instead of 17 434 with point Gauss–Seidel
 //! (4155 Newton iterations instead of 4357), on the cold solves of
 //! `ld1-eps06` 15, 17, 18, 24 instead of 14, 17, 23, 25 at 96×24 … 768×192.
+//!
+//! **Short chains.** Each line solve is one chain of dependent
+//! operations per lane, `y_j` waiting for `y_{j−1}` (a multiplication and a
+//! subtraction) and `x_j` for `x_{j+1}`, so with one right-hand side the
+//! smoother runs at the latency of that chain, not at the machine's
+//! throughput: a quarter of the rigid titanium cycle's time (`perf`,
+//! software clock) against a seventh of its instructions. The recursions
+//! therefore advance two rows per step,
+//!
+//! ```text
+//! y_{j+1} = (a_{j+1} − l_{j+1} a_j) + (l_{j+1} l_j) y_{j−1},   a_j = t_j / d_j,
+//! x_{j−1} = (y_{j−1} − u_{j−1} y_j) + (u_{j−1} u_j) x_{j+1},
+//! ```
+//!
+//! with `y_j = a_j − l_j y_{j−1}` and `x_j = y_j − u_j x_{j+1}` computed
+//! beside the chain: the same line solve, rounded differently, with a chain
+//! half as long (the products `l_{j+1} l_j` and the brackets do not depend
+//! on it). A row whose pivot vanished still cuts the chain (`l_j = 0`,
+//! `a_j = 0`). Rigid titanium cycle (1° steps, `bigend run`, user time,
+//! alternated): 1.31 → 1.18 s, the same 3190 Newton iterations, every
+//! figure of the time series within 10⁻¹¹ relative (but the near-zero
+//! `W_y` and side flow). Likewise the GCR steps' products ([`dots`]) keep
+//! eight partial sums per lane, in the order of
+//! [`bigend_kernel::krylov::dot_lanes`], instead of one chain of additions.
 //!
 //! **Cycle (K-cycle, Notay & Vassilevski 2008).** On every level a forward
 //! sweep from `x = 0`, the residual restricted by `Pᵀ` (column by column,
@@ -352,14 +376,7 @@ impl<'w, T: Real> Level<'w, T> {
                     (false, false) => line.eliminate::<false, false>(t),
                 }
             }
-            let mut after = [T::zero(); L];
-            let xc = x[lanes(i)].as_chunks_mut::<L>().0;
-            for ((xc, y), u) in xc.iter_mut().zip(t.iter()).zip(up).rev() {
-                for l in 0..L {
-                    after[l] = y[l] - *u * after[l];
-                }
-                *xc = after;
-            }
+            substitute(x[lanes(i)].as_chunks_mut::<L>().0, t, up);
         }
     }
 
@@ -387,25 +404,79 @@ impl<T: Real, const L: usize> Line<'_, T, L> {
     /// The elimination: `y_j = t_j / d_j − l_j y_{j−1}` into `y`, with the
     /// right-hand side `t_j = b_j − e_j x_{i+1,j} − w_j x_{i−1,j}` formed as
     /// it is needed, without the neighbours that hold no value yet
-    /// (`NEXT`, `PREV` false).
+    /// (`NEXT`, `PREV` false). Two rows per step (module docs, "Short
+    /// chains"): `y_{j+1} = (a_{j+1} − l_{j+1} a_j) + l_{j+1} l_j y_{j−1}`
+    /// with `a_j = t_j / d_j`, and `y_j` beside it.
     #[inline]
     fn eliminate<const NEXT: bool, const PREV: bool>(&self, y: &mut [[T; L]]) {
-        let mut last = [T::zero(); L];
-        let values = y.iter_mut().zip(self.b).zip(self.xn).zip(self.xp);
-        let factors = self.tn.iter().zip(self.tp).zip(self.inv).zip(self.low);
-        for ((((y, b), xn), xp), (((tn, tp), inv), low)) in values.zip(factors) {
-            for l in 0..L {
-                let mut t = b[l];
+        let n = y.len();
+        let (b, xn, xp) = (&self.b[..n], &self.xn[..n], &self.xp[..n]);
+        let (tn, tp, inv, low) = (&self.tn[..n], &self.tp[..n], &self.inv[..n], &self.low[..n]);
+        // `a_j = t_j / d_j`, off the recursion's chain.
+        let scaled = |j: usize| {
+            let mut a = [T::zero(); L];
+            for (l, a) in a.iter_mut().enumerate() {
+                let mut t = b[j][l];
                 if NEXT {
-                    t -= *tn * xn[l];
+                    t -= tn[j] * xn[j][l];
                 }
                 if PREV {
-                    t -= *tp * xp[l];
+                    t -= tp[j] * xp[j][l];
                 }
-                last[l] = t * *inv - *low * last[l];
+                *a = t * inv[j];
             }
-            *y = last;
+            a
+        };
+        let mut last = [T::zero(); L];
+        let mut j = 0;
+        while j + 1 < n {
+            let (a0, a1) = (scaled(j), scaled(j + 1));
+            let (l0, l1) = (low[j], low[j + 1]);
+            let l10 = l1 * l0;
+            let mut first = [T::zero(); L];
+            for l in 0..L {
+                first[l] = a0[l] - l0 * last[l];
+                last[l] = (a1[l] - l1 * a0[l]) + l10 * last[l];
+            }
+            (y[j], y[j + 1]) = (first, last);
+            j += 2;
         }
+        if j < n {
+            let a0 = scaled(j);
+            for l in 0..L {
+                last[l] = a0[l] - low[j] * last[l];
+            }
+            y[j] = last;
+        }
+    }
+}
+
+/// The back substitution of a line solve ([`Level::smooth`]): `x_j = y_j −
+/// u_j x_{j+1}` from the last row up, two rows per step (module docs, "Short
+/// chains"): `x_{j−1} = (y_{j−1} − u_{j−1} y_j) + u_{j−1} u_j
+/// x_{j+1}` with `x_j` beside it.
+#[inline]
+fn substitute<T: Real, const L: usize>(x: &mut [[T; L]], y: &[[T; L]], up: &[T]) {
+    let n = x.len();
+    let (y, up) = (&y[..n], &up[..n]);
+    let mut after = [T::zero(); L];
+    let mut j = n;
+    while j >= 2 {
+        let (u1, u0) = (up[j - 1], up[j - 2]);
+        let u01 = u0 * u1;
+        let mut second = [T::zero(); L];
+        for l in 0..L {
+            second[l] = y[j - 1][l] - u1 * after[l];
+            after[l] = (y[j - 2][l] - u0 * y[j - 1][l]) + u01 * after[l];
+        }
+        (x[j - 1], x[j - 2]) = (second, after);
+        j -= 2;
+    }
+    if j == 1 {
+        for l in 0..L {
+            after[l] = y[0][l] - up[0] * after[l];
+        }
+        x[0] = after;
     }
 }
 
@@ -775,11 +846,29 @@ fn cycle<T: Real, const L: usize>(
     Ok(())
 }
 
-/// `a · b` in each of `L` interleaved lanes, each summed in node order as
-/// [`dot`] sums one vector.
+/// `a · b` in each of `L` interleaved lanes, each lane summed as
+/// [`bigend_kernel::krylov::dot_lanes`] sums one vector: eight partial sums
+/// over the nodes `k ≡ p (mod 8)`, added as `((s₀ + s₄) + (s₂ + s₆)) +
+/// ((s₁ + s₅) + (s₃ + s₇))`, then the last `n mod 8` nodes in order. The
+/// in-order sum is one chain of dependent additions, which the GCR steps
+/// of a K-cycle waited for (module docs, "Short chains").
 fn dots<T: Real, const L: usize>(a: &[T], b: &[T]) -> [T; L] {
-    let mut sum = [T::zero(); L];
-    for (a, b) in a.as_chunks::<L>().0.iter().zip(b.as_chunks::<L>().0) {
+    let (a, b) = (a.as_chunks::<L>().0, b.as_chunks::<L>().0);
+    let (a8, a_rest) = a.as_chunks::<8>();
+    let (b8, b_rest) = b.as_chunks::<8>();
+    let mut part = [[T::zero(); L]; 8];
+    for (a, b) in a8.iter().zip(b8) {
+        for p in 0..8 {
+            for l in 0..L {
+                part[p][l] += a[p][l] * b[p][l];
+            }
+        }
+    }
+    let mut sum: [T; L] = core::array::from_fn(|l| {
+        let s = |p: usize| part[p][l];
+        ((s(0) + s(4)) + (s(2) + s(6))) + ((s(1) + s(5)) + (s(3) + s(7)))
+    });
+    for (a, b) in a_rest.iter().zip(b_rest) {
         for l in 0..L {
             sum[l] += a[l] * b[l];
         }
