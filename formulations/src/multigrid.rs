@@ -556,14 +556,29 @@ fn restrict_residual<T: Real, const L: usize>(fine: &mut Level<'_, T>, coarse: &
         if i % 2 == 0 {
             aggregates.fill([T::zero(); L]);
         }
-        for (j, (&c, rc)) in coupled[column(i)].iter().zip(&*rc).enumerate() {
-            if c != 0 {
-                for l in 0..L {
-                    aggregates[j / 2][l] += rc[l];
-                }
+        // Row pairs `(2 J, 2 J + 1)` into aggregate `J`, in row order; an
+        // odd count leaves the last row alone.
+        let (pairs, last) = rc.as_chunks::<2>();
+        let (coupled_pairs, coupled_last) = coupled[column(i)].as_chunks::<2>();
+        for ((aggregate, r), c) in aggregates.iter_mut().zip(pairs).zip(coupled_pairs) {
+            for l in 0..L {
+                aggregate[l] = add_coupled(add_coupled(aggregate[l], r[0][l], c[0]), r[1][l], c[1]);
+            }
+        }
+        if let ([r], [c]) = (last, coupled_last) {
+            for l in 0..L {
+                aggregates[nz / 2][l] = add_coupled(aggregates[nz / 2][l], r[l], *c);
             }
         }
     }
+}
+
+/// `a + v` on a coupled row (`c ≠ 0`), `a` on another: a select rather than
+/// a branch, so that the loops over a column's rows vectorise (the same
+/// sums as skipping the uncoupled rows).
+#[inline(always)]
+fn add_coupled<T: Real>(a: T, v: T, c: u8) -> T {
+    if c != 0 { a + v } else { a }
 }
 
 /// `fine.x += P coarse.x`.
@@ -575,11 +590,17 @@ fn prolong<T: Real, const L: usize>(coarse: &Level<'_, T>, fine: &mut Level<'_, 
         let aggregates = coarse.x[(i / 2) * nzc * L..(i / 2 + 1) * nzc * L]
             .as_chunks::<L>()
             .0;
-        for (j, (x, &c)) in x.iter_mut().zip(coupled).enumerate() {
-            if c != 0 {
-                for l in 0..L {
-                    x[l] += aggregates[j / 2][l];
-                }
+        let (pairs, last) = x.as_chunks_mut::<2>();
+        let (coupled_pairs, coupled_last) = coupled.as_chunks::<2>();
+        for ((x, c), aggregate) in pairs.iter_mut().zip(coupled_pairs).zip(aggregates) {
+            for l in 0..L {
+                x[0][l] = add_coupled(x[0][l], aggregate[l], c[0]);
+                x[1][l] = add_coupled(x[1][l], aggregate[l], c[1]);
+            }
+        }
+        if let ([x], [c]) = (last, coupled_last) {
+            for l in 0..L {
+                x[l] = add_coupled(x[l], aggregates[nz / 2][l], *c);
             }
         }
     }
