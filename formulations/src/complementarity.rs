@@ -65,7 +65,22 @@
 //! the step a descent direction of `ψ` and the convergence superlinear
 //! (quadratic forcing). Measured on the default bearing, `ETA_MAX` = 0.1
 //! took 53/82/147 GMRES iterations at 96×24/192×48/384×96 for the same
-//! Newton counts as 10⁻² (65/115/171). No linear solve goes below
+//! Newton counts as 10⁻² (65/115/171), and with the nested start (3, 4, 5
+//! Newton iterations) 16/17/19 against 16/19/24. With the border in the
+//! system the first steps also move the journal, by as loose an amount as
+//! the linear solve is loose, and the film's response to the position is
+//! far from linear: there `ETA_MAX_BORDERED` = 10⁻² saves Newton
+//! iterations for about the same GMRES work (1° cycles, 0.1 → 10⁻²:
+//! titanium rigid 3190 → 2878 Newton, 11 219 → 11 203 GMRES; titanium
+//! with 31 ring modes 3727 → 3226, 12 804 → 13 187; `hp-steel-12500` with
+//! its ring 4407 → 3835, 17 636 → 18 207; the figures of every time series
+//! within 2·10⁻¹⁰; steady loads: the ROSS point
+//! 6 (37) → 4 (32), L/D = ½ under 3000 N 6 (33) → 5 (30), `ld1-load`
+//! 5 (35) → 4 (36), `heavy-contact` 4 (23) → 4 (21); 10⁻³ was no better:
+//! 2807 Newton but 12 181 GMRES on the rigid cycle, 5 (49) on the ROSS
+//! point; without border 10⁻² cost GMRES iterations for the same Newton
+//! ones, 17 → 19 and 19 → 24 at 192 × 48 and 384 × 96 above, 34 → 40 on
+//! `reformation`). No linear solve goes below
 //! `EXACT_SHARE` of the tolerances in the merit's weighting (the film's
 //! tolerance for the mass rows, the load tolerance times the load weight
 //! for the position's rows, the elastic tolerance times its weight over
@@ -260,8 +275,14 @@ const MIN_STEP_HALVINGS: u32 = 4;
 const MIN_ITERATIONS: u32 = 12;
 
 /// Largest relative residual (in the merit's weighted norm) of the linear
-/// solve of a Newton step; the forcing term is `min(ETA_MAX, ‖F‖)`.
+/// solve of a Newton step without border; the forcing term is
+/// `min(ETA_MAX, ‖F‖)` (module docs).
 const ETA_MAX: f64 = 1e-1;
+
+/// [`ETA_MAX`] of a Newton step with the border in the system (a load
+/// balance, modal amplitudes), where a loosely solved step moves the
+/// journal by a loose amount (module docs).
+const ETA_MAX_BORDERED: f64 = 1e-2;
 
 /// Share of the tolerances no linear solve goes below, and that a min step
 /// on a consistent active set solves its linear system to at once (module
@@ -1185,7 +1206,8 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                 {
                     floor
                 } else {
-                    (cst::<T>(ETA_MAX).min(merit_norm) * merit_norm).max(floor)
+                    let eta_max = if coupled { ETA_MAX_BORDERED } else { ETA_MAX };
+                    (cst::<T>(eta_max).min(merit_norm) * merit_norm).max(floor)
                 };
             let forcing = if b_norm > T::zero() {
                 target / b_norm
