@@ -63,7 +63,7 @@
 //! `a_j = 0`). Rigid titanium cycle (1° steps, `bigend run`, user time,
 //! alternated): 1.31 → 1.18 s, the same 3190 Newton iterations, every
 //! figure of the time series within 10⁻¹¹ relative (but the near-zero
-//! `W_y` and side flow). Likewise the GCR steps' products ([`dots`]) keep
+//! `W_y` and side flow). Likewise the GCR steps' products (`dots`) keep
 //! eight partial sums per lane, in the order of
 //! [`bigend_kernel::krylov::dot_lanes`], instead of one chain of additions.
 //!

@@ -77,7 +77,7 @@ impl<T: Real> Stencil<'_, T> {
 
     /// `y = A x`.
     ///
-    /// Column by column ([`Stencil::apply_column`]).
+    /// Column by column (`apply_column_lanes`).
     pub fn apply(&self, x: &[T], y: &mut [T]) {
         self.apply_lanes::<1>(x, y);
     }
@@ -91,15 +91,9 @@ impl<T: Real> Stencil<'_, T> {
         }
     }
 
-    /// Row `(i, j)` of `A x` (summed in the order of
-    /// [`Stencil::apply_column`]).
-    #[must_use]
-    pub fn row(&self, i: usize, j: usize, x: &[T]) -> T {
-        self.row_lane::<1>(i, j, x, 0)
-    }
-
     /// Row `(i, j)` of `A x` in lane `lane` of `L` vectors stored by node
-    /// ([`Stencil::apply_lanes`]).
+    /// ([`Stencil::apply_lanes`]), summed in the order of
+    /// `apply_column_lanes`.
     #[must_use]
     pub fn row_lane<const L: usize>(&self, i: usize, j: usize, x: &[T], lane: usize) -> T {
         let (nt, nz) = (self.n_theta, self.n_z);
@@ -118,18 +112,14 @@ impl<T: Real> Stencil<'_, T> {
     }
 
     /// Column `i` of `A x` (one circumferential index, the `n_z` rows
-    /// `i n_z … i n_z + n_z − 1`) into `y`, which holds `n_z` values.
+    /// `i n_z … i n_z + n_z − 1`) for `L` vectors stored by node
+    /// ([`Stencil::apply_lanes`]) into `y`, which holds the column's `n_z L`
+    /// values.
     ///
     /// The inner loops run over contiguous axial slices without branches;
     /// each row sums its terms in the order centre, `θ + 1`, `θ − 1`,
     /// `z + 1`, `z − 1`.
-    pub fn apply_column(&self, i: usize, x: &[T], y: &mut [T]) {
-        self.apply_column_lanes::<1>(i, x, y);
-    }
-
-    /// [`Stencil::apply_column`] for `L` vectors stored by node
-    /// ([`Stencil::apply_lanes`]): `y` holds the column's `n_z L` values.
-    pub fn apply_column_lanes<const L: usize>(&self, i: usize, x: &[T], y: &mut [T]) {
+    fn apply_column_lanes<const L: usize>(&self, i: usize, x: &[T], y: &mut [T]) {
         let (nt, nz) = (self.n_theta, self.n_z);
         let span = nz * L;
         fn col<T>(a: &[T], i: usize, len: usize) -> &[T] {
