@@ -29,10 +29,16 @@
 //! the minimum's merit is not differentiable, so the line search stalls; a
 //! cold solve therefore runs Fischer–Burmeister throughout. On a warm start
 //! a min step that the line search cuts to `2^-MIN_STEP_HALVINGS`, or more
-//! than `MIN_ITERATIONS` of them, restarts the solve from its initial guess
-//! with Fischer–Burmeister (restarting from the min iterate instead failed
-//! on the heavy-contact fixture). Both functions have the same zeros: the
-//! converged film is the same discrete solution.
+//! than `MIN_ITERATIONS` of them, restarts the solve with
+//! Fischer–Burmeister from the better, in Fischer–Burmeister's merit, of
+//! its initial guess and the last min iterate the line search accepted
+//! (always restarting from the min iterate failed on the heavy-contact
+//! fixture; always from the start threw away min steps that had cut the
+//! mass residual a thousandfold: on the rigid `hp-steel-12500` cycle the
+//! choice takes 3259 Newton iterations instead of 3356, on the rigid
+//! `hp-titanium-12500` 2823 instead of 2878, and the same within 0.2 % with
+//! ring compliances). Both functions have the same zeros: the converged
+//! film is the same discrete solution.
 //!
 //! **Local elimination.** `Φ_k` involves only node `k`:
 //! `a_k δP_k + b_k δr_k = −Φ_k` with `a_k = 1 − P_k/ρ_k`, `b_k = 1 − r_k/ρ_k`,
@@ -351,7 +357,7 @@ struct BorderBuffers<'s, T> {
     schur: &'s mut [T],
     pivots: &'s mut [usize],
     residual: &'s mut [T],
-    /// The border at the start of the line search, then the trial border.
+    /// The accepted border of this Newton iteration (the line search's start).
     last: &'s mut [T],
     trial: &'s mut [T],
     start: &'s mut [T],
@@ -1135,6 +1141,9 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                 break;
             }
             iterations += 1;
+            // The accepted border (for the line search, and for the
+            // restart if the min steps give up).
+            bb.last.copy_from_slice(border.border());
             let problem = border.problem();
             let same_set = assemble(&problem, p, r, pair, &mut buf);
             system_rhs[..n].copy_from_slice(buf.rhs);
@@ -1324,7 +1333,6 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                 }
             }
             let dx = &step[n..n + if coupled { len } else { 0 }];
-            bb.last.copy_from_slice(border.border());
             let mut lambda = if coupled {
                 border.step_cap(dx)
             } else {
@@ -1376,10 +1384,33 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
             break;
         }
         // Min steps gave up: the same solve from its start with Fischer–Burmeister.
-        p.copy_from_slice(start_p);
-        r.copy_from_slice(start_r);
-        border.set_border(bb.start)?;
+        // From the better of the start and the last accepted min iterate in
+        // Fischer–Burmeister's merit (module docs).
         pair = PairFunction::FischerBurmeister;
+        let fb_weight = if bordered {
+            load_weight
+        } else {
+            [T::zero(); 2]
+        };
+        border.set_border(bb.last)?;
+        let reached = merit(border, p, r, fb_weight, pair, buf.residual, bb.residual).psi;
+        border.set_border(bb.start)?;
+        let from_start = merit(
+            border,
+            start_p,
+            start_r,
+            fb_weight,
+            pair,
+            buf.residual,
+            bb.residual,
+        )
+        .psi;
+        if from_start <= reached || !reached.is_finite() {
+            p.copy_from_slice(start_p);
+            r.copy_from_slice(start_r);
+        } else {
+            border.set_border(bb.last)?;
+        }
         factored = false;
         pass_start = iterations;
     }
