@@ -601,48 +601,81 @@ fn faces_of<T: Real>(grid: &Grid<T>, i: usize, j: usize, c: &[T], mut f: impl Fn
     }
 }
 
+/// Binds `$faces` to the [`FaceLaw`] of `$problem` (specialised to smooth
+/// surfaces when it has no average-flow data) and evaluates `$body` with it.
+macro_rules! with_face_law {
+    ($problem:expr, |$faces:ident| $body:expr) => {
+        match $problem.average_flow {
+            None => {
+                let $faces = FaceLaw::<_, false>::new($problem);
+                $body
+            }
+            Some(_) => {
+                let $faces = FaceLaw::<_, true>::new($problem);
+                $body
+            }
+        }
+    };
+}
+
 /// The [`FACE_CACHE_PER_NODE`] face coefficients of node `(i, j)` (see the
 /// module docs for the scheme), written to `out`; absent axial faces get 0.
 pub fn face_coefficients<T: Real>(problem: &FilmProblem<'_, T>, i: usize, j: usize, out: &mut [T]) {
     let grid = problem.grid;
     let k = grid.index(i, j);
-    let faces = FaceLaw::new(problem);
-    for (slot, nb, sign) in [
-        (0, grid.index(grid.next(i), j), T::one()),
-        (2, grid.index(grid.prev(i), j), -T::one()),
-    ] {
-        let (c, hf) = faces.circumferential(k, nb, j);
-        out[slot] = c;
-        out[slot + 1] = faces.couette(k, nb, j, hf, sign);
-    }
-    out[4] = if j > 0 {
-        faces.axial(k, k - 1)
-    } else {
-        T::zero()
-    };
-    out[5] = if j + 1 < grid.n_z() {
-        faces.axial(k, k + 1)
-    } else {
-        T::zero()
-    };
+    with_face_law!(problem, |faces| {
+        for (slot, nb, sign) in [
+            (0, grid.index(grid.next(i), j), T::one()),
+            (2, grid.index(grid.prev(i), j), -T::one()),
+        ] {
+            let (c, hf) = faces.circumferential(k, nb, j);
+            out[slot] = c;
+            out[slot + 1] = faces.couette(k, nb, j, hf, sign);
+        }
+        out[4] = if j > 0 {
+            faces.axial(k, k - 1)
+        } else {
+            T::zero()
+        };
+        out[5] = if j + 1 < grid.n_z() {
+            faces.axial(k, k + 1)
+        } else {
+            T::zero()
+        };
+    });
 }
 
 /// The face coefficients of a problem, one face at a time: every face is
 /// shared by two nodes, and both take its conductance from one call.
-struct FaceLaw<'p, 'a, T> {
+///
+/// `ROUGH` tells whether the problem has average-flow data: without (smooth
+/// surfaces, `ROUGH = false`) the flow factors are known to be 1 at compile
+/// time, so the sweeps over the faces carry no test of them per face
+/// ([`with_face_law`] picks the variant once per sweep).
+struct FaceLaw<'p, 'a, T, const ROUGH: bool> {
     problem: &'p FilmProblem<'a, T>,
     d_theta: T,
     d_zeta: T,
     six_omega: T,
 }
 
-impl<'p, 'a, T: Real> FaceLaw<'p, 'a, T> {
+impl<'p, 'a, T: Real, const ROUGH: bool> FaceLaw<'p, 'a, T, ROUGH> {
     fn new(problem: &'p FilmProblem<'a, T>) -> Self {
         Self {
             problem,
             d_theta: problem.grid.d_theta(),
             d_zeta: problem.grid.d_zeta(),
             six_omega: cst::<T>(6.0) * problem.speed,
+        }
+    }
+
+    /// The average-flow data: `None` on smooth surfaces.
+    #[inline(always)]
+    fn flow(&self) -> Option<&'p AverageFlow<T>> {
+        if ROUGH {
+            self.problem.average_flow.as_ref()
+        } else {
+            None
         }
     }
 
@@ -653,9 +686,8 @@ impl<'p, 'a, T: Real> FaceLaw<'p, 'a, T> {
         let problem = self.problem;
         let hf = (problem.gap[a] + problem.gap[b]) * cst::<T>(0.5);
         let circ_len = self.d_zeta * problem.grid.row_weight(j);
-        let phi = problem
-            .average_flow
-            .as_ref()
+        let phi = self
+            .flow()
             .map_or(T::one(), |f| f.factors.phi_x(hf / f.sigma));
         (phi * hf * hf * hf * circ_len / self.d_theta, hf)
     }
@@ -674,7 +706,7 @@ impl<'p, 'a, T: Real> FaceLaw<'p, 'a, T> {
             CouetteScheme::Upwind if outflow > T::zero() => gap[k],
             CouetteScheme::Upwind => gap[nb],
         };
-        let carried = match problem.average_flow.as_ref() {
+        let carried = match self.flow() {
             None => h_couette,
             Some(f) => f.content_gap(h_couette) + f.sigma * f.factors.phi_s(hf / f.sigma),
         };
@@ -686,9 +718,8 @@ impl<'p, 'a, T: Real> FaceLaw<'p, 'a, T> {
     fn axial(&self, a: usize, b: usize) -> T {
         let problem = self.problem;
         let hf = (problem.gap[a] + problem.gap[b]) * cst::<T>(0.5);
-        let phi = problem
-            .average_flow
-            .as_ref()
+        let phi = self
+            .flow()
             .map_or(T::one(), |f| f.factors.phi_z(hf / f.sigma));
         phi * hf * hf * hf * self.d_theta / self.d_zeta
     }
@@ -703,14 +734,10 @@ impl<'p, 'a, T: Real> FaceLaw<'p, 'a, T> {
         ratio: T,
         factor: impl Fn(&FlowFactors<T>, T) -> (T, T),
     ) -> T {
-        let (phi, dphi) = self
-            .problem
-            .average_flow
-            .as_ref()
-            .map_or((T::one(), T::zero()), |f| {
-                let (phi, dphi) = factor(&f.factors, hf / f.sigma);
-                (phi, dphi / f.sigma)
-            });
+        let (phi, dphi) = self.flow().map_or((T::one(), T::zero()), |f| {
+            let (phi, dphi) = factor(&f.factors, hf / f.sigma);
+            (phi, dphi / f.sigma)
+        });
         (cst::<T>(3.0) * phi + dphi * hf) * hf * hf * ratio
     }
 
@@ -741,7 +768,7 @@ impl<'p, 'a, T: Real> FaceLaw<'p, 'a, T> {
         } else {
             T::one() - r[m]
         };
-        let average_flow = problem.average_flow.as_ref();
+        let average_flow = self.flow();
         let content = |h| content_gap_slope(average_flow, h);
         let shear = average_flow.map_or(T::zero(), |f| f.factors.dphi_s(hf / f.sigma) * half);
         let (on_k, on_m) = match problem.settings.couette {
@@ -823,64 +850,66 @@ pub fn for_each_gap_entry<T: Real, V: FnMut(GapEntry<T>)>(
 ) {
     let grid = problem.grid;
     let (nt, nz) = (grid.n_theta(), grid.n_z());
-    let faces = FaceLaw::new(problem);
-    let (gap, half) = (problem.gap, cst::<T>(0.5));
-    let axial_ratio = faces.d_theta / faces.d_zeta;
-    let storage = match problem.time {
-        TimeTerm::Steady => T::zero(),
-        TimeTerm::Transient { dt, lead, .. } => cst::<T>(12.0) * lead / dt,
-    };
-    // The storage entries of column `i`, which start its rows.
-    let nodes = |i: usize, visit: &mut V| {
-        for j in 0..nz {
-            let k = grid.index(i, j);
-            // Steady: no storage term, and its entries are 0 without forming them.
-            let value = if storage == T::zero() {
-                T::zero()
-            } else {
-                let content = content_gap_slope(problem.average_flow.as_ref(), gap[k]);
-                storage * grid.area(j) * (T::one() - r[k]) * content * slope[k]
-            };
-            visit(GapEntry::Node {
-                k,
-                column: i,
-                value,
-            });
-        }
-    };
-    nodes(0, &mut visit);
-    for i in 0..nt {
-        if i + 1 < nt {
-            nodes(i + 1, &mut visit);
-        }
-        let (start, next) = (grid.index(i, 0), grid.index(grid.next(i), 0));
-        for j in 0..nz {
-            let (k, m) = (start + j, next + j);
-            let hf = (gap[k] + gap[m]) * half;
-            let (on_k, on_m) = faces.circumferential_slopes((k, m), j, hf, (p, r));
-            visit(GapEntry::Face {
-                k,
-                column: i,
-                m,
-                axial: false,
-                on_k: on_k * slope[k],
-                on_m: on_m * slope[m],
-            });
-            if j + 1 < nz {
-                let hf = (gap[k] + gap[k + 1]) * half;
-                let dc = faces.conductance_slope(hf, axial_ratio, |f, h| (f.phi_z(h), f.dphi_z(h)));
-                let both = dc * half * (p[k] - p[k + 1]);
+    with_face_law!(problem, |faces| {
+        let (gap, half) = (problem.gap, cst::<T>(0.5));
+        let axial_ratio = faces.d_theta / faces.d_zeta;
+        let storage = match problem.time {
+            TimeTerm::Steady => T::zero(),
+            TimeTerm::Transient { dt, lead, .. } => cst::<T>(12.0) * lead / dt,
+        };
+        // The storage entries of column `i`, which start its rows.
+        let nodes = |i: usize, visit: &mut V| {
+            for j in 0..nz {
+                let k = grid.index(i, j);
+                // Steady: no storage term, and its entries are 0 without forming them.
+                let value = if storage == T::zero() {
+                    T::zero()
+                } else {
+                    let content = content_gap_slope(faces.flow(), gap[k]);
+                    storage * grid.area(j) * (T::one() - r[k]) * content * slope[k]
+                };
+                visit(GapEntry::Node {
+                    k,
+                    column: i,
+                    value,
+                });
+            }
+        };
+        nodes(0, &mut visit);
+        for i in 0..nt {
+            if i + 1 < nt {
+                nodes(i + 1, &mut visit);
+            }
+            let (start, next) = (grid.index(i, 0), grid.index(grid.next(i), 0));
+            for j in 0..nz {
+                let (k, m) = (start + j, next + j);
+                let hf = (gap[k] + gap[m]) * half;
+                let (on_k, on_m) = faces.circumferential_slopes((k, m), j, hf, (p, r));
                 visit(GapEntry::Face {
                     k,
                     column: i,
-                    m: k + 1,
-                    axial: true,
-                    on_k: both * slope[k],
-                    on_m: both * slope[k + 1],
+                    m,
+                    axial: false,
+                    on_k: on_k * slope[k],
+                    on_m: on_m * slope[m],
                 });
+                if j + 1 < nz {
+                    let hf = (gap[k] + gap[k + 1]) * half;
+                    let dc =
+                        faces.conductance_slope(hf, axial_ratio, |f, h| (f.phi_z(h), f.dphi_z(h)));
+                    let both = dc * half * (p[k] - p[k + 1]);
+                    visit(GapEntry::Face {
+                        k,
+                        column: i,
+                        m: k + 1,
+                        axial: true,
+                        on_k: both * slope[k],
+                        on_m: both * slope[k + 1],
+                    });
+                }
             }
         }
-    }
+    })
 }
 
 /// The derivative of the residual along `N` changes of the gap, each a
@@ -1075,28 +1104,29 @@ pub fn fill_face_cache<T: Real>(
     let grid = problem.grid;
     let (nt, nz) = (grid.n_theta(), grid.n_z());
     check_len("face cache", out, FACE_CACHE_PER_NODE * grid.len())?;
-    let faces = FaceLaw::new(problem);
-    let slot = |k: usize, s: usize| k * FACE_CACHE_PER_NODE + s;
-    for i in 0..nt {
-        let next = grid.index(grid.next(i), 0);
-        for j in 0..nz {
-            let (k, nb) = (grid.index(i, j), next + j);
-            let (c, hf) = faces.circumferential(k, nb, j);
-            out[slot(k, 0)] = c;
-            out[slot(k, 1)] = faces.couette(k, nb, j, hf, T::one());
-            out[slot(nb, 2)] = c;
-            out[slot(nb, 3)] = faces.couette(nb, k, j, hf, -T::one());
-            if j + 1 < nz {
-                let c = faces.axial(k, k + 1);
-                out[slot(k, 5)] = c;
-                out[slot(k + 1, 4)] = c;
-            } else {
-                out[slot(k, 5)] = T::zero();
+    with_face_law!(problem, |faces| {
+        let slot = |k: usize, s: usize| k * FACE_CACHE_PER_NODE + s;
+        for i in 0..nt {
+            let next = grid.index(grid.next(i), 0);
+            for j in 0..nz {
+                let (k, nb) = (grid.index(i, j), next + j);
+                let (c, hf) = faces.circumferential(k, nb, j);
+                out[slot(k, 0)] = c;
+                out[slot(k, 1)] = faces.couette(k, nb, j, hf, T::one());
+                out[slot(nb, 2)] = c;
+                out[slot(nb, 3)] = faces.couette(nb, k, j, hf, -T::one());
+                if j + 1 < nz {
+                    let c = faces.axial(k, k + 1);
+                    out[slot(k, 5)] = c;
+                    out[slot(k + 1, 4)] = c;
+                } else {
+                    out[slot(k, 5)] = T::zero();
+                }
             }
+            out[slot(grid.index(i, 0), 4)] = T::zero();
         }
-        out[slot(grid.index(i, 0), 4)] = T::zero();
-    }
-    Ok(())
+        Ok(())
+    })
 }
 
 /// Fischer–Burmeister function `φ_FB(a, b) = a + b − √(a² + b²)`: zero exactly
@@ -1241,57 +1271,58 @@ pub fn for_each_residual<T: Real>(
         }
         return;
     }
-    let faces = FaceLaw::new(problem);
-    for j0 in (0..nz).step_by(RESIDUAL_ROWS) {
-        let rows = RESIDUAL_ROWS.min(nz - j0);
-        // The `i − 1` face of each node of the current column (conductance
-        // and Couette coefficient from the node), and the `i + 1` face of
-        // the last column (the first column's `i − 1` face, from the other side).
-        let mut prev = [(T::zero(), T::zero()); RESIDUAL_ROWS];
-        let mut wrap = [(T::zero(), T::zero()); RESIDUAL_ROWS];
-        for (jj, (pv, wr)) in prev.iter_mut().zip(&mut wrap).take(rows).enumerate() {
-            let j = j0 + jj;
-            let (first, last) = (grid.index(0, j), grid.index(nt - 1, j));
-            let (c, hf) = faces.circumferential(last, first, j);
-            *pv = (c, faces.couette(first, last, j, hf, -T::one()));
-            *wr = (c, faces.couette(last, first, j, hf, T::one()));
-        }
-        for i in 0..nt {
-            let next = grid.index(grid.next(i), 0);
-            let start = grid.index(i, j0);
-            let mut below = if j0 > 0 {
-                faces.axial(start, start - 1)
-            } else {
-                T::zero()
-            };
-            for jj in 0..rows {
-                let (j, k) = (j0 + jj, start + jj);
-                let (ahead, from_nb) = if i + 1 == nt {
-                    (wrap[jj], T::zero())
-                } else {
-                    let (c, hf) = faces.circumferential(k, next + j, j);
-                    (
-                        (c, faces.couette(k, next + j, j, hf, T::one())),
-                        faces.couette(next + j, k, j, hf, -T::one()),
-                    )
-                };
-                let above = if j + 1 < nz {
-                    faces.axial(k, k + 1)
+    with_face_law!(problem, |faces| {
+        for j0 in (0..nz).step_by(RESIDUAL_ROWS) {
+            let rows = RESIDUAL_ROWS.min(nz - j0);
+            // The `i − 1` face of each node of the current column (conductance
+            // and Couette coefficient from the node), and the `i + 1` face of
+            // the last column (the first column's `i − 1` face, from the other side).
+            let mut prev = [(T::zero(), T::zero()); RESIDUAL_ROWS];
+            let mut wrap = [(T::zero(), T::zero()); RESIDUAL_ROWS];
+            for (jj, (pv, wr)) in prev.iter_mut().zip(&mut wrap).take(rows).enumerate() {
+                let j = j0 + jj;
+                let (first, last) = (grid.index(0, j), grid.index(nt - 1, j));
+                let (c, hf) = faces.circumferential(last, first, j);
+                *pv = (c, faces.couette(first, last, j, hf, -T::one()));
+                *wr = (c, faces.couette(last, first, j, hf, T::one()));
+            }
+            for i in 0..nt {
+                let next = grid.index(grid.next(i), 0);
+                let start = grid.index(i, j0);
+                let mut below = if j0 > 0 {
+                    faces.axial(start, start - 1)
                 } else {
                     T::zero()
                 };
-                if problem.is_free(k) {
-                    let c = [ahead.0, ahead.1, prev[jj].0, prev[jj].1, below, above];
-                    f(
-                        k,
-                        residual_from_faces(problem, p, r, (i, j), &c, storage.at(k, j)),
-                    );
+                for jj in 0..rows {
+                    let (j, k) = (j0 + jj, start + jj);
+                    let (ahead, from_nb) = if i + 1 == nt {
+                        (wrap[jj], T::zero())
+                    } else {
+                        let (c, hf) = faces.circumferential(k, next + j, j);
+                        (
+                            (c, faces.couette(k, next + j, j, hf, T::one())),
+                            faces.couette(next + j, k, j, hf, -T::one()),
+                        )
+                    };
+                    let above = if j + 1 < nz {
+                        faces.axial(k, k + 1)
+                    } else {
+                        T::zero()
+                    };
+                    if problem.is_free(k) {
+                        let c = [ahead.0, ahead.1, prev[jj].0, prev[jj].1, below, above];
+                        f(
+                            k,
+                            residual_from_faces(problem, p, r, (i, j), &c, storage.at(k, j)),
+                        );
+                    }
+                    prev[jj] = (ahead.0, from_nb);
+                    below = above;
                 }
-                prev[jj] = (ahead.0, from_nb);
-                below = above;
             }
         }
-    }
+    })
 }
 
 /// Writes the Dirichlet values (`P` fixed, `r = 0`) into the fields.
