@@ -172,8 +172,21 @@
 //! ([`bigend_kernel::coupled::solve_outer`]) from the start position.
 //!
 //! **Globalisation.** Backtracking line search ("backstepping") on the merit
-//! `ψ = ½ Σ_k [(R_k/(12 A_k))² + Φ_k²]` with the Armijo condition
-//! `ψ(x + λ δ) ≤ (1 − 2·10⁻⁴ λ) ψ(x)`, halving `λ` down to `2⁻³⁰`.
+//! `ψ = ½ Σ_k [(R_k/(12 A_k))² + Φ_k²]` with the non-monotone Armijo
+//! condition of Grippo, Lampariello & Lucidi (1986),
+//! `ψ(x + λ δ) ≤ (1 − 2·10⁻⁴ λ) max(ψ(x_k), …, ψ(x_{k−M+1}))` over the
+//! last `M = NONMONOTONE_WINDOW` iterates of the pass (the current one
+//! included: `M = 1` is the monotone test), halving `λ` down to `2⁻³⁰`.
+//! With the journal in contact (linear complementarity contact, a film gap
+//! held at its floor), the merit has a kink wherever a node enters or
+//! leaves the contact, and a monotone test cut every step that crossed
+//! kinks to a few per cent for a dozen iterations and more: on the rigid
+//! `hp-steel-12500` cycle 3259 Newton iterations with `M = 1`, 3012 with
+//! `M = 4` (3009 with `M = 6`); its steps with ten iterations or more went
+//! from 19 to 5, all but two of them (the cold first step, gas-exchange
+//! TDC, where the cap on the journal's step binds) under a dozen. The
+//! rigid titanium cycle takes 2766 instead of 2823, with its ring
+//! compliance `hp-steel-12500` 3718 instead of 3843.
 //!
 //! **Convergence** when `max_k |R_k|/(12 A_k)` and `max_k |Φ_k|` are both
 //! below the tolerance of [`bigend_kernel::film::SolverSettings`] (and
@@ -271,6 +284,47 @@ const STALL_HALVINGS: u32 = 12;
 
 /// Line-search halvings after which a step is taken regardless.
 const MAX_STEP_HALVINGS: u32 = 30;
+
+/// Iterates whose largest merit the line search's sufficient decrease is
+/// measured from, the current one included (module docs, "Globalisation").
+const NONMONOTONE_WINDOW: usize = 4;
+
+/// The merits `ψ` of the iterates before the current one in a pass of the
+/// Newton iteration, newest first, as far back as [`NONMONOTONE_WINDOW`]
+/// needs; none on a cold start, whose line search stays monotone (module
+/// docs, "Globalisation").
+struct MeritHistory<T> {
+    earlier: [T; NONMONOTONE_WINDOW - 1],
+    len: usize,
+    /// How many earlier merits count: `NONMONOTONE_WINDOW − 1` on a warm
+    /// start, 0 on a cold one.
+    window: usize,
+}
+
+impl<T: Real> MeritHistory<T> {
+    /// No earlier iterate (the start of a pass); `warm` as
+    /// [`BorderedFilm::warm`].
+    fn new(warm: bool) -> Self {
+        Self {
+            earlier: [T::zero(); NONMONOTONE_WINDOW - 1],
+            len: 0,
+            window: if warm { NONMONOTONE_WINDOW - 1 } else { 0 },
+        }
+    }
+
+    /// Records the merit of the iterate a step is leaving.
+    fn push(&mut self, psi: T) {
+        self.earlier.copy_within(..NONMONOTONE_WINDOW - 2, 1);
+        self.earlier[0] = psi;
+        self.len = (self.len + 1).min(self.window);
+    }
+
+    /// The merit a trial is measured from: the largest of the current
+    /// iterate's `now` and the recorded ones.
+    fn reference(&self, now: T) -> T {
+        self.earlier[..self.len].iter().fold(now, |a, b| a.max(*b))
+    }
+}
 
 /// Line-search halvings after which a min step is dropped and the solve
 /// goes on with Fischer–Burmeister from the same iterate (module docs).
@@ -1093,6 +1147,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
         // has settled. A warm start (the last converged step): coupled at once.
         coupled = bordered && border.warm();
         weight = if coupled { load_weight } else { [T::zero(); 2] };
+        let mut history = MeritHistory::new(border.warm());
         now = merit(border, p, r, weight, pair, buf.residual, bb.residual);
         // The min steps give up by leaving `'iterate` unconverged. An error
         // of a min step's linear algebra (a singular Jacobian or Schur
@@ -1133,6 +1188,8 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                 coupled = true;
                 weight = load_weight;
                 now = merit(border, p, r, weight, pair, buf.residual, bb.residual);
+                // Merits weighted otherwise no longer compare.
+                history = MeritHistory::new(border.warm());
                 if converged(&now, coupled, border, bb.residual) {
                     break;
                 }
@@ -1363,10 +1420,12 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                         buf.residual,
                         bb.residual,
                     );
-                    let armijo = trial.psi <= (T::one() - cst::<T>(2e-4) * lambda) * now.psi;
+                    let armijo = trial.psi
+                        <= (T::one() - cst::<T>(2e-4) * lambda) * history.reference(now.psi);
                     if (armijo && trial.psi.is_finite()) || halvings >= MAX_STEP_HALVINGS {
                         p.copy_from_slice(buf.trial_p);
                         r.copy_from_slice(buf.trial_r);
+                        history.push(now.psi);
                         now = trial;
                         break;
                     }
