@@ -183,7 +183,7 @@
 //! kinks to a few per cent for a dozen iterations and more: on the rigid
 //! `hp-steel-12500` cycle 3259 Newton iterations with `M = 1`, 3012 with
 //! `M = 4` (3009 with `M = 6`); its steps with ten iterations or more went
-//! from 19 to 5, all but two of them (the cold first step, gas-exchange
+//! from 22 to 5, all but two of them (the cold first step, gas-exchange
 //! TDC, where the cap on the journal's step binds) under a dozen. The
 //! rigid titanium cycle takes 2766 instead of 2823, with its ring
 //! compliance `hp-steel-12500` 3718 instead of 3843.
