@@ -1147,6 +1147,8 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
         // has settled. A warm start (the last converged step): coupled at once.
         coupled = bordered && border.warm();
         weight = if coupled { load_weight } else { [T::zero(); 2] };
+        // (A cold start, the only one that couples later, keeps no history:
+        // merits weighted otherwise before the coupling are never compared.)
         let mut history = MeritHistory::new(border.warm());
         now = merit(border, p, r, weight, pair, buf.residual, bb.residual);
         // The min steps give up by leaving `'iterate` unconverged. An error
@@ -1188,8 +1190,6 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                 coupled = true;
                 weight = load_weight;
                 now = merit(border, p, r, weight, pair, buf.residual, bb.residual);
-                // Merits weighted otherwise no longer compare.
-                history = MeritHistory::new(border.warm());
                 if converged(&now, coupled, border, bb.residual) {
                     break;
                 }
@@ -1442,9 +1442,9 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
         if converged(&now, coupled, border, bb.residual) {
             break;
         }
-        // Min steps gave up: the same solve from its start with Fischer–Burmeister.
-        // From the better of the start and the last accepted min iterate in
-        // Fischer–Burmeister's merit (module docs).
+        // Min steps gave up: the same solve with Fischer–Burmeister, from the
+        // better of the start and the last accepted min iterate in its merit
+        // (module docs).
         pair = PairFunction::FischerBurmeister;
         let fb_weight = if bordered {
             load_weight

@@ -33,10 +33,11 @@
 //! The tridiagonal block of every column is factored once per hierarchy
 //! (Thomas, from `j = 0`): `d_j = c_j − s_j u_{j−1}`, `u_j = n_j / d_j`,
 //! `l_j = s_j / d_j`; a sweep then takes `y_j = t_j / d_j − l_j y_{j−1}` up
-//! and `x_j = y_j − u_j x_{j+1}` down (two rows per step: "Short chains" below), about as
-//! many operations per node as a point sweep. Along θ this is Gauss–Seidel in the flow direction, which
-//! solves the transport rows of the cavitated zone (first-order upwind in θ,
-//! no axial coupling among themselves) nearly exactly; along z it is exact,
+//! and `x_j = y_j − u_j x_{j+1}` down (two rows per step: "Short chains"
+//! below), about as many operations per node as a point sweep. Along θ
+//! this is Gauss–Seidel in the flow direction, which solves the transport
+//! rows of the cavitated zone (first-order upwind in θ, no axial coupling
+//! among themselves) nearly exactly; along z it is exact,
 //! which pays where the axial couplings dominate (a narrow shell, thin films
 //! in contact): on the `hp-steel-12500` cycle (96 × 24, L/D = 0.44)
 //! GMRES took 13 556 iterations instead of 17 434 with point Gauss–Seidel
@@ -152,6 +153,7 @@
 use bigend_kernel::Real;
 use bigend_kernel::error::KernelError;
 use bigend_kernel::grid::Grid;
+use bigend_kernel::krylov::sum_partials;
 use bigend_kernel::memory::{MemReq, Memory};
 use heapless::Vec;
 
@@ -867,12 +869,12 @@ fn cycle<T: Real, const L: usize>(
     Ok(())
 }
 
-/// `a · b` in each of `L` interleaved lanes, each lane summed as
-/// [`bigend_kernel::krylov::dot_lanes`] sums one vector: eight partial sums
-/// over the nodes `k ≡ p (mod 8)`, added as `((s₀ + s₄) + (s₂ + s₆)) +
-/// ((s₁ + s₅) + (s₃ + s₇))`, then the last `n mod 8` nodes in order. The
-/// in-order sum is one chain of dependent additions, which the GCR steps
-/// of a K-cycle waited for (module docs, "Short chains").
+/// `a · b` in each of `L` interleaved lanes, each lane with the partial
+/// sums of [`bigend_kernel::krylov::dot_lanes`]: eight over the nodes
+/// `k ≡ p (mod 8)`, added by [`sum_partials`], then the last `n mod 8`
+/// nodes added to that sum in order. The in-order sum is one chain of
+/// dependent additions, which the GCR steps of a K-cycle waited for
+/// (module docs, "Short chains").
 fn dots<T: Real, const L: usize>(a: &[T], b: &[T]) -> [T; L] {
     let (a, b) = (a.as_chunks::<L>().0, b.as_chunks::<L>().0);
     let (a8, a_rest) = a.as_chunks::<8>();
@@ -885,10 +887,7 @@ fn dots<T: Real, const L: usize>(a: &[T], b: &[T]) -> [T; L] {
             }
         }
     }
-    let mut sum: [T; L] = core::array::from_fn(|l| {
-        let s = |p: usize| part[p][l];
-        ((s(0) + s(4)) + (s(2) + s(6))) + ((s(1) + s(5)) + (s(3) + s(7)))
-    });
+    let mut sum: [T; L] = core::array::from_fn(|l| sum_partials(part.map(|p| p[l])));
     for (a, b) in a_rest.iter().zip(b_rest) {
         for l in 0..L {
             sum[l] += a[l] * b[l];

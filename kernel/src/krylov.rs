@@ -240,6 +240,14 @@ fn lane_sums<T: Real, const R: usize, const C: usize>(
     s
 }
 
+/// The sum of the eight partial sums of [`dot_lanes`], in its order
+/// `((s₀ + s₄) + (s₂ + s₆)) + ((s₁ + s₅) + (s₃ + s₇))`: for products
+/// elsewhere that keep their partial sums the same way.
+#[inline]
+pub fn sum_partials<T: Real>(s: [T; LANES]) -> T {
+    ((s[0] + s[4]) + (s[2] + s[6])) + ((s[1] + s[5]) + (s[3] + s[7]))
+}
+
 /// [`dot_lanes`] from the partial sums `s` of `a · b`: their sum, then the
 /// terms after the whole chunks.
 fn finish<T: Real>(s: [T; LANES], a: &[T], b: &[T]) -> T {
@@ -248,7 +256,7 @@ fn finish<T: Real>(s: [T; LANES], a: &[T], b: &[T]) -> T {
         .iter()
         .zip(&b[head..])
         .fold(T::zero(), |r, (x, y)| r + *x * *y);
-    (((s[0] + s[4]) + (s[2] + s[6])) + ((s[1] + s[5]) + (s[3] + s[7]))) + rest
+    sum_partials(s) + rest
 }
 
 /// Vectors stored `stride` apart: the first `len` entries of vector
