@@ -146,9 +146,30 @@
 //! four (165 k each, of which the coarsest direct solve, lane by lane, is
 //! 14 %).
 //!
-//! Memory: `(8 + 8 LANES) N · 4/3` scalars (eight coefficient and factor
-//! arrays, eight vectors of [`LANES`] lanes) and `(N + n_θ) · 4/3` flags
-//! for the levels, plus the block-cyclic factors of the coarsest level.
+//! **Mixed precision.** The hierarchy is stored and cycled in
+//! [`Real::Narrow`] (`f32`) whatever the solver's scalar `T`: the fine
+//! level takes the Jacobian's coefficients rounded to nearest, a solve
+//! rounds its right-hand side into the fine level and widens the
+//! correction back. GMRES, its basis, its residuals and the operator it
+//! applies stay in `T`, and GMRES is flexible, so the cycle is only the
+//! preconditioner of each step: it cuts the residual it is given by a
+//! factor (about 10 here), which single precision does as well as double,
+//! and the rounding of the cycle (about 10⁻⁷ of that residual) puts no
+//! floor under what GMRES reaches (unit test: 10⁻¹³ with an `f32`
+//! hierarchy on an `f64` system). Half the bytes are half the memory
+//! traffic of the smoother and the coarse levels, which on the grids whose
+//! hierarchy no longer fits in the caches is what a cycle waits for
+//! (768 × 192: 1.5 · 10⁵ nodes, 25 MB of level data in `f64`). On every
+//! solve and cycle of the fixtures the Newton and GMRES iterations are the
+//! same as with an `f64` hierarchy, and the results agree to 10⁻¹²
+//! relative (`docs/performance.md`, "Mixed-precision multigrid"). A column
+//! counts as changed for the refresh where its rounded coefficients do.
+//!
+//! Memory: `(8 + 8 LANES) N · 4/3` narrow scalars (eight coefficient and
+//! factor arrays, eight vectors of [`LANES`] lanes), half as many `f64`
+//! scalars of the caller's memory, and `(N + n_θ) · 4/3` flags for the
+//! levels, plus the block-cyclic factors of the coarsest level (in narrow
+//! scalars too).
 
 use bigend_kernel::Real;
 use bigend_kernel::error::KernelError;
@@ -260,40 +281,20 @@ impl<'w, T: Real> Level<'w, T> {
         stencil_of(self.n_theta, self.n_z, &self.a)
     }
 
-    /// This level with its correction in `x` instead of its own.
-    fn with_x<'a>(&'a mut self, x: &'a mut [T]) -> Level<'a, T> {
-        let [z0, z1] = &mut self.z;
-        let [v0, v1] = &mut self.v;
-        Level {
-            n_theta: self.n_theta,
-            n_z: self.n_z,
-            a: self.a.each_mut().map(|a| &mut **a),
-            x,
-            b: self.b,
-            r: self.r,
-            ksol: self.ksol,
-            z: [z0, z1],
-            v: [v0, v1],
-            inv_pivot: self.inv_pivot,
-            lower: self.lower,
-            upper: self.upper,
-            coupled: self.coupled,
-            changed: self.changed,
-        }
-    }
-
-    /// Takes column `i` of the fine matrix `a` (with its coupled rows:
-    /// the elliptic rows with an off-diagonal coefficient) and returns
-    /// whether any of it differs from what the level held.
-    fn take_column(&mut self, a: &Stencil<'_, T>, i: usize) -> bool {
+    /// Takes column `i` of the fine matrix `a`, rounded to the level's
+    /// scalar (module docs, "Mixed precision"), with its coupled rows (the
+    /// elliptic rows with an off-diagonal coefficient), and returns whether
+    /// any of it differs from what the level held.
+    fn take_column<U: Real<Narrow = T>>(&mut self, a: &Stencil<'_, U>, i: usize) -> bool {
         let range = i * self.n_z..(i + 1) * self.n_z;
         let source = [a.centre, a.z_next, a.z_prev, a.theta_next, a.theta_prev];
         let mut changed = false;
         for (dst, src) in self.a.iter_mut().zip(source) {
             let (dst, src) = (&mut dst[range.clone()], &src[range.clone()]);
-            if dst != src {
-                dst.copy_from_slice(src);
-                changed = true;
+            for (d, s) in dst.iter_mut().zip(src) {
+                let s = s.narrow();
+                changed |= *d != s;
+                *d = s;
             }
         }
         for k in range {
@@ -687,11 +688,27 @@ fn galerkin<T: Real>(fine: &Level<'_, T>, coarse: &mut Level<'_, T>) -> bool {
     any
 }
 
-/// Factor storage of [`Multigrid`]: the levels and the coarsest factors.
+/// The hierarchy's memory in [`Real::Narrow`] scalars: eight coefficient
+/// arrays and eight vectors of [`LANES`] lanes per level, its flags, and the
+/// coarsest level's block-cyclic factors.
+fn hierarchy_memory(n_theta: usize, n_z: usize) -> MemReq {
+    let sizes = level_sizes(n_theta, n_z);
+    let mut req = MemReq::default();
+    for &(nt, nz) in &sizes {
+        req = req
+            .and(MemReq::reals((8 + 8 * LANES) * nt * nz))
+            .and(MemReq::flags(nt * nz + nt));
+    }
+    let &(nt, nz) = sizes.last().unwrap_or(&(n_theta, n_z));
+    req.and(BlockCyclic::memory_for(nt, nz))
+}
+
+/// Factor storage of [`Multigrid`]: the levels and the coarsest factors,
+/// in [`Real::Narrow`] (module docs, "Mixed precision").
 #[derive(Debug)]
-pub struct MultigridFactors<'w, T> {
-    levels: Vec<Level<'w, T>, MAX_LEVELS>,
-    coarsest: BlockCyclicFactors<'w, T>,
+pub struct MultigridFactors<'w, T: Real> {
+    levels: Vec<Level<'w, T::Narrow>, MAX_LEVELS>,
+    coarsest: BlockCyclicFactors<'w, T::Narrow>,
     /// Whether the levels and the coarsest factors hold a completed
     /// factorisation (of the matrix the fine level holds).
     valid: bool,
@@ -707,16 +724,11 @@ impl<T: Real> LinearSolver<T> for Multigrid {
         T: 'w;
 
     fn memory(&self, grid: &Grid<T>) -> MemReq {
-        let sizes = level_sizes(grid.n_theta(), grid.n_z());
-        let mut req = MemReq::default();
-        for &(nt, nz) in &sizes {
-            // Eight coefficient arrays, eight vectors of `LANES` lanes.
-            req = req
-                .and(MemReq::reals((8 + 8 * LANES) * nt * nz))
-                .and(MemReq::flags(nt * nz + nt));
+        let narrow = hierarchy_memory(grid.n_theta(), grid.n_z());
+        MemReq {
+            reals: narrow.reals.div_ceil(T::NARROW_PER_REAL),
+            ..narrow
         }
-        let &(nt, nz) = sizes.last().unwrap_or(&(grid.n_theta(), grid.n_z()));
-        req.and(BlockCyclic::memory_for(nt, nz))
     }
 
     fn factors<'w, 'm: 'w>(
@@ -725,10 +737,17 @@ impl<T: Real> LinearSolver<T> for Multigrid {
         memory: &mut Memory<'m, T>,
     ) -> Result<MultigridFactors<'w, T>, KernelError> {
         memory.check(LinearSolver::<T>::memory(self, grid))?;
+        let need = hierarchy_memory(grid.n_theta(), grid.n_z());
+        let reals = memory.take_reals(need.reals.div_ceil(T::NARROW_PER_REAL))?;
+        let mut narrow = Memory::new(
+            T::narrow_slice(reals),
+            memory.take_indices(need.indices)?,
+            memory.take_flags(need.flags)?,
+        );
         let sizes = level_sizes(grid.n_theta(), grid.n_z());
         let mut levels = Vec::new();
         for &(nt, nz) in &sizes {
-            let level = Level::carve(nt, nz, memory)?;
+            let level = Level::carve(nt, nz, &mut narrow)?;
             // `sizes` has the same capacity: this never fails.
             levels
                 .push(level)
@@ -738,7 +757,7 @@ impl<T: Real> LinearSolver<T> for Multigrid {
                 })?;
         }
         let &(nt, nz) = sizes.last().unwrap_or(&(grid.n_theta(), grid.n_z()));
-        let coarsest = BlockCyclic::factors_for(nt, nz, memory)?;
+        let coarsest = BlockCyclic::factors_for(nt, nz, &mut narrow)?;
         Ok(MultigridFactors {
             levels,
             coarsest,
@@ -774,17 +793,22 @@ impl<T: Real> Factorization<T> for MultigridFactors<'_, T> {
         Ok(())
     }
 
-    /// One cycle with the right-hand side copied into the fine level and
-    /// the correction formed in `rhs` itself (the cycle's first sweep
-    /// writes it without reading it).
+    /// One cycle with the right-hand side rounded into the fine level and
+    /// the correction widened back into `rhs`.
     fn solve(&mut self, rhs: &mut [T]) -> Result<(), KernelError> {
         let n = self.levels[0].n_theta * self.levels[0].n_z;
         crate::linear::check_rhs(rhs, n)?;
         let Some((fine, rest)) = self.levels.split_first_mut() else {
             return Ok(());
         };
-        fine.b[..n].copy_from_slice(&rhs[..n]);
-        cycle::<T, 1>(&mut fine.with_x(&mut rhs[..n]), rest, &mut self.coarsest)
+        for (b, v) in fine.b[..n].iter_mut().zip(&rhs[..n]) {
+            *b = v.narrow();
+        }
+        cycle::<T::Narrow, 1>(fine, rest, &mut self.coarsest)?;
+        for (v, x) in rhs[..n].iter_mut().zip(&fine.x[..n]) {
+            *v = T::widen(*x);
+        }
+        Ok(())
     }
 
     /// The columns in groups of up to [`LANES`], each group one cycle of
@@ -822,13 +846,13 @@ impl<T: Real> MultigridFactors<'_, T> {
         let nodes = fine.n_theta * fine.n_z;
         for (k, b) in fine.b[..nodes * L].chunks_exact_mut(L).enumerate() {
             for (l, b) in b.iter_mut().enumerate() {
-                *b = columns[l * n + k];
+                *b = columns[l * n + k].narrow();
             }
         }
-        cycle::<T, L>(fine, rest, &mut self.coarsest)?;
+        cycle::<T::Narrow, L>(fine, rest, &mut self.coarsest)?;
         for (k, x) in fine.x[..nodes * L].chunks_exact(L).enumerate() {
             for (l, x) in x.iter().enumerate() {
-                columns[l * n + k] = *x;
+                columns[l * n + k] = T::widen(*x);
             }
         }
         Ok(())
@@ -1068,6 +1092,48 @@ mod tests {
         }
     }
 
+    /// The `f32` hierarchy of an `f64` system (module docs, "Mixed
+    /// precision") puts no floor under flexible GMRES: it reaches 10⁻¹³,
+    /// a millionth of `f32`'s rounding (`6 · 10⁻⁸`), on the film-like
+    /// diffusion problem, with the true residual checked in `f64`; and the
+    /// hierarchy's share of the caller's `f64` memory is half its count of
+    /// `f32` scalars.
+    #[test]
+    fn an_f32_hierarchy_reaches_f64_precision() {
+        let (nt, nz) = (96, 24);
+        let a = poisson(nt, nz, 0.6, 2.0);
+        let st = stencil(nt, nz, &a);
+        let n = st.len();
+        let b: Vec<f64> = (0..n)
+            .map(|k| match k % nz {
+                0 => 0.0,
+                j if j == nz - 1 => 0.0,
+                _ => ((k * 7919) % 13) as f64 - 6.0,
+            })
+            .collect();
+        let mut x = vec![0.0; n];
+        let mut gr = vec![0.0; gmres_memory(n, 40).reals];
+        let mut gm = Memory::new(&mut gr, &mut [], &mut []);
+        let apply = |v: &[f64], y: &mut [f64]| {
+            st.apply(v, y);
+            Ok::<(), KernelError>(())
+        };
+        let report = with_factors(&st, |mg| {
+            gmres(&b, &mut x, 1e-13, 40, &mut gm, apply, |v| mg.solve(v)).unwrap()
+        });
+        assert!(report.converged, "{report:?}");
+        let res = relative_residual(&st, &x, &b);
+        assert!(res <= 1.01e-13, "{res:e}");
+        let grid = Grid::<f64>::new(nt, nz, 2.0, AxialBoundary::Ambient).unwrap();
+        let wide = LinearSolver::<f64>::memory(&Multigrid, &grid);
+        let narrow = LinearSolver::<f32>::memory(
+            &Multigrid,
+            &Grid::<f32>::new(nt, nz, 2.0, AxialBoundary::Ambient).unwrap(),
+        );
+        assert_eq!(wide.reals, narrow.reals.div_ceil(2));
+        assert_eq!((wide.indices, wide.flags), (narrow.indices, narrow.flags));
+    }
+
     /// A refresh after a change in a few columns gives the hierarchy of a
     /// fresh setup to the bit: the same cycle, bit for bit, on a matrix
     /// reached through an earlier one as on a fresh factorisation of it.
@@ -1141,7 +1207,9 @@ mod tests {
 
     /// Without circumferential coupling every column is one tridiagonal
     /// system, which the line smoother solves exactly: one cycle is the
-    /// inverse.
+    /// inverse, to the rounding of the `f32` hierarchy (module docs, "Mixed
+    /// precision": `f32`'s `6 · 10⁻⁸` times these lines' small condition;
+    /// an inexact line solve would leave a residual of order 1).
     #[test]
     fn columns_are_solved_exactly() {
         let (nt, nz) = (32, 9);
@@ -1154,6 +1222,6 @@ mod tests {
         st.apply(&x, &mut b);
         let mut u = b.clone();
         with_factors(&st, |mg| mg.solve(&mut u).unwrap());
-        assert!(relative_residual(&st, &u, &b) < 1e-13);
+        assert!(relative_residual(&st, &u, &b) < 1e-6);
     }
 }

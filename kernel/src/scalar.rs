@@ -4,11 +4,63 @@ use nalgebra::RealField;
 
 /// Scalar type of the kernel: `f64` (the default choice) or `f32`.
 ///
-/// Any `nalgebra::RealField + Copy` type qualifies; transcendentals go through
-/// `libm` (nalgebra's `libm` feature), so this works without `std`.
-pub trait Real: RealField + Copy {}
+/// Transcendentals go through `libm` (nalgebra's `libm` feature), so this
+/// works without `std`.
+///
+/// [`Real::Narrow`] is the scalar a preconditioner may store its data in:
+/// `f32` for both. A preconditioner only has to bring the residual of a
+/// flexible Krylov iteration down by a factor at each application, which
+/// single precision does as well as double, while the iteration itself
+/// (its basis, residuals and the operator) stays in `T`; half the bytes are
+/// half the memory traffic where a grid's hierarchy no longer fits in the
+/// caches (`bigend_formulations::multigrid`, "Mixed precision").
+pub trait Real: RealField + Copy {
+    /// The storage scalar of preconditioners (`f32`).
+    type Narrow: Real;
+    /// How many [`Real::Narrow`] values one `Self` value's memory holds.
+    const NARROW_PER_REAL: usize;
+    /// `self` rounded to [`Real::Narrow`] (to nearest).
+    fn narrow(self) -> Self::Narrow;
+    /// `x` as `Self` (exact).
+    fn widen(x: Self::Narrow) -> Self;
+    /// The memory of `values` as [`Real::NARROW_PER_REAL`] times as many
+    /// [`Real::Narrow`] values (their contents are meaningless until
+    /// written).
+    fn narrow_slice(values: &mut [Self]) -> &mut [Self::Narrow];
+}
 
-impl<T: RealField + Copy> Real for T {}
+impl Real for f64 {
+    type Narrow = f32;
+    const NARROW_PER_REAL: usize = 2;
+    #[inline]
+    fn narrow(self) -> f32 {
+        // Rounds to nearest (to ±∞ outside f32's range).
+        self as f32
+    }
+    #[inline]
+    fn widen(x: f32) -> f64 {
+        f64::from(x)
+    }
+    fn narrow_slice(values: &mut [f64]) -> &mut [f32] {
+        bytemuck::cast_slice_mut(values)
+    }
+}
+
+impl Real for f32 {
+    type Narrow = f32;
+    const NARROW_PER_REAL: usize = 1;
+    #[inline]
+    fn narrow(self) -> f32 {
+        self
+    }
+    #[inline]
+    fn widen(x: f32) -> f32 {
+        x
+    }
+    fn narrow_slice(values: &mut [f32]) -> &mut [f32] {
+        values
+    }
+}
 
 /// Converts an `f64` constant to the scalar type.
 #[inline]
