@@ -42,9 +42,9 @@ use crate::setup::{self, CavitationJob, Contact, MissingSurface};
 
 /// Default of `solver.memory_limit_gib`, the largest memory a run may
 /// allocate for its solver (film fields and scratch) and its large per-node
-/// data, GiB: well inside a 16 GiB machine, and room for about 6 million
+/// data, GiB: well inside a 16 GiB machine, and room for about 7 million
 /// nodes on the default linear solver (multigrid above 1024 nodes, about
-/// 1.4 kB per node).
+/// 1.15 kB per node).
 pub const DEFAULT_MEMORY_LIMIT_GIB: f64 = 8.0;
 
 /// Why a solve failed.
@@ -447,7 +447,7 @@ mod tests {
     use super::*;
 
     /// No grid below 10⁶ nodes is refused for memory with the default linear
-    /// solver (multigrid there, about 1.4 kB per node); the dense
+    /// solver (multigrid there, about 1.15 kB per node); the dense
     /// block-cyclic LU would need far more.
     #[test]
     fn a_million_nodes_fit_with_the_default_solver() {
@@ -473,7 +473,7 @@ mod tests {
         .unwrap();
         let need = mg.memory();
         let bytes = need.reals as f64 * 8.0 / nodes as f64;
-        assert!(bytes < 1500.0, "{bytes} bytes per node");
+        assert!(bytes < 1200.0, "{bytes} bytes per node");
         assert!(check_memory(&case, grid, nodes, need, 0).is_ok());
         let dense = setup::build_bearing(
             &case,
