@@ -176,6 +176,7 @@ use bigend_kernel::error::KernelError;
 use bigend_kernel::grid::Grid;
 use bigend_kernel::krylov::sum_partials;
 use bigend_kernel::memory::{MemReq, Memory};
+use bigend_kernel::scalar::{cst, to_f64};
 use heapless::Vec;
 
 use crate::linear::{
@@ -281,18 +282,18 @@ impl<'w, T: Real> Level<'w, T> {
         stencil_of(self.n_theta, self.n_z, &self.a)
     }
 
-    /// Takes column `i` of the fine matrix `a`, rounded to the level's
-    /// scalar (module docs, "Mixed precision"), with its coupled rows (the
+    /// Takes column `i` of the fine matrix `a`, times `scale` and rounded to
+    /// the level's scalar (module docs, "Mixed precision"), with its coupled rows (the
     /// elliptic rows with an off-diagonal coefficient), and returns whether
     /// any of it differs from what the level held.
-    fn take_column<U: Real<Narrow = T>>(&mut self, a: &Stencil<'_, U>, i: usize) -> bool {
+    fn take_column<U: Real<Narrow = T>>(&mut self, a: &Stencil<'_, U>, scale: U, i: usize) -> bool {
         let range = i * self.n_z..(i + 1) * self.n_z;
         let source = [a.centre, a.z_next, a.z_prev, a.theta_next, a.theta_prev];
         let mut changed = false;
         for (dst, src) in self.a.iter_mut().zip(source) {
             let (dst, src) = (&mut dst[range.clone()], &src[range.clone()]);
             for (d, s) in dst.iter_mut().zip(src) {
-                let s = s.narrow();
+                let s = (*s * scale).narrow();
                 changed |= *d != s;
                 *d = s;
             }
@@ -709,6 +710,9 @@ fn hierarchy_memory(n_theta: usize, n_z: usize) -> MemReq {
 pub struct MultigridFactors<'w, T: Real> {
     levels: Vec<Level<'w, T::Narrow>, MAX_LEVELS>,
     coarsest: BlockCyclicFactors<'w, T::Narrow>,
+    /// The power of two the hierarchy's matrix is the Jacobian times
+    /// (module docs, "Mixed precision").
+    scale: T,
     /// Whether the levels and the coarsest factors hold a completed
     /// factorisation (of the matrix the fine level holds).
     valid: bool,
@@ -761,6 +765,7 @@ impl<T: Real> LinearSolver<T> for Multigrid {
         Ok(MultigridFactors {
             levels,
             coarsest,
+            scale: T::one(),
             valid: false,
         })
     }
@@ -771,10 +776,16 @@ impl<T: Real> Factorization<T> for MultigridFactors<'_, T> {
     /// matrix (module docs, "Refresh"), all of it the first time.
     fn factor(&mut self, a: &Stencil<'_, T>) -> Result<(), KernelError> {
         let fine = &mut self.levels[0];
-        let valid = core::mem::replace(&mut self.valid, false);
+        let scale = power_of_two_scale(
+            [a.centre, a.z_next, a.z_prev, a.theta_next, a.theta_prev]
+                .into_iter()
+                .flatten(),
+        );
+        let valid = core::mem::replace(&mut self.valid, false) && scale == self.scale;
+        self.scale = scale;
         let mut any = false;
         for i in 0..fine.n_theta {
-            let changed = fine.take_column(a, i) || !valid;
+            let changed = fine.take_column(a, scale, i) || !valid;
             fine.changed[i] = u8::from(changed);
             if changed {
                 fine.line_factor(i);
@@ -793,20 +804,23 @@ impl<T: Real> Factorization<T> for MultigridFactors<'_, T> {
         Ok(())
     }
 
-    /// One cycle with the right-hand side rounded into the fine level and
-    /// the correction widened back into `rhs`.
+    /// One cycle with the right-hand side scaled and rounded into the fine
+    /// level and the correction widened and scaled back into `rhs` (module
+    /// docs, "Mixed precision").
     fn solve(&mut self, rhs: &mut [T]) -> Result<(), KernelError> {
         let n = self.levels[0].n_theta * self.levels[0].n_z;
         crate::linear::check_rhs(rhs, n)?;
         let Some((fine, rest)) = self.levels.split_first_mut() else {
             return Ok(());
         };
+        let scale = power_of_two_scale(rhs[..n].iter());
         for (b, v) in fine.b[..n].iter_mut().zip(&rhs[..n]) {
-            *b = v.narrow();
+            *b = (*v * scale).narrow();
         }
         cycle::<T::Narrow, 1>(fine, rest, &mut self.coarsest)?;
+        let back = self.scale / scale;
         for (v, x) in rhs[..n].iter_mut().zip(&fine.x[..n]) {
-            *v = T::widen(*x);
+            *v = T::widen(*x) * back;
         }
         Ok(())
     }
@@ -844,18 +858,41 @@ impl<T: Real> MultigridFactors<'_, T> {
             return Ok(());
         };
         let nodes = fine.n_theta * fine.n_z;
+        let scales: [T; L] =
+            core::array::from_fn(|l| power_of_two_scale(columns[l * n..l * n + nodes].iter()));
         for (k, b) in fine.b[..nodes * L].chunks_exact_mut(L).enumerate() {
             for (l, b) in b.iter_mut().enumerate() {
-                *b = columns[l * n + k].narrow();
+                *b = (columns[l * n + k] * scales[l]).narrow();
             }
         }
         cycle::<T::Narrow, L>(fine, rest, &mut self.coarsest)?;
+        let back = scales.map(|s| self.scale / s);
         for (k, x) in fine.x[..nodes * L].chunks_exact(L).enumerate() {
             for (l, x) in x.iter().enumerate() {
-                columns[l * n + k] = T::widen(*x);
+                columns[l * n + k] = T::widen(*x) * back[l];
             }
         }
         Ok(())
+    }
+}
+
+/// The power of two `2⁻ᵉ` that brings the largest magnitude of `values`
+/// to `[1, 2)` (about), so that their products with it round to
+/// [`Real::Narrow`] without overflow and with the least underflow (module
+/// docs, "Mixed precision"); 1 where that is not finite or all are zero.
+/// A power of two, so the scaling itself rounds nothing.
+fn power_of_two_scale<'v, T: Real>(values: impl Iterator<Item = &'v T>) -> T {
+    let largest = values.fold(T::zero(), |m, v| m.max(v.abs()));
+    if largest == T::zero() || !largest.is_finite() {
+        return T::one();
+    }
+    let exponent = to_f64(largest.log2().floor());
+    // |e| ≤ 1075 for any finite nonzero f64.
+    let scale = cst::<T>(2.0).powi(-(exponent as i32));
+    if scale.is_finite() && scale > T::zero() {
+        scale
+    } else {
+        T::one()
     }
 }
 

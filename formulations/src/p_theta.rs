@@ -855,16 +855,17 @@ fn line_sweep<T: Real, const ESTIMATE: bool>(
 }
 
 /// Scratch of the coarse-grid correction: the operators, corrections and
-/// right-hand sides of all coarse levels, and the line scratch.
-struct CoarseLevels<'a, T> {
+/// right-hand sides of all coarse levels, and the line scratch, in
+/// [`Real::Narrow`] (module docs, "Coarse-grid correction").
+struct CoarseLevels<'a, T: Real> {
     /// 9-point operators of the coarse levels, level after level.
-    operators: &'a mut [T],
+    operators: &'a mut [T::Narrow],
     /// Corrections of the coarse levels.
-    corrections: &'a mut [T],
+    corrections: &'a mut [T::Narrow],
     /// Right-hand sides of the coarse levels.
-    rhs: &'a mut [T],
+    rhs: &'a mut [T::Narrow],
     /// Line scratch, `2 Nz` scalars.
-    scratch: &'a mut [T],
+    scratch: &'a mut [T::Narrow],
     /// Per node of the current level: 1 in `S` at the last correction, 0
     /// free and not in `S`, [`HELD`] for a Dirichlet node.
     membership: &'a mut [u8],
@@ -896,10 +897,10 @@ impl<T: Real> CoarseLevels<'_, T> {
 /// inverse) of the pressurised nodes have changed state since the last build.
 const STALE_FRACTION: usize = 32;
 
-/// Scalars of the coarse-grid correction of a grid: for every coarse node its
-/// record, correction and right-hand side.
+/// Narrow scalars of the coarse-grid correction of a grid: for every coarse
+/// node its record, correction and right-hand side, and the line scratch.
 fn coarse_memory(nt: usize, nz: usize) -> usize {
-    (multigrid::RECORD + 2) * multigrid::coarse_column_total(nt) * nz
+    (multigrid::RECORD + 2) * multigrid::coarse_column_total(nt) * nz + 2 * nz
 }
 
 /// A level is given a coarser level for the nested start while it has an
@@ -956,13 +957,13 @@ fn correct<T: Real>(level: &Level<'_, T>, p: &mut [T], r: &[T], mg: &mut CoarseL
             |i, j| {
                 let (base, next, prev) = column(nt, nz, i);
                 let k = base + j;
-                let mut s = [T::zero(); STENCIL];
+                let mut s = [T::zero().narrow(); STENCIL];
                 if in_s[k] != 1 {
                     return s;
                 }
                 let rec = level.rec(k);
                 let cond = &rec[slot::CONDUCTANCE..slot::CONDUCTANCE + 4];
-                s[entry(0, 0)] = diagonal(rec);
+                s[entry(0, 0)] = diagonal(rec).narrow();
                 let links = [
                     (next + j, entry(1, 0), true),
                     (prev + j, entry(-1, 0), true),
@@ -971,7 +972,7 @@ fn correct<T: Real>(level: &Level<'_, T>, p: &mut [T], r: &[T], mg: &mut CoarseL
                 ];
                 for (c, (nb, e, present)) in cond.iter().zip(links) {
                     if present && in_s[nb] == 1 {
-                        s[e] = -*c;
+                        s[e] = -c.narrow();
                     }
                 }
                 s
@@ -987,11 +988,11 @@ fn correct<T: Real>(level: &Level<'_, T>, p: &mut [T], r: &[T], mg: &mut CoarseL
             for (j, v) in values.iter_mut().enumerate() {
                 let k = base + j;
                 *v = if in_s[k] != 1 {
-                    T::zero()
+                    T::zero().narrow()
                 } else {
                     let rec = level.rec(k);
                     let nb = neighbourhood(rec, p_ro, r, (k, j, nz), (next, prev));
-                    -full_residual(rec, p_ro[k], &nb)
+                    (-full_residual(rec, p_ro[k], &nb)).narrow()
                 };
             }
         },
@@ -1002,7 +1003,7 @@ fn correct<T: Real>(level: &Level<'_, T>, p: &mut [T], r: &[T], mg: &mut CoarseL
     multigrid::prolong(nt, nz, mg.corrections, |i, j, v| {
         let k = i * nz + j;
         if in_s[k] == 1 {
-            p[k] = (p[k] + v).max(T::zero());
+            p[k] = (p[k] + T::widen(v)).max(T::zero());
         }
     });
 }
@@ -1016,7 +1017,7 @@ const SWEEPS_PER_CYCLE: u32 = 3;
 
 /// Scratch of a multigrid solve: the coarse-grid correction and the line
 /// solves.
-struct MultigridScratch<'a, T> {
+struct MultigridScratch<'a, T: Real> {
     /// Coarse levels of the pressure correction.
     levels: CoarseLevels<'a, T>,
     /// Line-solve scalars, [`LINE_SCRATCH`]` · Nz`.
@@ -1179,8 +1180,8 @@ impl<T: Real> CavitationModel<T> for PTheta {
             Scheme::PointSor => records,
             Scheme::Multigrid => records
                 .and(MemReq::reals(
-                    coarse_memory(nt, nz)
-                        + (LINE_SCRATCH + 2) * nz
+                    coarse_memory(nt, nz).div_ceil(T::NARROW_PER_REAL)
+                        + LINE_SCRATCH * nz
                         + (PER_NODE + 2) * nested_column_total(nt) * nz,
                 ))
                 .and(MemReq::flags(grid.len() + nz)),
@@ -1233,12 +1234,18 @@ impl<T: Real> CavitationModel<T> for PTheta {
             Scheme::PointSor => None,
             Scheme::Multigrid => {
                 let coarse = multigrid::coarse_column_total(nt) * nz;
+                let narrow =
+                    memory.take_reals(coarse_memory(nt, nz).div_ceil(T::NARROW_PER_REAL))?;
+                let (operators, rest) =
+                    T::narrow_slice(narrow).split_at_mut(multigrid::RECORD * coarse);
+                let (corrections, rest) = rest.split_at_mut(coarse);
+                let (rhs, rest) = rest.split_at_mut(coarse);
                 let mut mg = MultigridScratch {
                     levels: CoarseLevels {
-                        operators: memory.take_reals(multigrid::RECORD * coarse)?,
-                        corrections: memory.take_reals(coarse)?,
-                        rhs: memory.take_reals(coarse)?,
-                        scratch: memory.take_reals(2 * nz)?,
+                        operators,
+                        corrections,
+                        rhs,
+                        scratch: &mut rest[..2 * nz],
                         membership: memory.take_flags(n)?,
                         built: false,
                         stale: 0,

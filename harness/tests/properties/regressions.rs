@@ -11,6 +11,7 @@ use bigend_kernel::elastic::Elastic;
 use bigend_kernel::film::{CouetteScheme, SolverSettings};
 use bigend_kernel::gap::{BoreProfile, Clearance};
 use bigend_kernel::grid::{AxialBoundary, Grid};
+use bigend_kernel::linalg::LinalgError;
 use bigend_kernel::models::NoContact;
 use bigend_kernel::stepper::{Integrator, StepInputs, StepState, StepTarget, Stepper};
 use bigend_kernel::workspace::Workspace;
@@ -162,12 +163,17 @@ fn a_step_under_a_load_near_the_float_limit_reports_finite_results() {
             assert_eq!(report.solution.non_finite(), None, "{report:?}");
         }
         // Not converging under such a load is a fair answer; NaN was not.
+        // Nor is a singular preconditioner: with `dt` = 2e-139 s the storage
+        // term outweighs the film's conductances by about 10¹³⁸, which the
+        // multigrid's `f32` hierarchy cannot hold (its pivots underflow;
+        // `multigrid` module docs, "Mixed precision").
         Err(e) => assert!(
             matches!(
                 e,
                 KernelError::NotConverged { .. }
                     | KernelError::FilmCollapse { .. }
                     | KernelError::NotFinite { .. }
+                    | KernelError::Linear(LinalgError::Singular { .. })
             ),
             "{e:?}"
         ),
