@@ -165,6 +165,19 @@
 //! relative (`docs/performance.md`, "Mixed-precision multigrid"). A column
 //! counts as changed for the refresh where its rounded coefficients do.
 //!
+//! The Jacobian is multiplied by the power of two `2⁻ᵉ` that brings its
+//! largest magnitude to about 1 before it is rounded, and every right-hand
+//! side by its own (each lane of [`Factorization::solve_columns`] by its
+//! own); the correction is scaled back in `T`. Powers of two round nothing,
+//! so within `f32`'s range this changes no bit of the result, and it keeps
+//! a Jacobian or a residual of any magnitude from overflowing. What `f32`
+//! cannot hold is a Jacobian whose entries span more than its range, about
+//! 10³⁸ (a step of 10⁻¹³⁹ s, whose storage term outweighs the film's
+//! conductances by 10¹³⁸): its small pivots round to zero, and the coarsest
+//! level's factorisation reports the hierarchy singular
+//! ([`bigend_kernel::linalg::LinalgError::Singular`]), an error of the
+//! solve, where an `f64` hierarchy did not; no physical input comes near.
+//!
 //! Memory: `(8 + 8 LANES) N · 4/3` narrow scalars (eight coefficient and
 //! factor arrays, eight vectors of [`LANES`] lanes), half as many `f64`
 //! scalars of the caller's memory, and `(N + n_θ) · 4/3` flags for the

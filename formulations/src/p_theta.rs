@@ -109,7 +109,13 @@
 //! before, backward after the coarser correction), the coarsest level (fewer
 //! than 8 columns) gets 6 sweeps. The operators are rebuilt only once more
 //! than 1/32 of `S` has changed state since the last build (in practice in the
-//! first few cycles only).
+//! first few cycles only). The coarse levels (operators, corrections,
+//! right-hand sides) are stored and cycled in [`Real::Narrow`] (`f32`),
+//! rounded from the fine conductances and residuals and widened into the
+//! correction: the correction is approximate anyway (one V-cycle), and the
+//! fine sweeps decide convergence in `T`, so this changes no sweep count of
+//! the steady fixtures, and half the bytes are half the coarse levels'
+//! memory traffic (`bigend_formulations::multigrid`, "Mixed precision").
 //!
 //! **Nested start.** From a cold start (no pressure at any free node) the
 //! cavity boundaries of the first iterate are far from their final place, and
@@ -234,9 +240,10 @@
 //! coarser grids are not counted).
 //!
 //! **Memory** ([`CavitationModel::memory`]): 14 scalars per node for the
-//! coefficients; multigrid adds 13 per coarse-level node (about `Nθ Nz` in
-//! all) and 16 per nested-start node (about `Nθ Nz`), `4 Nz + 2 Nz` line
-//! scalars, and `Nθ Nz + Nz` flags: about 43 scalars per node.
+//! coefficients; multigrid adds 13 narrow scalars per coarse-level node
+//! (about `Nθ Nz` in all, half as many `f64` scalars) and 16 scalars per
+//! nested-start node (about `Nθ Nz`), `4 Nz + 2 Nz` line scalars, and
+//! `Nθ Nz + Nz` flags: about 37 scalars per node in `f64`.
 
 use bigend_kernel::Real;
 use bigend_kernel::error::{InputField, KernelError, Solver};
