@@ -295,10 +295,10 @@ impl<'w, T: Real> Level<'w, T> {
         stencil_of(self.n_theta, self.n_z, &self.a)
     }
 
-    /// Takes column `i` of the fine matrix `a`, times `scale` and rounded to
-    /// the level's scalar (module docs, "Mixed precision"), with its coupled rows (the
-    /// elliptic rows with an off-diagonal coefficient), and returns whether
-    /// any of it differs from what the level held.
+    /// Takes column `i` of the fine matrix `a`, times `scale` and rounded
+    /// to the level's scalar (module docs, "Mixed precision"), with its
+    /// coupled rows (the elliptic rows with an off-diagonal coefficient),
+    /// and returns whether any of it differs from what the level held.
     fn take_column<U: Real<Narrow = T>>(&mut self, a: &Stencil<'_, U>, scale: U, i: usize) -> bool {
         let range = i * self.n_z..(i + 1) * self.n_z;
         let source = [a.centre, a.z_next, a.z_prev, a.theta_next, a.theta_prev];
