@@ -1096,9 +1096,10 @@ mod tests {
         (res / b.iter().map(|v| v * v).sum::<f64>()).sqrt()
     }
 
-    /// GMRES iterations to 10⁻⁸ on `st` with a fixed right-hand side (0 on
-    /// the edge rows), preconditioned by one cycle.
-    fn gmres_iterations(st: &Stencil<'_, f64>) -> u32 {
+    /// GMRES iterations to `tolerance` on `st` with a fixed right-hand side
+    /// (0 on the edge rows), preconditioned by one cycle; the true relative
+    /// residual is checked against the tolerance.
+    fn gmres_iterations(st: &Stencil<'_, f64>, tolerance: f64) -> u32 {
         let (n, nz) = (st.len(), st.n_z);
         let b: Vec<f64> = (0..n)
             .map(|k| match k % nz {
@@ -1115,12 +1116,12 @@ mod tests {
             Ok::<(), KernelError>(())
         };
         let report = with_factors(st, |mg| {
-            gmres(&b, &mut x, 1e-8, 40, &mut gm, apply, |v| mg.solve(v)).unwrap()
+            gmres(&b, &mut x, tolerance, 40, &mut gm, apply, |v| mg.solve(v)).unwrap()
         });
         let (nt, nz) = (st.n_theta, st.n_z);
         assert!(report.converged, "{nt}x{nz}: {report:?}");
         let res = relative_residual(st, &x, &b);
-        assert!(res <= 1.01e-8, "{nt}x{nz}: {res:e}");
+        assert!(res <= 1.01 * tolerance, "{nt}x{nz}: {res:e}");
         report.iterations
     }
 
@@ -1136,7 +1137,7 @@ mod tests {
         for (width, most) in [(2.0, 12), (0.88, 9)] {
             for (nt, nz) in [(48, 12), (96, 24), (192, 48), (384, 96)] {
                 let a = poisson(nt, nz, 0.6, width);
-                let iterations = gmres_iterations(&stencil(nt, nz, &a));
+                let iterations = gmres_iterations(&stencil(nt, nz, &a), 1e-8);
                 assert!(iterations <= most, "width {width}, {nt}x{nz}: {iterations}");
             }
         }
@@ -1152,28 +1153,7 @@ mod tests {
     fn an_f32_hierarchy_reaches_f64_precision() {
         let (nt, nz) = (96, 24);
         let a = poisson(nt, nz, 0.6, 2.0);
-        let st = stencil(nt, nz, &a);
-        let n = st.len();
-        let b: Vec<f64> = (0..n)
-            .map(|k| match k % nz {
-                0 => 0.0,
-                j if j == nz - 1 => 0.0,
-                _ => ((k * 7919) % 13) as f64 - 6.0,
-            })
-            .collect();
-        let mut x = vec![0.0; n];
-        let mut gr = vec![0.0; gmres_memory(n, 40).reals];
-        let mut gm = Memory::new(&mut gr, &mut [], &mut []);
-        let apply = |v: &[f64], y: &mut [f64]| {
-            st.apply(v, y);
-            Ok::<(), KernelError>(())
-        };
-        let report = with_factors(&st, |mg| {
-            gmres(&b, &mut x, 1e-13, 40, &mut gm, apply, |v| mg.solve(v)).unwrap()
-        });
-        assert!(report.converged, "{report:?}");
-        let res = relative_residual(&st, &x, &b);
-        assert!(res <= 1.01e-13, "{res:e}");
+        gmres_iterations(&stencil(nt, nz, &a), 1e-13);
         let grid = Grid::<f64>::new(nt, nz, 2.0, AxialBoundary::Ambient).unwrap();
         let wide = LinearSolver::<f64>::memory(&Multigrid, &grid);
         let narrow = LinearSolver::<f32>::memory(
