@@ -160,9 +160,9 @@
 //! traffic of the smoother and the coarse levels, which on the grids whose
 //! hierarchy no longer fits in the caches is what a cycle waits for
 //! (768 × 192: 1.5 · 10⁵ nodes, 25 MB of level data in `f64`). On every
-//! solve and cycle of the fixtures the Newton and GMRES iterations are the
-//! same as with an `f64` hierarchy, and the results agree to 10⁻¹²
-//! relative (`docs/performance.md`, "Mixed-precision multigrid"). A column
+//! solve and cycle of the fixtures the Newton iterations are the same as
+//! with an `f64` hierarchy, the GMRES iterations the same or (four cycles)
+//! at most 0.13 % more, and the results agree to 5 · 10⁻¹² relative (`docs/performance.md`, "Mixed-precision multigrid"). A column
 //! counts as changed for the refresh where its rounded coefficients do.
 //!
 //! The Jacobian is multiplied by the power of two `2⁻ᵉ` that brings its

@@ -116,6 +116,12 @@
 //! fine sweeps decide convergence in `T`, so this changes no sweep count of
 //! the steady fixtures, and half the bytes are half the coarse levels'
 //! memory traffic (`bigend_formulations::multigrid`, "Mixed precision").
+//! Unlike that multigrid's, the restricted residual is rounded without a
+//! power-of-two scaling (its largest value is known only after the pass
+//! that restricts it): a residual beyond `f32`'s range (about 3 · 10³⁸ in
+//! the records' dimensionless units, where a cold start's residual, the
+//! Couette term, is of order 1) would round to an infinite correction. No
+//! physical film comes near; it is not guarded.
 //!
 //! **Nested start.** From a cold start (no pressure at any free node) the
 //! cavity boundaries of the first iterate are far from their final place, and
