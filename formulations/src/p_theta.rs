@@ -60,9 +60,10 @@
 //! transport of `θ H`, and the upwind neighbour has already been updated, so
 //! the film content is carried round the whole ring in one sweep. Dirichlet
 //! nodes are written once with [`bigend_kernel::film::apply_dirichlet`]. The
-//! face coefficients (and `a_k`, `1/a_k`, `b_k`, `1/b_k`) are computed once
-//! per solve with [`bigend_kernel::film::for_each_face`] into the scratch
-//! slice (14 scalars per node).
+//! face coefficients, `a_k` and the storage terms are computed once per
+//! solve with [`bigend_kernel::film::for_each_face`] into the scratch slice
+//! (9 scalars per node; what follows from them, such as `b_k` and `1/b_k`,
+//! is recomputed where it is used, to the bit the value a record would hold).
 //!
 //! ## Multigrid
 //!
@@ -170,7 +171,7 @@
 //! 1.04, 1.25, 1.00) against 1.60 for point SOR. The instruction count
 //! (callgrind) grows as `N^1.04` from 96 × 24 to 384 × 96; the wall-clock
 //! slope above that comes from memory traffic once the fields and records
-//! (about 43 scalars per node) leave the caches, and varies with the load of
+//! (about 43 scalars per node then, 33 since the records are leaner) leave the caches, and varies with the load of
 //! the (shared, 2-core) machine: the same group measured 305 ms at
 //! 768 × 192 in another run. Where the time goes at 96 × 24 (callgrind):
 //! line sweeps about 45 %, coarse-level line Gauss–Seidel and residuals
@@ -245,11 +246,13 @@
 //! sweeps, or line sweeps: 3 per cycle; the cycles of the nested start on
 //! coarser grids are not counted).
 //!
-//! **Memory** ([`CavitationModel::memory`]): 14 scalars per node for the
-//! coefficients; multigrid adds 13 narrow scalars per coarse-level node
-//! (about `Nθ Nz` in all, half as many `f64` scalars) and 16 scalars per
-//! nested-start node (about `Nθ Nz`), `4 Nz + 2 Nz` line scalars, and
-//! `Nθ Nz + Nz` flags: about 37 scalars per node in `f64`.
+//! **Memory** ([`CavitationModel::memory`]): 9 scalars and a flag per node
+//! for the coefficients; multigrid adds 13 narrow scalars per coarse-level
+//! node (about `Nθ Nz` in all, half as many `f64` scalars) and 11 scalars
+//! and a flag per nested-start node (about `Nθ Nz`), `4 Nz + 2 Nz` line
+//! scalars, and `Nθ Nz + Nz` flags: about 27 scalars and 3 flags per node
+//! in `f64` (37 scalars while the records held 14, their derived values
+//! included).
 
 use bigend_kernel::Real;
 use bigend_kernel::error::{InputField, KernelError, Solver};
@@ -278,9 +281,14 @@ const PROXY_BATCHES: u32 = 8;
 const PROXY_FACTOR: f64 = 10.0;
 
 /// Scratch scalars per node (see [`slot`]): 4 conductances, 2 Couette
-/// coefficients, `1/a_k`, the Couette outflow coefficient, `b_k`, `1/b_k`, the
-/// two storage terms and the free-node flag.
-const PER_NODE: usize = 14;
+/// coefficients, `a_k` and the two storage terms. What follows from them
+/// (the Couette outflow, `b_k`, the storage of a full node, `1/a_k`, `1/b_k`)
+/// is recomputed where it is used ([`outflow`], [`theta_coefficient`],
+/// [`full_storage`]), to the bit what a stored value would be: the
+/// records are the sweeps' largest stream, and on the grids that do not fit
+/// in the caches their traffic sets the time. The free-node flags are
+/// bytes of their own ([`Level::free`]).
+const PER_NODE: usize = 9;
 
 /// The iteration of a p-θ solve (module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -376,9 +384,9 @@ impl PTheta {
 /// counts as `Nθ`). `m_ζ` is the same along a column, where a run that ends on
 /// a sealed edge row (a symmetry plane) counts twice its length; `None` when a
 /// run spans a whole sealed column.
-fn pressurised_extent<T: Real>(grid: &Grid<T>, co: &[T], r: &[T]) -> (usize, Option<usize>) {
+fn pressurised_extent<T: Real>(grid: &Grid<T>, free: &[u8], r: &[T]) -> (usize, Option<usize>) {
     let (nt, nz) = (grid.n_theta(), grid.n_z());
-    let active = |k: usize| co[PER_NODE * k + slot::FREE] != T::zero() && r[k] == T::zero();
+    let active = |k: usize| free[k] != 0 && r[k] == T::zero();
     let mut m_theta = 2;
     for j in 0..nz {
         let mut run = 0;
@@ -427,27 +435,51 @@ mod slot {
     pub const CONDUCTANCE: usize = 0;
     /// Couette coefficients (outflow-signed) of the `next` and `prev` faces: 2 scalars.
     pub const COUETTE: usize = 4;
-    /// `1/a_k`, `a_k = Σ C_f`.
-    pub const INV_DIAG: usize = 6;
-    /// `Σ_{f: Q_f > 0} Q_f`: Couette outflow per unit `θ_k`.
-    pub const OUTFLOW: usize = 7;
-    /// `b_k`: coefficient of `θ_k` (Couette outflow plus `12 A_k H_k/Δτ`).
-    pub const THETA_COEF: usize = 8;
-    /// `1/b_k` (0 when `b_k = 0`).
-    pub const INV_THETA_COEF: usize = 9;
-    /// Storage term of a full node, `12 A_k (a₀ H_k − m_hist,k)/Δτ` (0 when steady).
-    pub const STORAGE_FULL: usize = 10;
-    /// `12 A_k m_hist,k/Δτ` (0 when steady).
-    pub const STORAGE_OLD: usize = 11;
-    /// 1 for a free node, 0 for a Dirichlet node.
-    pub const FREE: usize = 12;
     /// `a_k = Σ C_f`.
-    pub const DIAG: usize = 13;
+    pub const DIAG: usize = 6;
+    /// `12 A_k a₀ H_k/Δτ`: the storage coefficient of `θ_k` (0 when steady).
+    pub const STORAGE_GAP: usize = 7;
+    /// `12 A_k m_hist,k/Δτ` (0 when steady).
+    pub const STORAGE_OLD: usize = 8;
+}
+
+/// `Σ_{f: Q_f > 0} Q_f`: the Couette outflow per unit `θ_k` of a record
+/// (only the circumferential faces carry Couette flow).
+#[inline]
+fn outflow<T: Real>(rec: &[T]) -> T {
+    let cou = &rec[slot::COUETTE..slot::COUETTE + 2];
+    cou[0].max(T::zero()) + cou[1].max(T::zero())
+}
+
+/// `b_k`: the coefficient of `θ_k` in the residual of a record (Couette
+/// outflow plus storage).
+#[inline]
+fn theta_coefficient<T: Real>(rec: &[T]) -> T {
+    outflow(rec) + rec[slot::STORAGE_GAP]
+}
+
+/// The storage term of a full node, `12 A_k (a₀ H_k − m_hist,k)/Δτ` (0 when
+/// steady).
+#[inline]
+fn full_storage<T: Real>(rec: &[T]) -> T {
+    rec[slot::STORAGE_GAP] - rec[slot::STORAGE_OLD]
+}
+
+/// `1/b` of a positive `b`, else 0: the content of a void node is
+/// `θ = −c/b`, and with `b = 0` (steady, no Couette outflow) any `θ` solves.
+#[inline]
+fn inverse_or_zero<T: Real>(b: T) -> T {
+    if b > T::zero() {
+        T::one() / b
+    } else {
+        T::zero()
+    }
 }
 
 /// Fills the per-node coefficient records (`PER_NODE` scalars per node, node
-/// after node) from the kernel's face discretisation.
-fn fill_coefficients<T: Real>(problem: &FilmProblem<'_, T>, co: &mut [T]) {
+/// after node) and the free-node flags from the kernel's face
+/// discretisation.
+fn fill_coefficients<T: Real>(problem: &FilmProblem<'_, T>, co: &mut [T], free: &mut [u8]) {
     let grid = problem.grid;
     let nz = grid.n_z();
     for i in 0..grid.n_theta() {
@@ -457,15 +489,10 @@ fn fill_coefficients<T: Real>(problem: &FilmProblem<'_, T>, co: &mut [T]) {
             let k = grid.index(i, j);
             let rec = &mut co[PER_NODE * k..PER_NODE * (k + 1)];
             rec.fill(T::zero());
-            let free = problem.condition(i, j) == NodeCondition::Free;
-            rec[slot::FREE] = if free { T::one() } else { T::zero() };
+            free[k] = u8::from(problem.condition(i, j) == NodeCondition::Free);
             let mut diag = T::zero();
-            let mut out = T::zero();
             for_each_face(problem, i, j, |f| {
                 diag += f.conductance;
-                if f.node_is_upwind() {
-                    out += f.couette;
-                }
                 let face = if f.neighbour == next + j {
                     0
                 } else if f.neighbour == prev + j {
@@ -480,20 +507,8 @@ fn fill_coefficients<T: Real>(problem: &FilmProblem<'_, T>, co: &mut [T]) {
                     rec[slot::COUETTE + face] = f.couette;
                 }
             });
-            let (s_gap, s_old) = problem.storage(k, j);
-            let s_full = s_gap - s_old;
-            let b = out + s_gap;
-            rec[slot::INV_DIAG] = T::one() / diag;
+            (rec[slot::STORAGE_GAP], rec[slot::STORAGE_OLD]) = problem.storage(k, j);
             rec[slot::DIAG] = diag;
-            rec[slot::OUTFLOW] = out;
-            rec[slot::THETA_COEF] = b;
-            rec[slot::INV_THETA_COEF] = if b > T::zero() {
-                T::one() / b
-            } else {
-                T::zero()
-            };
-            rec[slot::STORAGE_FULL] = s_full;
-            rec[slot::STORAGE_OLD] = s_old;
         }
     }
 }
@@ -558,8 +573,8 @@ fn full_residual<T: Real>(rec: &[T], pk: T, nb: &Neighbourhood<T>) -> T {
     let cond = &rec[slot::CONDUCTANCE..slot::CONDUCTANCE + 4];
     cond[0] * (pk - nb.pressure[0])
         + cond[3] * (pk - nb.pressure[3])
-        + rec[slot::OUTFLOW]
-        + rec[slot::STORAGE_FULL]
+        + outflow(rec)
+        + full_storage(rec)
         + nb.inflow
         + cond[1] * (pk - nb.pressure[1])
         + cond[2] * (pk - nb.pressure[2])
@@ -605,6 +620,8 @@ struct Level<'a, T> {
     nz: usize,
     /// Coefficient records, [`PER_NODE`] scalars per node.
     co: &'a [T],
+    /// 1 for a free node, 0 for a Dirichlet node.
+    free: &'a [u8],
     /// `1/(12 A)` of an inner and of an edge row.
     scales: [T; 2],
 }
@@ -619,7 +636,7 @@ impl<T: Real> Level<'_, T> {
     /// Whether node `k` is free.
     #[inline]
     fn free(&self, k: usize) -> bool {
-        self.co[PER_NODE * k + slot::FREE] != T::zero()
+        self.free[k] != 0
     }
 
     /// `1/(12 A)` of row `j`.
@@ -657,17 +674,17 @@ fn sweep<T: Real, const ESTIMATE: bool>(
             let r_full = full_residual(rec, pk, &nb);
             if ESTIMATE {
                 // R_k before the update (affine in θ_k with slope b_k).
-                let res = (r_full - rec[slot::THETA_COEF] * r[k]).abs();
+                let res = (r_full - theta_coefficient(rec) * r[k]).abs();
                 proxy = proxy.max(res * level.scale(j));
             }
-            let step_full = r_full * rec[slot::INV_DIAG];
+            let step_full = r_full * (T::one() / diagonal(rec));
             if pk > step_full {
                 // P* = P_k − R_k(P_k, 1)/a_k > 0: pressurised.
                 p[k] = (pk - omega * step_full).max(T::zero());
                 r[k] = T::zero();
             } else {
                 p[k] = T::zero();
-                let inv_b = rec[slot::INV_THETA_COEF];
+                let inv_b = inverse_or_zero(theta_coefficient(rec));
                 if inv_b > T::zero() {
                     // R_k(0, θ) = b θ + c = 0.
                     let cond = &rec[slot::CONDUCTANCE..slot::CONDUCTANCE + 4];
@@ -764,10 +781,11 @@ fn line_sweep<T: Real, const ESTIMATE: bool>(
             &r[next..next + nz],
             &r[prev..prev + nz],
         );
-        for (j, rec) in col.chunks_exact(PER_NODE).enumerate() {
+        let free = &level.free[base..base + nz];
+        for (j, (rec, &free)) in col.chunks_exact(PER_NODE).zip(free).enumerate() {
             let pk = pc[j];
             p0[j] = pk;
-            let st = if rec[slot::FREE] == T::zero() {
+            let st = if free == 0 {
                 r0[j] = T::zero();
                 trial::FIXED
             } else {
@@ -777,7 +795,7 @@ fn line_sweep<T: Real, const ESTIMATE: bool>(
                 let rf = full_residual(rec, pk, &nb);
                 r0[j] = rf;
                 if ESTIMATE {
-                    let res = (rf - rec[slot::THETA_COEF] * rc[j]).abs();
+                    let res = (rf - theta_coefficient(rec) * rc[j]).abs();
                     proxy = proxy.max(res * level.scale(j));
                 }
                 if rc[j] == T::zero() {
@@ -849,7 +867,7 @@ fn line_sweep<T: Real, const ESTIMATE: bool>(
                         if w >= T::zero() || last {
                             // R_k(0, θ) = R_k(0, 1) − b (1 − θ) = 0.
                             *pk = T::zero();
-                            let inv_b = rec[slot::INV_THETA_COEF];
+                            let inv_b = inverse_or_zero(theta_coefficient(rec));
                             if inv_b > T::zero() {
                                 *rk = (w * inv_b).min(T::one()).max(T::zero());
                             }
@@ -1056,9 +1074,9 @@ fn cycle<T: Real, const ESTIMATE: bool>(
 
 /// Writes the records of the coarser level of `fine` (every other column,
 /// the same rows) into `coarse`: a rediscretisation on the doubled
-/// circumferential spacing from the fine records (module docs). `fine.nt`
-/// must be even.
-fn coarsen_records<T: Real>(fine: &Level<'_, T>, coarse: &mut [T]) {
+/// circumferential spacing from the fine records (module docs), and its
+/// free-node flags into `free`. `fine.nt` must be even.
+fn coarsen_records<T: Real>(fine: &Level<'_, T>, coarse: &mut [T], free: &mut [u8]) {
     let (nt, nz) = (fine.nt, fine.nz);
     let half: T = cst(0.5);
     // Series conductance of two faces.
@@ -1076,7 +1094,7 @@ fn coarsen_records<T: Real>(fine: &Level<'_, T>, coarse: &mut [T]) {
             let (own, up, down) = (fine.rec(i + j), fine.rec(next + j), fine.rec(prev + j));
             let rec = &mut coarse[PER_NODE * (ci * nz + j)..PER_NODE * (ci * nz + j + 1)];
             rec.fill(T::zero());
-            rec[slot::FREE] = own[slot::FREE];
+            free[ci * nz + j] = fine.free[i + j];
             let cd = slot::CONDUCTANCE;
             let cu = slot::COUETTE;
             rec[cd] = series(own[cd], up[cd]);
@@ -1086,24 +1104,10 @@ fn coarsen_records<T: Real>(fine: &Level<'_, T>, coarse: &mut [T]) {
             }
             rec[cu] = half * (own[cu] + up[cu]);
             rec[cu + 1] = half * (own[cu + 1] + down[cu + 1]);
-            let storage = |r: &[T]| (r[slot::THETA_COEF] - r[slot::OUTFLOW], r[slot::STORAGE_OLD]);
-            let ((g0, o0), (g1, o1), (g2, o2)) = (storage(own), storage(up), storage(down));
-            let s_gap = g0 + half * (g1 + g2);
-            let s_old = o0 + half * (o1 + o2);
-            let out = rec[cu].max(T::zero()) + rec[cu + 1].max(T::zero());
-            let b = out + s_gap;
-            let diag = (rec[cd] + rec[cd + 1]) + (rec[cd + 2] + rec[cd + 3]);
-            rec[slot::DIAG] = diag;
-            rec[slot::INV_DIAG] = T::one() / diag;
-            rec[slot::OUTFLOW] = out;
-            rec[slot::THETA_COEF] = b;
-            rec[slot::INV_THETA_COEF] = if b > T::zero() {
-                T::one() / b
-            } else {
-                T::zero()
-            };
-            rec[slot::STORAGE_FULL] = s_gap - s_old;
-            rec[slot::STORAGE_OLD] = s_old;
+            for s in [slot::STORAGE_GAP, slot::STORAGE_OLD] {
+                rec[s] = own[s] + half * (up[s] + down[s]);
+            }
+            rec[slot::DIAG] = (rec[cd] + rec[cd + 1]) + (rec[cd + 2] + rec[cd + 3]);
         }
     }
 }
@@ -1112,12 +1116,13 @@ fn coarsen_records<T: Real>(fine: &Level<'_, T>, coarse: &mut [T]) {
 /// coarsest up, [`NESTED_CYCLES`] cycles each, and interpolates the result to
 /// the free nodes of `level` as its initial state. `memory` holds the
 /// records and fields of the coarser levels, [`nested_column_total`] columns
-/// of `PER_NODE + 2` scalars per node.
+/// of `PER_NODE + 2` scalars per node, and `flags` their free-node flags,
+/// one per node.
 fn nested_start<T: Real>(
     level: &Level<'_, T>,
     forward: bool,
     (p, r): (&mut [T], &mut [T]),
-    memory: &mut [T],
+    (memory, flags): (&mut [T], &mut [u8]),
     mg: &mut MultigridScratch<'_, T>,
 ) {
     let (nt, nz) = (level.nt, level.nz);
@@ -1129,11 +1134,13 @@ fn nested_start<T: Real>(
     let (co, rest) = memory.split_at_mut(PER_NODE * m);
     let (pc, rest) = rest.split_at_mut(m);
     let (rc, rest) = rest.split_at_mut(m);
-    coarsen_records(level, co);
+    let (free, rest_flags) = flags.split_at_mut(m);
+    coarsen_records(level, co, free);
     let coarse = Level {
         nt: nc,
         nz,
         co: &*co,
+        free: &*free,
         scales: level.scales.map(|s| s * cst(0.5)),
     };
     for (k, (pk, rk)) in pc.iter_mut().zip(rc.iter_mut()).enumerate() {
@@ -1145,7 +1152,7 @@ fn nested_start<T: Real>(
         };
         *rk = T::zero();
     }
-    nested_start(&coarse, forward, (pc, rc), rest, mg);
+    nested_start(&coarse, forward, (pc, rc), (rest, rest_flags), mg);
     mg.levels.reset(&coarse);
     for _ in 0..NESTED_CYCLES {
         cycle::<T, false>(&coarse, forward, (pc, rc), mg);
@@ -1188,16 +1195,19 @@ impl<T: Real> CavitationModel<T> for PTheta {
 
     fn memory(&self, grid: &Grid<T>) -> MemReq {
         let (nt, nz) = (grid.n_theta(), grid.n_z());
-        let records = MemReq::reals(PER_NODE * grid.len());
+        let records = MemReq::reals(PER_NODE * grid.len()).and(MemReq::flags(grid.len()));
         match self.scheme {
             Scheme::PointSor => records,
-            Scheme::Multigrid => records
-                .and(MemReq::reals(
-                    coarse_memory(nt, nz).div_ceil(T::NARROW_PER_REAL)
-                        + LINE_SCRATCH * nz
-                        + (PER_NODE + 2) * nested_column_total(nt) * nz,
-                ))
-                .and(MemReq::flags(grid.len() + nz)),
+            Scheme::Multigrid => {
+                let nested = nested_column_total(nt) * nz;
+                records
+                    .and(MemReq::reals(
+                        coarse_memory(nt, nz).div_ceil(T::NARROW_PER_REAL)
+                            + LINE_SCRATCH * nz
+                            + (PER_NODE + 2) * nested,
+                    ))
+                    .and(MemReq::flags(grid.len() + nz + nested))
+            }
         }
     }
 
@@ -1228,11 +1238,13 @@ impl<T: Real> CavitationModel<T> for PTheta {
         let cold = p.iter().all(|pk| *pk == T::zero());
         apply_dirichlet(problem, p, r);
         let co = memory.take_reals(PER_NODE * n)?;
-        fill_coefficients(problem, co);
+        let free = memory.take_flags(n)?;
+        fill_coefficients(problem, co, free);
         let level = Level {
             nt,
             nz,
             co: &*co,
+            free: &*free,
             scales: residual_scales(grid),
         };
         // A bad fixed factor is reported before any work.
@@ -1268,9 +1280,10 @@ impl<T: Real> CavitationModel<T> for PTheta {
                 };
                 mg.levels.reset(&level);
                 if cold {
-                    let nested =
-                        memory.take_reals((PER_NODE + 2) * nested_column_total(nt) * nz)?;
-                    nested_start(&level, forward, (p, r), nested, &mut mg);
+                    let nodes = nested_column_total(nt) * nz;
+                    let nested = memory.take_reals((PER_NODE + 2) * nodes)?;
+                    let flags = memory.take_flags(nodes)?;
+                    nested_start(&level, forward, (p, r), (nested, flags), &mut mg);
                 }
                 Some(mg)
             }
@@ -1319,7 +1332,7 @@ impl<T: Real> CavitationModel<T> for PTheta {
                     cycles += 1;
                     cycle::<T, true>(&level, forward, (p, r), mg)
                 } else {
-                    let (m_theta, m_zeta) = pressurised_extent(grid, level.co, r);
+                    let (m_theta, m_zeta) = pressurised_extent(grid, level.free, r);
                     let omega = self.omega(grid, m_theta, m_zeta)?;
                     let batch = self.check_interval.max(1).min(limit - sweeps);
                     for _ in 1..batch {
@@ -1369,7 +1382,7 @@ mod tests {
     ) -> Result<Solved, KernelError> {
         let mut p = [0.0; N];
         let mut r = [0.0; N];
-        let (mut reals, mut indices, mut flags) = ([0.0; 16384], [0usize; N], [0u8; 2 * N]);
+        let (mut reals, mut indices, mut flags) = ([0.0; 16384], [0usize; N], [0u8; 4 * N]);
         let need = model.memory(problem.grid);
         assert!(
             need.reals <= reals.len() && need.indices <= indices.len() && need.flags <= flags.len()
