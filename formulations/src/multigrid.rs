@@ -31,7 +31,8 @@
 //! ```
 //!
 //! The tridiagonal block of every column is factored once per hierarchy
-//! (Thomas, from `j = 0`): `d_j = c_j − s_j u_{j−1}`, `u_j = n_j / d_j`,
+//! (Thomas, from `j = 0`; every other column from the last row, "Alternating
+//! lines" below): `d_j = c_j − s_j u_{j−1}`, `u_j = n_j / d_j`,
 //! `l_j = s_j / d_j`; a sweep then takes `y_j = t_j / d_j − l_j y_{j−1}` up
 //! and `x_j = y_j − u_j x_{j+1}` down (two rows per step: "Short chains"
 //! below), about as many operations per node as a point sweep. Along θ
@@ -67,6 +68,25 @@
 //! `W_y` and side flow). Likewise the GCR steps' products (`dots`) keep
 //! eight partial sums per lane, in the order of
 //! [`bigend_kernel::krylov::dot_lanes`], instead of one chain of additions.
+//!
+//! **Alternating lines.** Even so, one column's solve waited for the whole
+//! of its neighbour's: the elimination of column `i` starts on row 0 with
+//! `x_{i−1,0}`, the last value the back substitution of column `i − 1`
+//! produces. Every other column (`descending`, odd `i`) is therefore
+//! factored and eliminated from its last row down (the same tridiagonal
+//! solve, `s` and `n` swapped) and substituted from row 0 up; each column's
+//! elimination then begins with the value its neighbour's substitution
+//! produced first, so the two chains can run side by side in the
+//! processor (nothing in the code interleaves them: the out-of-order
+//! execution overlaps them as far as its window reaches). An odd column count
+//! leaves one pair of like columns across `i = 0`. Cold 96 × 24 solve of
+//! `ld1-eps06` (criterion medians, eight alternated runs): median of the
+//! medians 1.37 → 1.29 ms, fastest 1.28 → 1.15 ms, for 1.5 % more
+//! instructions (the descending rows' index arithmetic); rigid titanium
+//! cycle (`bigend run`, user time, eight alternated runs) median
+//! 1.26 → 1.18 s; the same Newton iterations on every fixture, GMRES within
+//! 0.3 %, every figure of the summaries within 10⁻¹² relative but the
+//! near-zero `W_y`.
 //!
 //! **Cycle (K-cycle, Notay & Vassilevski 2008).** On every level a forward
 //! sweep from `x = 0`, the residual restricted by `Pᵀ` (column by column,
@@ -322,23 +342,32 @@ impl<'w, T: Real> Level<'w, T> {
 
     /// The LU factors of column `i`'s tridiagonal block (its axial
     /// couplings), by the Thomas algorithm from `j = 0` (module docs):
-    /// `d_j = c_j − s_j u_{j−1}`, `l_j = s_j / d_j`, `u_j = n_j / d_j`. A row
+    /// `d_j = c_j − s_j u_{j−1}`, `l_j = s_j / d_j`, `u_j = n_j / d_j`; on a
+    /// [`descending`] column from `j = n_z − 1`, the roles of `s` and `n`
+    /// swapped (module docs, "Alternating lines"). A row
     /// with `d_j = 0` (a zero centre: no equation to relax) gets
     /// `1/d_j = l_j = u_j = 0`, so the smoother sets its unknown to 0 and
     /// the next row starts afresh.
     fn line_factor(&mut self, i: usize) {
         let nz = self.n_z;
         let [centre, z_next, z_prev, _, _] = &self.a;
+        // The couplings to the row eliminated before and to the one after.
+        let (before, after) = if descending(i) {
+            (z_next, z_prev)
+        } else {
+            (z_prev, z_next)
+        };
         let mut u = T::zero();
-        for k in i * nz..(i + 1) * nz {
-            let d = centre[k] - z_prev[k] * u;
+        for step in 0..nz {
+            let k = i * nz + row_of(descending(i), nz, step);
+            let d = centre[k] - before[k] * u;
             let inv = if d == T::zero() {
                 T::zero()
             } else {
                 T::one() / d
             };
-            u = z_next[k] * inv;
-            (self.inv_pivot[k], self.lower[k], self.upper[k]) = (inv, z_prev[k] * inv, u);
+            u = after[k] * inv;
+            (self.inv_pivot[k], self.lower[k], self.upper[k]) = (inv, before[k] * inv, u);
         }
     }
 
@@ -386,14 +415,23 @@ impl<'w, T: Real> Level<'w, T> {
                     inv,
                     low,
                 };
-                match (has_next, has_prev) {
-                    (true, true) => line.eliminate::<true, true>(t),
-                    (true, false) => line.eliminate::<true, false>(t),
-                    (false, true) => line.eliminate::<false, true>(t),
-                    (false, false) => line.eliminate::<false, false>(t),
+                match (has_next, has_prev, descending(i)) {
+                    (true, true, false) => line.eliminate::<true, true, false>(t),
+                    (true, false, false) => line.eliminate::<true, false, false>(t),
+                    (false, true, false) => line.eliminate::<false, true, false>(t),
+                    (false, false, false) => line.eliminate::<false, false, false>(t),
+                    (true, true, true) => line.eliminate::<true, true, true>(t),
+                    (true, false, true) => line.eliminate::<true, false, true>(t),
+                    (false, true, true) => line.eliminate::<false, true, true>(t),
+                    (false, false, true) => line.eliminate::<false, false, true>(t),
                 }
             }
-            substitute(x[lanes(i)].as_chunks_mut::<L>().0, t, up);
+            let x = x[lanes(i)].as_chunks_mut::<L>().0;
+            if descending(i) {
+                substitute::<T, L, true>(x, t, up);
+            } else {
+                substitute::<T, L, false>(x, t, up);
+            }
         }
     }
 
@@ -424,8 +462,11 @@ impl<T: Real, const L: usize> Line<'_, T, L> {
     /// (`NEXT`, `PREV` false). Two rows per step (module docs, "Short
     /// chains"): `y_{j+1} = (a_{j+1} − l_{j+1} a_j) + l_{j+1} l_j y_{j−1}`
     /// with `a_j = t_j / d_j`, and `y_j` beside it.
-    #[inline]
-    fn eliminate<const NEXT: bool, const PREV: bool>(&self, y: &mut [[T; L]]) {
+    #[inline(always)]
+    fn eliminate<const NEXT: bool, const PREV: bool, const DESCENDING: bool>(
+        &self,
+        y: &mut [[T; L]],
+    ) {
         let n = y.len();
         let (b, xn, xp) = (&self.b[..n], &self.xn[..n], &self.xp[..n]);
         let (tn, tp, inv, low) = (&self.tn[..n], &self.tp[..n], &self.inv[..n], &self.low[..n]);
@@ -444,21 +485,24 @@ impl<T: Real, const L: usize> Line<'_, T, L> {
             }
             a
         };
+        let row = |step: usize| row_of(DESCENDING, n, step);
         let mut last = [T::zero(); L];
-        let mut j = 0;
-        while j + 1 < n {
-            let (a0, a1) = (scaled(j), scaled(j + 1));
-            let (l0, l1) = (low[j], low[j + 1]);
+        let mut step = 0;
+        while step + 1 < n {
+            let (j0, j1) = (row(step), row(step + 1));
+            let (a0, a1) = (scaled(j0), scaled(j1));
+            let (l0, l1) = (low[j0], low[j1]);
             let l10 = l1 * l0;
             let mut first = [T::zero(); L];
             for l in 0..L {
                 first[l] = a0[l] - l0 * last[l];
                 last[l] = (a1[l] - l1 * a0[l]) + l10 * last[l];
             }
-            (y[j], y[j + 1]) = (first, last);
-            j += 2;
+            (y[j0], y[j1]) = (first, last);
+            step += 2;
         }
-        if j < n {
+        if step < n {
+            let j = row(step);
             let a0 = scaled(j);
             for l in 0..L {
                 last[l] = a0[l] - low[j] * last[l];
@@ -473,28 +517,51 @@ impl<T: Real, const L: usize> Line<'_, T, L> {
 /// chains"): `x_{j−1} = (y_{j−1} − u_{j−1} y_j) + u_{j−1} u_j
 /// x_{j+1}` with `x_j` beside it.
 #[inline]
-fn substitute<T: Real, const L: usize>(x: &mut [[T; L]], y: &[[T; L]], up: &[T]) {
+fn substitute<T: Real, const L: usize, const DESCENDING: bool>(
+    x: &mut [[T; L]],
+    y: &[[T; L]],
+    up: &[T],
+) {
     let n = x.len();
     let (y, up) = (&y[..n], &up[..n]);
+    let row = |step: usize| row_of(DESCENDING, n, step);
     let mut after = [T::zero(); L];
-    let mut j = n;
-    while j >= 2 {
-        let (u1, u0) = (up[j - 1], up[j - 2]);
+    let mut step = n;
+    while step >= 2 {
+        let (j1, j0) = (row(step - 1), row(step - 2));
+        let (u1, u0) = (up[j1], up[j0]);
         let u01 = u0 * u1;
         let mut second = [T::zero(); L];
         for l in 0..L {
-            second[l] = y[j - 1][l] - u1 * after[l];
-            after[l] = (y[j - 2][l] - u0 * y[j - 1][l]) + u01 * after[l];
+            second[l] = y[j1][l] - u1 * after[l];
+            after[l] = (y[j0][l] - u0 * y[j1][l]) + u01 * after[l];
         }
-        (x[j - 1], x[j - 2]) = (second, after);
-        j -= 2;
+        (x[j1], x[j0]) = (second, after);
+        step -= 2;
     }
-    if j == 1 {
+    if step == 1 {
+        let j = row(0);
         for l in 0..L {
-            after[l] = y[0][l] - up[0] * after[l];
+            after[l] = y[j][l] - up[j] * after[l];
         }
-        x[0] = after;
+        x[j] = after;
     }
+}
+
+/// Whether column `i`'s line solve eliminates from its last row down
+/// (module docs, "Alternating lines"): every other column, so that the
+/// elimination of a column starts on the row its neighbour's back
+/// substitution finished first.
+#[inline(always)]
+fn descending(i: usize) -> bool {
+    i % 2 == 1
+}
+
+/// The row of a line solve's `step`-th elimination step on a column of
+/// `n` rows: `step` ascending, `n − 1 − step` descending.
+#[inline(always)]
+fn row_of(descending: bool, n: usize, step: usize) -> usize {
+    if descending { n - 1 - step } else { step }
 }
 
 /// The stencil of a level's five coefficient arrays.
@@ -1239,11 +1306,15 @@ mod tests {
     /// system, which the line smoother solves exactly: one cycle is the
     /// inverse, to the rounding of the `f32` hierarchy (module docs, "Mixed
     /// precision": `f32`'s `6 · 10⁻⁸` times these lines' small condition;
-    /// an inexact line solve would leave a residual of order 1).
+    /// an inexact line solve would leave a residual of order 1). Unequal
+    /// couplings up and down the lines, an odd row count, and columns
+    /// eliminated in both directions (module docs, "Alternating lines").
     #[test]
     fn columns_are_solved_exactly() {
         let (nt, nz) = (32, 9);
         let mut a = poisson(nt, nz, 0.6, 2.0);
+        a[1].iter_mut().for_each(|v| *v *= 1.5);
+        a[2].iter_mut().for_each(|v| *v *= 0.5);
         a[3].fill(0.0);
         a[4].fill(0.0);
         let st = stencil(nt, nz, &a);
