@@ -553,14 +553,14 @@ fn substitute<T: Real, const L: usize, const DESCENDING: bool>(
 /// elimination of a column starts on the row its neighbour's back
 /// substitution finished first.
 #[inline(always)]
-fn descending(i: usize) -> bool {
+pub(crate) fn descending(i: usize) -> bool {
     i % 2 == 1
 }
 
 /// The row of a line solve's `step`-th elimination step on a column of
 /// `n` rows: `step` ascending, `n − 1 − step` descending.
 #[inline(always)]
-fn row_of(descending: bool, n: usize, step: usize) -> usize {
+pub(crate) fn row_of(descending: bool, n: usize, step: usize) -> usize {
     if descending { n - 1 - step } else { step }
 }
 

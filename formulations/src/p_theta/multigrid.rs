@@ -22,7 +22,19 @@
 //! column have moved since it was solved (`first_sweep_residual`; a third
 //! of the multiplications of `f − A x`, 2 % of a cold solve's instructions
 //! at 96 × 24, the same sweeps).
+//!
+//! Every other column's line (odd `i`) is factored and eliminated from its
+//! last row down, as in the complementarity multigrid's smoother
+//! ([`crate::multigrid`], "Alternating lines"): a column's elimination then
+//! starts on the rows its neighbour's back substitution finished first, and
+//! the two dependency chains can overlap. The same sweep counts on the
+//! steady p-θ fixtures, their results within 4·10⁻¹⁶ relative but the
+//! near-zero load components (and the peak pressure of `ld1-eps06`, which
+//! moves between its two mirror nodes, equal to the rounding); the rigid
+//! steel cycle 332 340 → 332 334 sweeps, its figures within 10⁻¹³; the
+//! coarse real-time cycle (loose tolerance) 47 976 → 47 757, within 10⁻⁵.
 
+use crate::multigrid::{descending, row_of};
 use bigend_kernel::Real;
 use bigend_kernel::scalar::cst;
 
@@ -162,12 +174,21 @@ pub fn galerkin<T: Real>(
 }
 
 /// Writes the Thomas factors of every axial line of a level of `n` columns
-/// into its records: the eliminated upper coefficient `c_j` and the inverse
-/// pivot `1/(d_j − l_j c_{j−1})`; an inactive node gets the identity row.
+/// into its records: the eliminated coefficient `c_j` of the row solved
+/// after it and the inverse pivot `1/(d_j − l_j c_{j−1})`, from row 0 up,
+/// or on a [`descending`] column from the last row down (the couplings
+/// `(0, ±1)` swapped, module docs); an inactive node gets the identity row.
 fn factor_lines<T: Real>(n: usize, nz: usize, level: &mut [T]) {
     for i in 0..n {
+        let down = descending(i);
+        let (before, after) = if down {
+            (entry(0, 1), entry(0, -1))
+        } else {
+            (entry(0, -1), entry(0, 1))
+        };
         let mut c_prev = T::zero();
-        for j in 0..nz {
+        for step in 0..nz {
+            let j = row_of(down, nz, step);
             let rec = &mut level[RECORD * (i * nz + j)..RECORD * (i * nz + j + 1)];
             let d = rec[entry(0, 0)];
             if d == T::zero() {
@@ -175,8 +196,8 @@ fn factor_lines<T: Real>(n: usize, nz: usize, level: &mut [T]) {
                 rec[INV_PIVOT] = T::one();
                 c_prev = T::zero();
             } else {
-                let inv = T::one() / (d - rec[entry(0, -1)] * c_prev);
-                c_prev = rec[entry(0, 1)] * inv;
+                let inv = T::one() / (d - rec[before] * c_prev);
+                c_prev = rec[after] * inv;
                 rec[UPPER] = c_prev;
                 rec[INV_PIVOT] = inv;
             }
@@ -269,15 +290,40 @@ fn line_gauss_seidel<T: Real>(
         let records = &st[RECORD * base..RECORD * (base + nz)];
         line_rhs(records, &f[base..base + nz], (xn, xp), line);
         let col = &mut x[base..base + nz];
-        let mut x_prev = T::zero();
-        for ((xj, rhs), s) in col.iter_mut().zip(&*line).zip(records.chunks_exact(RECORD)) {
-            x_prev = (*rhs - s[entry(0, -1)] * x_prev) * s[INV_PIVOT];
-            *xj = x_prev;
+        if descending(i) {
+            solve_line::<T, true>(col, line, records);
+        } else {
+            solve_line::<T, false>(col, line, records);
         }
-        for j in (0..nz - 1).rev() {
-            let upper = records[RECORD * j + UPPER];
-            col[j] -= upper * col[j + 1];
-        }
+    }
+}
+
+/// The line solve of one column of [`line_gauss_seidel`] with its factors
+/// ([`factor_lines`]): `x_j = (rhs_j − l_j x_{j−1}) / d_j` in the order of
+/// elimination (`DESCENDING`: from the last row down, [`descending`]), then
+/// the back substitution `x_j −= c_j x_{j+1}` in the other order.
+#[inline(always)]
+fn solve_line<T: Real, const DESCENDING: bool>(col: &mut [T], line: &[T], records: &[T]) {
+    let nz = col.len();
+    let (line, records) = (&line[..nz], &records[..RECORD * nz]);
+    let before = if DESCENDING {
+        entry(0, 1)
+    } else {
+        entry(0, -1)
+    };
+    let mut x_prev = T::zero();
+    for step in 0..nz {
+        let j = row_of(DESCENDING, nz, step);
+        let s = &records[RECORD * j..RECORD * (j + 1)];
+        x_prev = (line[j] - s[before] * x_prev) * s[INV_PIVOT];
+        col[j] = x_prev;
+    }
+    for step in (0..nz - 1).rev() {
+        let (j, after) = (
+            row_of(DESCENDING, nz, step),
+            row_of(DESCENDING, nz, step + 1),
+        );
+        col[j] -= records[RECORD * j + UPPER] * col[after];
     }
 }
 
@@ -496,6 +542,56 @@ mod tests {
                 let total: f64 = s.iter().sum();
                 assert!(total.abs() < 1e-12, "n {n}: coarse row sum {total}");
             }
+        }
+    }
+
+    /// Without circumferential coupling every column is one tridiagonal
+    /// line, which one line Gauss–Seidel sweep solves exactly: in both
+    /// orders of elimination (every other column descends), with unequal
+    /// couplings up and down the line and an inactive row in the middle.
+    #[test]
+    fn a_line_sweep_solves_uncoupled_columns_exactly() {
+        let (n, nz) = (6usize, 9usize);
+        let stencil = |i: usize, j: usize| {
+            let mut s = [0.0; STENCIL];
+            if j == 4 {
+                return s;
+            }
+            s[entry(0, 0)] = 3.0 + 0.1 * i as f64;
+            if j > 0 && j != 5 {
+                s[entry(0, -1)] = -0.5;
+            }
+            if j + 1 < nz && j != 3 {
+                s[entry(0, 1)] = -1.5;
+            }
+            s
+        };
+        let mut st = vec![0.0; RECORD * n * nz];
+        set_level(n, nz, stencil, &mut st);
+        let exact: Vec<f64> = (0..n * nz)
+            .map(|k| {
+                if k % nz == 4 {
+                    0.0
+                } else {
+                    (k as f64 * 0.37).cos()
+                }
+            })
+            .collect();
+        let mut f = vec![0.0; n * nz];
+        for i in 0..n {
+            for j in 0..nz {
+                let k = i * nz + j;
+                let s = &st[RECORD * k..RECORD * k + STENCIL];
+                let below = if j > 0 { exact[k - 1] } else { 0.0 };
+                let above = if j + 1 < nz { exact[k + 1] } else { 0.0 };
+                f[k] = s[entry(0, 0)] * exact[k] + s[entry(0, -1)] * below + s[entry(0, 1)] * above;
+            }
+        }
+        let mut x = vec![0.0; n * nz];
+        let mut scratch = vec![0.0; 2 * nz];
+        line_gauss_seidel((n, nz), &st, &f, &mut x, &mut scratch, (true, true));
+        for (k, (x, e)) in x.iter().zip(&exact).enumerate() {
+            assert!((x - e).abs() < 1e-14, "node {k}: {x} against {e}");
         }
     }
 
