@@ -75,7 +75,7 @@
 use crate::error::{InputField, KernelError, Solver, check_len};
 use crate::grid::Grid;
 use crate::memory::{MemReq, Memory};
-use crate::scalar::{Real, cst, to_f64};
+use crate::scalar::{Real, all_finite, cst, to_f64};
 
 /// Depth (number of kept differences) of the Anderson acceleration.
 pub const ANDERSON_DEPTH: usize = 16;
@@ -171,14 +171,14 @@ impl<T: Real> Compliance<'_, T> {
             }
             Self::Full { matrix } => {
                 check_len("compliance matrix", matrix, n.saturating_mul(n))?;
-                if matrix.len() != n * n || matrix.iter().any(|c| !c.is_finite()) {
+                if matrix.len() != n * n || !all_finite(matrix) {
                     return bad;
                 }
                 Ok(())
             }
             Self::Modal { shapes, values } => {
                 check_len("compliance shapes", shapes, n.saturating_mul(values.len()))?;
-                let finite = shapes.iter().all(|s| s.is_finite());
+                let finite = all_finite(shapes);
                 let positive = values.iter().all(|v| *v >= T::zero() && v.is_finite());
                 if values.is_empty() || shapes.len() != n * values.len() || !finite || !positive {
                     return bad;
@@ -318,7 +318,7 @@ impl<'a, T: Real> Elastic<'a, T> {
         self.compliance.validate(n)?;
         if let Some(offset) = self.offset {
             check_len("elastic offset", offset, n)?;
-            if offset[..n].iter().any(|d| !d.is_finite()) {
+            if !all_finite(&offset[..n]) {
                 return Err(KernelError::InvalidInput {
                     field: InputField::Compliance,
                 });

@@ -47,7 +47,7 @@ use crate::error::{InputField, KernelError, check_len};
 use crate::flow_factors::{FlowFactors, dphi_c, phi_c};
 use crate::grid::Grid;
 use crate::memory::{MemReq, Memory};
-use crate::scalar::{Real, cst};
+use crate::scalar::{Real, all_finite, cst};
 use crate::supply::{NodeCondition, SupplyRegion, for_each_node_condition, node_condition};
 
 /// Time discretisation of the film equation.
@@ -1457,7 +1457,7 @@ pub fn prepare_fields<'f, T: Real>(
     memory.check(needed)?;
     let p = &mut fields.pressure[..n];
     let r = &mut fields.void_fraction[..n];
-    if p.iter().chain(r.iter()).any(|v| !v.is_finite()) {
+    if !(all_finite(p) && all_finite(r)) {
         return Err(KernelError::InvalidInput {
             field: InputField::Field,
         });

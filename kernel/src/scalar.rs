@@ -80,3 +80,42 @@ pub fn from_usize<T: Real>(n: usize) -> T {
     // Grid sizes are far below 2^52, so the conversion is exact in f64.
     cst(n as f64)
 }
+
+/// Values per block of [`all_finite`].
+const FINITE_BLOCK: usize = 64;
+
+/// Whether every value is finite (neither NaN nor infinite).
+///
+/// The test of a block has no early exit, so it runs as vector compares:
+/// a solve checks its inputs (a modal compliance's shapes, `N m` values)
+/// at every step, and a test that stops at the first bad value cannot be
+/// vectorised. The blocks stop at the first bad one.
+#[inline]
+pub fn all_finite<T: Real>(values: &[T]) -> bool {
+    values
+        .chunks(FINITE_BLOCK)
+        .all(|block| block.iter().fold(true, |ok, v| ok & v.is_finite()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::all_finite;
+
+    #[test]
+    fn all_finite_finds_a_bad_value_in_any_block() {
+        let mut values = [1.5f64; 200];
+        assert!(all_finite(&values));
+        assert!(all_finite::<f64>(&[]));
+        for (k, bad) in [
+            (0, f64::NAN),
+            (63, f64::INFINITY),
+            (130, f64::NEG_INFINITY),
+            (199, f64::NAN),
+        ] {
+            values[k] = bad;
+            assert!(!all_finite(&values), "value {k}");
+            assert!(!all_finite(&values.map(|v| v as f32)), "value {k} in f32");
+            values[k] = 1.5;
+        }
+    }
+}
