@@ -351,15 +351,16 @@ impl<'w, T: Real> Level<'w, T> {
     fn line_factor(&mut self, i: usize) {
         let nz = self.n_z;
         let [centre, z_next, z_prev, _, _] = &self.a;
+        let down = descending(i);
         // The couplings to the row eliminated before and to the one after.
-        let (before, after) = if descending(i) {
+        let (before, after) = if down {
             (z_next, z_prev)
         } else {
             (z_prev, z_next)
         };
         let mut u = T::zero();
         for step in 0..nz {
-            let k = i * nz + row_of(descending(i), nz, step);
+            let k = i * nz + row_of(down, nz, step);
             let d = centre[k] - before[k] * u;
             let inv = if d == T::zero() {
                 T::zero()
@@ -415,15 +416,10 @@ impl<'w, T: Real> Level<'w, T> {
                     inv,
                     low,
                 };
-                match (has_next, has_prev, descending(i)) {
-                    (true, true, false) => line.eliminate::<true, true, false>(t),
-                    (true, false, false) => line.eliminate::<true, false, false>(t),
-                    (false, true, false) => line.eliminate::<false, true, false>(t),
-                    (false, false, false) => line.eliminate::<false, false, false>(t),
-                    (true, true, true) => line.eliminate::<true, true, true>(t),
-                    (true, false, true) => line.eliminate::<true, false, true>(t),
-                    (false, true, true) => line.eliminate::<false, true, true>(t),
-                    (false, false, true) => line.eliminate::<false, false, true>(t),
+                if descending(i) {
+                    line.eliminate_with::<true>((has_next, has_prev), t);
+                } else {
+                    line.eliminate_with::<false>((has_next, has_prev), t);
                 }
             }
             let x = x[lanes(i)].as_chunks_mut::<L>().0;
@@ -456,6 +452,18 @@ struct Line<'a, T, const L: usize> {
 }
 
 impl<T: Real, const L: usize> Line<'_, T, L> {
+    /// [`Line::eliminate`] with the neighbours that hold a value (`next`,
+    /// `prev`) chosen at run time.
+    #[inline(always)]
+    fn eliminate_with<const DESCENDING: bool>(&self, (next, prev): (bool, bool), y: &mut [[T; L]]) {
+        match (next, prev) {
+            (true, true) => self.eliminate::<true, true, DESCENDING>(y),
+            (true, false) => self.eliminate::<true, false, DESCENDING>(y),
+            (false, true) => self.eliminate::<false, true, DESCENDING>(y),
+            (false, false) => self.eliminate::<false, false, DESCENDING>(y),
+        }
+    }
+
     /// The elimination: `y_j = t_j / d_j − l_j y_{j−1}` into `y`, with the
     /// right-hand side `t_j = b_j − e_j x_{i+1,j} − w_j x_{i−1,j}` formed as
     /// it is needed, without the neighbours that hold no value yet

@@ -171,9 +171,9 @@
 //! 1.04, 1.25, 1.00) against 1.60 for point SOR. The instruction count
 //! (callgrind) grows as `N^1.04` from 96 × 24 to 384 × 96; the wall-clock
 //! slope above that comes from memory traffic once the fields and records
-//! (about 43 scalars per node then, 33 since the records are leaner) leave the caches, and varies with the load of
-//! the (shared, 2-core) machine: the same group measured 305 ms at
-//! 768 × 192 in another run. Where the time goes at 96 × 24 (callgrind):
+//! (about 43 scalars per node then, 33 since the records are leaner) leave
+//! the caches, and varies with the load of the (shared, 2-core) machine:
+//! the same group measured 305 ms at 768 × 192 in another run. Where the time goes at 96 × 24 (callgrind):
 //! line sweeps about 45 %, coarse-level line Gauss–Seidel and residuals
 //! 20 %, restriction and prolongation 15 %, Galerkin builds 8 %, the
 //! convergence tests 5 %. On the engine cycle `fixtures/hp-steel-12500.toml`

@@ -95,6 +95,7 @@ use bigend_kernel::error::KernelError;
 use bigend_kernel::grid::Grid;
 use bigend_kernel::linalg::LinalgError;
 use bigend_kernel::memory::{MemReq, Memory};
+use bigend_kernel::scalar::all_finite;
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::lu::partial_pivoting::factor::PartialPivLuParams;
 use faer::mat::MatMut;
@@ -550,7 +551,7 @@ impl<T: Real + ComplexField> Cache<T> {
                 lu.solve_in_place_with_conj(row_perm, col_perm, Conj::No, x, Par::Seq, stack);
             }
         }
-        if rhs[..n].iter().all(|v| v.is_finite()) {
+        if all_finite(&rhs[..n]) {
             Ok(())
         } else {
             Err(LinalgError::Singular { block: 0, row: 0 }.into())

@@ -173,6 +173,18 @@ pub fn galerkin<T: Real>(
     factor_lines(nc, nz, coarse);
 }
 
+/// The stencil entries of a line row's couplings to the row eliminated
+/// before it and to the one after: `(0, −1)` and `(0, 1)` from row 0 up,
+/// swapped on a [`descending`] line.
+#[inline(always)]
+fn line_couplings(descending: bool) -> (usize, usize) {
+    if descending {
+        (entry(0, 1), entry(0, -1))
+    } else {
+        (entry(0, -1), entry(0, 1))
+    }
+}
+
 /// Writes the Thomas factors of every axial line of a level of `n` columns
 /// into its records: the eliminated coefficient `c_j` of the row solved
 /// after it and the inverse pivot `1/(d_j − l_j c_{j−1})`, from row 0 up,
@@ -181,11 +193,7 @@ pub fn galerkin<T: Real>(
 fn factor_lines<T: Real>(n: usize, nz: usize, level: &mut [T]) {
     for i in 0..n {
         let down = descending(i);
-        let (before, after) = if down {
-            (entry(0, 1), entry(0, -1))
-        } else {
-            (entry(0, -1), entry(0, 1))
-        };
+        let (before, after) = line_couplings(down);
         let mut c_prev = T::zero();
         for step in 0..nz {
             let j = row_of(down, nz, step);
@@ -306,11 +314,7 @@ fn line_gauss_seidel<T: Real>(
 fn solve_line<T: Real, const DESCENDING: bool>(col: &mut [T], line: &[T], records: &[T]) {
     let nz = col.len();
     let (line, records) = (&line[..nz], &records[..RECORD * nz]);
-    let before = if DESCENDING {
-        entry(0, 1)
-    } else {
-        entry(0, -1)
-    };
+    let (before, _) = line_couplings(DESCENDING);
     let mut x_prev = T::zero();
     for step in 0..nz {
         let j = row_of(DESCENDING, nz, step);
