@@ -618,6 +618,11 @@ macro_rules! with_face_law {
     };
 }
 
+mod gap_derivative;
+pub use gap_derivative::{
+    GAP_SLOTS, add_gap_operator, apply_gap_operator, fill_gap_operator, residual_gap_derivative,
+};
+
 /// The [`FACE_CACHE_PER_NODE`] face coefficients of node `(i, j)` (see the
 /// module docs for the scheme), written to `out`; absent axial faces get 0.
 pub fn face_coefficients<T: Real>(problem: &FilmProblem<'_, T>, i: usize, j: usize, out: &mut [T]) {
@@ -697,14 +702,20 @@ impl<'p, 'a, T: Real, const ROUGH: bool> FaceLaw<'p, 'a, T, ROUGH> {
     /// is 1 when `nb` is the `i + 1` neighbour, −1 for `i − 1`.
     #[inline]
     fn couette(&self, k: usize, nb: usize, j: usize, hf: T, sign: T) -> T {
-        let problem = self.problem;
-        let gap = problem.gap;
-        let circ_len = self.d_zeta * problem.grid.row_weight(j);
+        let gap = self.problem.gap;
+        self.couette_of(sign, hf, (gap[k], gap[nb]), self.problem.grid.row_weight(j))
+    }
+
+    /// [`Self::couette`] from the gaps `(H_k, H_nb)` of the two nodes and
+    /// the axial weight `w` of their row.
+    #[inline(always)]
+    fn couette_of(&self, sign: T, hf: T, (gap_k, gap_nb): (T, T), w: T) -> T {
+        let circ_len = self.d_zeta * w;
         let outflow = sign * self.six_omega;
-        let h_couette = match problem.settings.couette {
+        let h_couette = match self.problem.settings.couette {
             CouetteScheme::Centred => hf,
-            CouetteScheme::Upwind if outflow > T::zero() => gap[k],
-            CouetteScheme::Upwind => gap[nb],
+            CouetteScheme::Upwind if outflow > T::zero() => gap_k,
+            CouetteScheme::Upwind => gap_nb,
         };
         let carried = match self.flow() {
             None => h_couette,
@@ -722,370 +733,6 @@ impl<'p, 'a, T: Real, const ROUGH: bool> FaceLaw<'p, 'a, T, ROUGH> {
             .flow()
             .map_or(T::one(), |f| f.factors.phi_z(hf / f.sigma));
         phi * hf * hf * hf * self.d_theta / self.d_zeta
-    }
-
-    /// `dC_f/dH_f = (3 φ + φ' H_f/σ̃) H_f² L_f/d_f` of a face with face gap
-    /// `hf`, flow factor `factor` (`φ_x` or `φ_z`: value and derivative
-    /// in `H/σ̃`) and geometric ratio `ratio = L_f/d_f`.
-    #[inline(always)]
-    fn conductance_slope(
-        &self,
-        hf: T,
-        ratio: T,
-        factor: impl Fn(&FlowFactors<T>, T) -> (T, T),
-    ) -> T {
-        let (phi, dphi) = self.flow().map_or((T::one(), T::zero()), |f| {
-            let (phi, dphi) = factor(&f.factors, hf / f.sigma);
-            (phi, dphi / f.sigma)
-        });
-        (cst::<T>(3.0) * phi + dphi * hf) * hf * hf * ratio
-    }
-
-    /// The slopes of the outflow `C_f (P_k − P_m) + Q_f θ_up` from node `k`
-    /// through its `i + 1` face (to `m`, row `j`, face gap `hf`) in `H_k`
-    /// and `H_m`.
-    #[inline(always)]
-    fn circumferential_slopes(
-        &self,
-        (k, m): (usize, usize),
-        j: usize,
-        hf: T,
-        (p, r): (&[T], &[T]),
-    ) -> (T, T) {
-        let problem = self.problem;
-        let half = cst::<T>(0.5);
-        let w = problem.grid.row_weight(j);
-        let dc = self.conductance_slope(hf, self.d_zeta * w / self.d_theta, |f, h| {
-            (f.phi_x(h), f.dphi_x(h))
-        });
-        let poiseuille = dc * half * (p[k] - p[m]);
-        let scale = self.six_omega * self.d_zeta * w;
-        if scale == T::zero() {
-            return (poiseuille, poiseuille);
-        }
-        let theta_up = if self.couette(k, m, j, hf, T::one()) > T::zero() {
-            T::one() - r[k]
-        } else {
-            T::one() - r[m]
-        };
-        let average_flow = self.flow();
-        let content = |h| content_gap_slope(average_flow, h);
-        let shear = average_flow.map_or(T::zero(), |f| f.factors.dphi_s(hf / f.sigma) * half);
-        let (on_k, on_m) = match problem.settings.couette {
-            CouetteScheme::Centred => {
-                let both = content(hf) * half + shear;
-                (both, both)
-            }
-            CouetteScheme::Upwind if scale > T::zero() => (content(problem.gap[k]) + shear, shear),
-            CouetteScheme::Upwind => (shear, content(problem.gap[m]) + shear),
-        };
-        let carried = scale * theta_up;
-        (poiseuille + carried * on_k, poiseuille + carried * on_m)
-    }
-}
-
-/// One entry of the residual's gap derivative `∂R/∂H`, times the gap
-/// law's slope of the node it differentiates by, as
-/// [`for_each_gap_entry`] hands them out.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum GapEntry<T> {
-    /// The storage term of node `k`: `∂R_k/∂H_k` gains `value` (the first
-    /// entry of its row).
-    Node {
-        /// The node.
-        k: usize,
-        /// Its grid column `i`.
-        column: usize,
-        /// `12 A_k a₀ θ_k H_T'(H_k)/Δτ · slope_k`.
-        value: T,
-    },
-    /// A face from node `k` to its neighbour `m` (at `θ + 1`, or at `z + 1`
-    /// when `axial`): the outflow from `k` changes by `on_k` per unit of
-    /// `H_k` and `on_m` per unit of `H_m`, so row `k` gains them and row
-    /// `m` loses them.
-    Face {
-        /// The node the face's outflow leaves.
-        k: usize,
-        /// Its grid column `i` (the neighbour's is `i` across an axial
-        /// face, `i + 1` across a circumferential one).
-        column: usize,
-        /// Its neighbour.
-        m: usize,
-        /// Whether `m` is the axial (`z + 1`) neighbour, else the
-        /// circumferential (`θ + 1`) one.
-        axial: bool,
-        /// `∂(outflow)/∂H_k · slope_k`.
-        on_k: T,
-        /// `∂(outflow)/∂H_m · slope_m`.
-        on_m: T,
-    },
-}
-
-/// Hands every entry of `∂R/∂H` at `(p, r)`, each times the gap law's
-/// `slope` of the node it differentiates by (`∂H/∂H_rigid`: 1 where the
-/// contact does not deform, 0 where it holds the gap at its floor), to
-/// `visit`: grid column by column, the [`GapEntry::Node`] entries of
-/// column `i + 1` before the faces between columns `i` and `i + 1` (those
-/// of column 0 first). Rows of fixed nodes are included; they are the
-/// caller's to drop.
-///
-/// `∂R/∂H` is the 5-point operator of the residual's faces and storage
-/// term (module docs): a face between `k` and `m` with face gap
-/// `H_f = (H_k + H_m)/2` carries the outflow `C_f (P_k − P_m) + Q_f θ_up`
-/// from `k` (and its negative from `m`), whose slopes are
-///
-/// ```text
-/// ∂/∂H_k = ½ C_f' (P_k − P_m) + ∂Q_f/∂H_k θ_up,    ∂/∂H_m = ½ C_f' (P_k − P_m) + ∂Q_f/∂H_m θ_up,
-/// C_f' = (3 φ + φ' H_f) H_f² L_f/d_f,    ∂Q_f/∂H = ±6 Ω L_f (∂H_T/∂H, φ_s' H_f)   (centred: half to each node),
-/// ```
-///
-/// and the storage term `12 A_k a₀ θ_k H_T,k/Δτ` adds `12 A_k a₀ θ_k H_T'(H_k)/Δτ`.
-/// Exact for every gap law of the residual, each face's slopes computed
-/// once.
-pub fn for_each_gap_entry<T: Real, V: FnMut(GapEntry<T>)>(
-    problem: &FilmProblem<'_, T>,
-    (p, r): (&[T], &[T]),
-    slope: &[T],
-    mut visit: V,
-) {
-    let grid = problem.grid;
-    let (nt, nz) = (grid.n_theta(), grid.n_z());
-    with_face_law!(problem, |faces| {
-        let (gap, half) = (problem.gap, cst::<T>(0.5));
-        let axial_ratio = faces.d_theta / faces.d_zeta;
-        let storage = match problem.time {
-            TimeTerm::Steady => T::zero(),
-            TimeTerm::Transient { dt, lead, .. } => cst::<T>(12.0) * lead / dt,
-        };
-        // The storage entries of column `i`, which start its rows.
-        let nodes = |i: usize, visit: &mut V| {
-            for j in 0..nz {
-                let k = grid.index(i, j);
-                // Steady: no storage term, and its entries are 0 without forming them.
-                let value = if storage == T::zero() {
-                    T::zero()
-                } else {
-                    let content = content_gap_slope(faces.flow(), gap[k]);
-                    storage * grid.area(j) * (T::one() - r[k]) * content * slope[k]
-                };
-                visit(GapEntry::Node {
-                    k,
-                    column: i,
-                    value,
-                });
-            }
-        };
-        nodes(0, &mut visit);
-        for i in 0..nt {
-            if i + 1 < nt {
-                nodes(i + 1, &mut visit);
-            }
-            let (start, next) = (grid.index(i, 0), grid.index(grid.next(i), 0));
-            for j in 0..nz {
-                let (k, m) = (start + j, next + j);
-                let hf = (gap[k] + gap[m]) * half;
-                let (on_k, on_m) = faces.circumferential_slopes((k, m), j, hf, (p, r));
-                visit(GapEntry::Face {
-                    k,
-                    column: i,
-                    m,
-                    axial: false,
-                    on_k: on_k * slope[k],
-                    on_m: on_m * slope[m],
-                });
-                if j + 1 < nz {
-                    let hf = (gap[k] + gap[k + 1]) * half;
-                    let dc =
-                        faces.conductance_slope(hf, axial_ratio, |f, h| (f.phi_z(h), f.dphi_z(h)));
-                    let both = dc * half * (p[k] - p[k + 1]);
-                    visit(GapEntry::Face {
-                        k,
-                        column: i,
-                        m: k + 1,
-                        axial: true,
-                        on_k: both * slope[k],
-                        on_m: both * slope[k + 1],
-                    });
-                }
-            }
-        }
-    })
-}
-
-/// The derivative of the residual along `N` changes of the gap, each a
-/// node factor times a column factor, `dh_{c,k} = slope_k direction(i)_c`
-/// (node `k` in grid column `i`; a journal move `x_c` has
-/// `slope_k = ∂H/∂H_rigid` and `direction(i) = −(cos θ_i, sin θ_i)`):
-/// `out[c n + k] = Σ_m (∂R_k/∂H_m) dh_{c,m}` at the free nodes, 0 at the
-/// others, from the entries of [`for_each_gap_entry`]: the border columns
-/// `∂R/∂x` of a journal position without perturbed residual sweeps, each
-/// face's slopes computed once for all `N` changes.
-pub fn residual_gap_derivative<T: Real, const N: usize>(
-    problem: &FilmProblem<'_, T>,
-    (p, r): (&[T], &[T]),
-    slope: &[T],
-    direction: impl Fn(usize) -> [T; N],
-    out: &mut [T],
-) {
-    let grid = problem.grid;
-    let n = grid.len();
-    let out = &mut out[..N * n];
-    // The directions of the last two grid columns asked for (the entries
-    // come column by column, a face joining two neighbouring columns).
-    let mut cached = [(usize::MAX, [T::zero(); N]); 2];
-    let mut direction_of = |i: usize| {
-        if cached[1].0 == i {
-            cached[1].1
-        } else if cached[0].0 == i {
-            cached[0].1
-        } else {
-            let d = direction(i);
-            cached = [cached[1], (i, d)];
-            d
-        }
-    };
-    // Inlined into the traversal: it runs three times per node.
-    for_each_gap_entry(
-        problem,
-        (p, r),
-        slope,
-        #[inline(always)]
-        |entry| match entry {
-            GapEntry::Node { k, column, value } => {
-                for (c, d) in direction_of(column).into_iter().enumerate() {
-                    out[c * n + k] = value * d;
-                }
-            }
-            GapEntry::Face {
-                k,
-                column,
-                m,
-                axial,
-                on_k,
-                on_m,
-            } => {
-                let at_k = direction_of(column);
-                let at_m = if axial {
-                    at_k
-                } else {
-                    direction_of(grid.next(column))
-                };
-                for c in 0..N {
-                    let d = on_k * at_k[c] + on_m * at_m[c];
-                    out[c * n + k] += d;
-                    out[c * n + m] -= d;
-                }
-            }
-        },
-    );
-    for column in out.chunks_exact_mut(n) {
-        for (k, o) in column.iter_mut().enumerate() {
-            if !problem.is_free(k) {
-                *o = T::zero();
-            }
-        }
-    }
-}
-
-/// Slots of a node in [`fill_gap_operator`]: itself, `θ + 1`, `θ − 1`,
-/// `z + 1`, `z − 1`.
-pub const GAP_SLOTS: usize = 5;
-
-/// `∂R/∂H` times the gap law's `slope` as a 5-point operator, slot-major:
-/// `entries[s n + k] = ∂R_k/∂H_m · slope_m` for the neighbour `m` of `k` in
-/// slot `s` ([`GAP_SLOTS`]), 0 past an axial edge and on the rows of fixed
-/// nodes; from the entries of [`for_each_gap_entry`]. For changes of the
-/// gap that are not one node factor times a column factor (modal
-/// amplitudes), applied to each change in turn.
-///
-/// # Errors
-/// [`KernelError::BufferTooSmall`] if `entries` is shorter than
-/// `GAP_SLOTS · N`.
-pub fn fill_gap_operator<T: Real>(
-    problem: &FilmProblem<'_, T>,
-    (p, r): (&[T], &[T]),
-    slope: &[T],
-    entries: &mut [T],
-) -> Result<(), KernelError> {
-    let n = problem.grid.len();
-    check_len("gap operator", entries, GAP_SLOTS * n)?;
-    let entries = &mut entries[..GAP_SLOTS * n];
-    entries.fill(T::zero());
-    for_each_gap_entry(problem, (p, r), slope, |entry| match entry {
-        GapEntry::Node { k, value, .. } => entries[k] += value,
-        GapEntry::Face {
-            k,
-            m,
-            axial,
-            on_k,
-            on_m,
-            ..
-        } => {
-            // The slot of m in row k, and of k in row m.
-            let (forward, back) = if axial { (3, 4) } else { (1, 2) };
-            entries[k] += on_k;
-            entries[forward * n + k] += on_m;
-            entries[back * n + m] -= on_k;
-            entries[m] -= on_m;
-        }
-    });
-    for k in (0..n).filter(|k| !problem.is_free(*k)) {
-        for s in 0..GAP_SLOTS {
-            entries[s * n + k] = T::zero();
-        }
-    }
-    Ok(())
-}
-
-/// `out = D dh` for an operator `D` of [`fill_gap_operator`]: the
-/// residual's change along the gap change `dh` (per node, in the gap's
-/// units), along contiguous slices of each grid column.
-pub fn apply_gap_operator<T: Real>(grid: &Grid<T>, entries: &[T], dh: &[T], out: &mut [T]) {
-    gap_product::<T, false>(grid, entries, dh, out);
-}
-
-/// `out += D dh`, as [`apply_gap_operator`] but added to `out`.
-pub fn add_gap_operator<T: Real>(grid: &Grid<T>, entries: &[T], dh: &[T], out: &mut [T]) {
-    gap_product::<T, true>(grid, entries, dh, out);
-}
-
-/// `out = D dh`, or `out += D dh` when `ADD`.
-fn gap_product<T: Real, const ADD: bool>(grid: &Grid<T>, entries: &[T], dh: &[T], out: &mut [T]) {
-    let nz = grid.n_z();
-    let n = grid.len();
-    let slot = |s: usize| &entries[s * n..(s + 1) * n];
-    let (own, next, prev, up, down) = (slot(0), slot(1), slot(2), slot(3), slot(4));
-    for i in 0..grid.n_theta() {
-        let column = i * nz..(i + 1) * nz;
-        let (at_next, at_prev) = (grid.next(i) * nz, grid.prev(i) * nz);
-        let o = &mut out[column.clone()];
-        let h = &dh[column.clone()];
-        let h_next = &dh[at_next..at_next + nz];
-        let h_prev = &dh[at_prev..at_prev + nz];
-        let (d0, d1, d2) = (
-            &own[column.clone()],
-            &next[column.clone()],
-            &prev[column.clone()],
-        );
-        for (((((o, h), a), b), d0), (d1, d2)) in o
-            .iter_mut()
-            .zip(h)
-            .zip(h_next)
-            .zip(h_prev)
-            .zip(d0)
-            .zip(d1.iter().zip(d2))
-        {
-            let product = *d0 * *h + *d1 * *a + *d2 * *b;
-            *o = if ADD { *o + product } else { product };
-        }
-        // The axial neighbours, inside the column only.
-        let (d3, d4) = (&up[column.clone()], &down[column]);
-        for ((o, d), h) in o.iter_mut().zip(d3).zip(&h[1..]) {
-            *o += *d * *h;
-        }
-        for ((o, d), h) in o[1..].iter_mut().zip(&d4[1..]).zip(h) {
-            *o += *d * *h;
-        }
     }
 }
 
@@ -1214,28 +861,54 @@ fn residual_from_faces<T: Real>(
     r: &[T],
     (i, j): (usize, usize),
     c: &[T; FACE_CACHE_PER_NODE],
-    (s_new, s_old): (T, T),
+    storage: (T, T),
 ) -> T {
     let grid = problem.grid;
     let k = grid.index(i, j);
-    let theta_k = T::one() - r[k];
-    let circumferential = |m: usize, conductance: T, couette: T| {
+    let (next, prev) = (grid.index(grid.next(i), j), grid.index(grid.prev(i), j));
+    let (below, above) = (j > 0, j + 1 < grid.n_z());
+    let pressure = [
+        p[k],
+        p[next],
+        p[prev],
+        if below { p[k - 1] } else { p[k] },
+        if above { p[k + 1] } else { p[k] },
+    ];
+    let content = [T::one() - r[k], T::one() - r[next], T::one() - r[prev]];
+    residual_of(c, pressure, content, (below, above), storage)
+}
+
+/// The residual of a node from its face coefficients `c`, the pressures
+/// of the node and its `θ + 1`, `θ − 1`, `z − 1`, `z + 1` neighbours, the
+/// film contents `θ_f` of the node and its `θ + 1`, `θ − 1` neighbours,
+/// whether it has the axial neighbours, and its storage term: the outflows
+/// through the faces in the order of [`for_each_face`], written out (the
+/// axial faces carry no Couette flow), then the storage term.
+#[inline(always)]
+fn residual_of<T: Real>(
+    c: &[T; FACE_CACHE_PER_NODE],
+    p: [T; 5],
+    theta: [T; 3],
+    (below, above): (bool, bool),
+    (s_new, s_old): (T, T),
+) -> T {
+    let circumferential = |dp: T, conductance: T, couette: T, theta_nb: T| {
         let up = if couette > T::zero() {
-            theta_k
+            theta[0]
         } else {
-            T::one() - r[m]
+            theta_nb
         };
-        conductance * (p[k] - p[m]) + couette * up
+        conductance * dp + couette * up
     };
-    let mut res = circumferential(grid.index(grid.next(i), j), c[0], c[1])
-        + circumferential(grid.index(grid.prev(i), j), c[2], c[3]);
-    if j > 0 {
-        res += c[4] * (p[k] - p[k - 1]);
+    let mut res = circumferential(p[0] - p[1], c[0], c[1], theta[1])
+        + circumferential(p[0] - p[2], c[2], c[3], theta[2]);
+    if below {
+        res += c[4] * (p[0] - p[3]);
     }
-    if j + 1 < grid.n_z() {
-        res += c[5] * (p[k] - p[k + 1]);
+    if above {
+        res += c[5] * (p[0] - p[4]);
     }
-    res + s_new * theta_k - s_old
+    res + s_new * theta[0] - s_old
 }
 
 /// Axial rows a [`for_each_residual`] sweep without a face cache keeps the
@@ -1417,24 +1090,74 @@ fn norms_sweep_with<T: Real>(
         complementarity: T::zero(),
         sum_of_squares: T::zero(),
     };
+    let nz = grid.n_z();
+    // A free node's residual `Some(R_k)` (measured), a fixed node's `None` (0, not measured).
+    let mut measure = |k: usize, j: usize, res: Option<T>| {
+        let Some(res) = res else {
+            store(k, T::zero());
+            return;
+        };
+        store(k, res);
+        let m = res / scale[usize::from(grid.is_edge_row(j))];
+        let c = phi(p[k], r[k]);
+        norms.mass = norms.mass.max(m.abs());
+        norms.complementarity = norms.complementarity.max(c.abs());
+        norms.sum_of_squares += m * m + c * c;
+    };
     for i in 0..grid.n_theta() {
-        for j in 0..grid.n_z() {
-            let k = grid.index(i, j);
+        let own = grid.index(i, 0);
+        let Some(cache) = problem.face_cache else {
+            for j in 0..nz {
+                let k = own + j;
+                if problem.is_free(k) {
+                    let faces = node_faces(problem, i, j);
+                    let res = residual_from_faces(problem, p, r, (i, j), &faces, storage.at(k, j));
+                    measure(k, j, Some(res));
+                } else {
+                    measure(k, j, None);
+                }
+            }
+            continue;
+        };
+        // The node's column and its two neighbours, as slices: the same
+        // values as `residual_from_faces` reads, without its index arithmetic.
+        let (next, prev) = (grid.index(grid.next(i), 0), grid.index(grid.prev(i), 0));
+        let column = |v, start| grid_column(v, start, nz);
+        let (p0, p1, p2) = (column(p, own), column(p, next), column(p, prev));
+        let (r0, r1, r2) = (column(r, own), column(r, next), column(r, prev));
+        let faces = &cache[own * FACE_CACHE_PER_NODE..(own + nz) * FACE_CACHE_PER_NODE];
+        for (j, (c, _)) in faces
+            .as_chunks::<FACE_CACHE_PER_NODE>()
+            .0
+            .iter()
+            .zip(p0)
+            .enumerate()
+        {
+            let k = own + j;
             if !problem.is_free(k) {
-                store(k, T::zero());
+                measure(k, j, None);
                 continue;
             }
-            let faces = node_faces(problem, i, j);
-            let res = residual_from_faces(problem, p, r, (i, j), &faces, storage.at(k, j));
-            store(k, res);
-            let m = res / scale[usize::from(grid.is_edge_row(j))];
-            let c = phi(p[k], r[k]);
-            norms.mass = norms.mass.max(m.abs());
-            norms.complementarity = norms.complementarity.max(c.abs());
-            norms.sum_of_squares += m * m + c * c;
+            let (below, above) = (j > 0, j + 1 < nz);
+            let pressure = [
+                p0[j],
+                p1[j],
+                p2[j],
+                if below { p0[j - 1] } else { p0[j] },
+                if above { p0[j + 1] } else { p0[j] },
+            ];
+            let content = [T::one() - r0[j], T::one() - r1[j], T::one() - r2[j]];
+            let res = residual_of(c, pressure, content, (below, above), storage.at(k, j));
+            measure(k, j, Some(res));
         }
     }
     norms
+}
+
+/// The `nz` values of node-ordered `v` from node `start` on (a grid column).
+#[inline(always)]
+fn grid_column<T>(v: &[T], start: usize, nz: usize) -> &[T] {
+    &v[start..start + nz]
 }
 
 /// Checks a film problem and the caller's fields before a solve, and returns
