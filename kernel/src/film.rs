@@ -42,6 +42,10 @@
 //! `θ_f = 1`; the flows across faces between free and Dirichlet nodes are the
 //! boundary flows ([`BoundaryFlows`]), so the liquid volume of the free nodes
 //! changes by exactly their net inflow (discrete conservation).
+//!
+//! The residual's derivative in the gap, `∂R/∂H`, for the border columns of
+//! a coupled Newton step: [`residual_gap_derivative`] (a journal move) and
+//! [`fill_gap_operator`] (any change of the gap, such as modal amplitudes).
 
 use crate::error::{InputField, KernelError, check_len};
 use crate::flow_factors::{FlowFactors, dphi_c, phi_c};
