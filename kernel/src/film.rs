@@ -868,17 +868,38 @@ fn residual_from_faces<T: Real>(
     storage: (T, T),
 ) -> T {
     let grid = problem.grid;
-    let k = grid.index(i, j);
-    let (next, prev) = (grid.index(grid.next(i), j), grid.index(grid.prev(i), j));
-    let (below, above) = (j > 0, j + 1 < grid.n_z());
+    let (p, r) = (neighbour_columns(grid, p, i), neighbour_columns(grid, r, i));
+    residual_in_columns(c, p, r, j, storage)
+}
+
+/// Grid column `i` of the node-ordered `v`, then its `θ + 1` and `θ − 1`
+/// neighbours.
+#[inline(always)]
+fn neighbour_columns<'v, T: Real>(grid: &Grid<T>, v: &'v [T], i: usize) -> [&'v [T]; 3] {
+    let nz = grid.n_z();
+    [i, grid.next(i), grid.prev(i)].map(|column| grid_column(v, grid.index(column, 0), nz))
+}
+
+/// [`residual_of`] of the node in row `j` of a grid column, from the
+/// pressures and the void fractions of that column and of its `θ + 1` and
+/// `θ − 1` neighbours (in this order).
+#[inline(always)]
+fn residual_in_columns<T: Real>(
+    c: &[T; FACE_CACHE_PER_NODE],
+    [p0, p1, p2]: [&[T]; 3],
+    [r0, r1, r2]: [&[T]; 3],
+    j: usize,
+    storage: (T, T),
+) -> T {
+    let (below, above) = (j > 0, j + 1 < p0.len());
     let pressure = [
-        p[k],
-        p[next],
-        p[prev],
-        if below { p[k - 1] } else { p[k] },
-        if above { p[k + 1] } else { p[k] },
+        p0[j],
+        p1[j],
+        p2[j],
+        if below { p0[j - 1] } else { p0[j] },
+        if above { p0[j + 1] } else { p0[j] },
     ];
-    let content = [T::one() - r[k], T::one() - r[next], T::one() - r[prev]];
+    let content = [T::one() - r0[j], T::one() - r1[j], T::one() - r2[j]];
     residual_of(c, pressure, content, (below, above), storage)
 }
 
@@ -1123,18 +1144,14 @@ fn norms_sweep_with<T: Real>(
             }
             continue;
         };
-        // The node's column and its two neighbours, as slices: the same
-        // values as `residual_from_faces` reads, without its index arithmetic.
-        let (next, prev) = (grid.index(grid.next(i), 0), grid.index(grid.prev(i), 0));
-        let column = |v, start| grid_column(v, start, nz);
-        let (p0, p1, p2) = (column(p, own), column(p, next), column(p, prev));
-        let (r0, r1, r2) = (column(r, own), column(r, next), column(r, prev));
+        // The node's column and its two neighbours, as slices, once per
+        // column instead of at every node.
+        let (p_columns, r_columns) = (neighbour_columns(grid, p, i), neighbour_columns(grid, r, i));
         let faces = &cache[own * FACE_CACHE_PER_NODE..(own + nz) * FACE_CACHE_PER_NODE];
-        for (j, (c, _)) in faces
+        for (j, c) in faces
             .as_chunks::<FACE_CACHE_PER_NODE>()
             .0
             .iter()
-            .zip(p0)
             .enumerate()
         {
             let k = own + j;
@@ -1142,16 +1159,7 @@ fn norms_sweep_with<T: Real>(
                 measure(k, j, None);
                 continue;
             }
-            let (below, above) = (j > 0, j + 1 < nz);
-            let pressure = [
-                p0[j],
-                p1[j],
-                p2[j],
-                if below { p0[j - 1] } else { p0[j] },
-                if above { p0[j + 1] } else { p0[j] },
-            ];
-            let content = [T::one() - r0[j], T::one() - r1[j], T::one() - r2[j]];
-            let res = residual_of(c, pressure, content, (below, above), storage.at(k, j));
+            let res = residual_in_columns(c, p_columns, r_columns, j, storage.at(k, j));
             measure(k, j, Some(res));
         }
     }
