@@ -797,6 +797,16 @@ fn fill_row_weights<T: Real>(problem: &FilmProblem<'_, T>, weight: &mut [T]) {
     }
 }
 
+/// `x / y`, without the division where `y` is 1: the same value, since a
+/// quotient by 1 is exact. The larger component of the pair function's
+/// gradient, the eliminations' divisor, is 1 at every node of a min step
+/// and wherever `P` or `r` is 0 under Fischer–Burmeister, so most
+/// eliminations of an assembly divide by 1.
+#[inline(always)]
+fn quotient<T: Real>(x: T, y: T) -> T {
+    if y == T::one() { x } else { x / y }
+}
+
 /// Assembles the reduced Newton system `A u = b` at `(p, r)` into `buf`,
 /// with the pair conditions written by `pair`; `buf.residual` must hold the
 /// mass residual at `(p, r)` ([`merit`]). Returns whether every node kept
@@ -828,14 +838,14 @@ fn assemble<T: Real>(
             // Primary δP, δr = (−Φ − a δP)/b.
             buf.primary_is_void[k] = 0;
             buf.elliptic[k] = 1;
-            buf.offset[k] = -phi / b;
-            buf.slope[k] = -a / b;
+            buf.offset[k] = quotient(-phi, b);
+            buf.slope[k] = quotient(-a, b);
         } else {
             // Primary δr, δP = (−Φ − b δr)/a.
             buf.primary_is_void[k] = 1;
             buf.elliptic[k] = 0;
-            buf.offset[k] = -phi / a;
-            buf.slope[k] = -b / a;
+            buf.offset[k] = quotient(-phi, a);
+            buf.slope[k] = quotient(-b, a);
         }
     }
     let (offset, slope, void_primary) = (&*buf.offset, &*buf.slope, &*buf.primary_is_void);
