@@ -1376,13 +1376,22 @@ mod tests {
 
     #[test]
     fn gap_derivative_matches_central_differences() {
+        check_gap_derivative::<40, { GAP_SLOTS * 40 }>(8, 5);
+        // Axial lines longer than a block of the evaluation (32 rows).
+        check_gap_derivative::<320, { GAP_SLOTS * 320 }>(8, 40);
+    }
+
+    /// The gap derivative of an `n_theta × n_z` grid (`N` nodes, `E = 5 N`
+    /// operator entries) against central differences of the residual.
+    fn check_gap_derivative<const N: usize, const E: usize>(n_theta: usize, n_z: usize) {
         use crate::flow_factors::{FlowFactors, GammaRule};
-        let g = Grid::<f64>::new(8, 5, 1.0, AxialBoundary::Ambient).unwrap();
-        let gap: [f64; 40] = core::array::from_fn(|k| 0.5 + 0.01 * k as f64);
-        let p: [f64; 40] = core::array::from_fn(|k| (0.7 * k as f64).sin().max(0.0));
-        let r: [f64; 40] = core::array::from_fn(|k| if p[k] > 0.0 { 0.0 } else { 0.3 });
-        let dh: [f64; 40] = core::array::from_fn(|k| (1.3 * k as f64).cos());
-        let history = [0.4; 40];
+        assert_eq!(E, GAP_SLOTS * N);
+        let g = Grid::<f64>::new(n_theta, n_z, 1.0, AxialBoundary::Ambient).unwrap();
+        let gap: [f64; N] = core::array::from_fn(|k| 0.5 + 0.01 * (k % 40) as f64);
+        let p: [f64; N] = core::array::from_fn(|k| (0.7 * k as f64).sin().max(0.0));
+        let r: [f64; N] = core::array::from_fn(|k| if p[k] > 0.0 { 0.0 } else { 0.3 });
+        let dh: [f64; N] = core::array::from_fn(|k| (1.3 * k as f64).cos());
+        let history = [0.4; N];
         let smooth = FilmProblem {
             grid: &g,
             supplies: &[],
@@ -1412,12 +1421,12 @@ mod tests {
             ..smooth
         };
         for prob in [smooth, rough] {
-            let mut analytic = [0.0; 40];
+            let mut analytic = [0.0; N];
             residual_gap_derivative(&prob, (&p, &r), &dh, |_| [1.0], &mut analytic);
             let delta = 1e-6;
             let residual = |sign: f64| {
-                let moved: [f64; 40] = core::array::from_fn(|k| gap[k] + sign * delta * dh[k]);
-                let mut out = [0.0; 40];
+                let moved: [f64; N] = core::array::from_fn(|k| gap[k] + sign * delta * dh[k]);
+                let mut out = [0.0; N];
                 for_each_residual(
                     &FilmProblem {
                         gap: &moved,
@@ -1434,7 +1443,7 @@ mod tests {
             let (up, down) = (residual(1.0), residual(-1.0));
             let scale = analytic.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             assert!(scale > 1e-3);
-            for k in 0..40 {
+            for k in 0..N {
                 let fd = (up[k] - down[k]) / (2.0 * delta);
                 assert!(
                     (fd - analytic[k]).abs() < 1e-7 * scale,
@@ -1444,13 +1453,13 @@ mod tests {
             }
             // The same derivative from the 5-point operator, its slope split
             // off the change: both are exact, so they agree to roundoff.
-            let slope: [f64; 40] = core::array::from_fn(|k| 0.5 + 0.4 * (0.9 * k as f64).sin());
-            let along: [f64; 40] = core::array::from_fn(|k| dh[k] / slope[k]);
-            let mut entries = [0.0; GAP_SLOTS * 40];
+            let slope: [f64; N] = core::array::from_fn(|k| 0.5 + 0.4 * (0.9 * k as f64).sin());
+            let along: [f64; N] = core::array::from_fn(|k| dh[k] / slope[k]);
+            let mut entries = [0.0; E];
             fill_gap_operator(&prob, (&p, &r), &slope, &mut entries).unwrap();
-            let mut applied = [0.0; 40];
+            let mut applied = [0.0; N];
             apply_gap_operator(&g, &entries, &along, &mut applied);
-            for k in 0..40 {
+            for k in 0..N {
                 assert!(
                     (applied[k] - analytic[k]).abs() < 1e-12 * scale,
                     "{k}: {} vs {}",

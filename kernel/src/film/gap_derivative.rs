@@ -22,8 +22,11 @@
 //!
 //! **Evaluation.** The entries are formed a block of up to [`BLOCK_ROWS`]
 //! axial rows of one grid column at a time ([`FaceBlock`], on the stack):
-//! each face's slopes once, for both of its nodes, in a loop that holds no
-//! writes to the result, then added to the rows of the result in one pass.
+//! each face's slopes once, for both of its nodes, in loops over slices of
+//! the two grid columns that hold no writes to the result (the edge rows
+//! and the inner ones apart), then added to the rows of the result in one
+//! pass without a dependence from row to row ([`add_rows`]), so that the
+//! compiler can vectorise both.
 //! Each row of the result receives its storage entry first and then the
 //! faces' entries in a fixed order: the `θ − 1` face, the `z − 1` face, the
 //! `θ + 1` face, the `z + 1` face (column 0: its `θ − 1` face last).
@@ -49,6 +52,71 @@ struct FaceBlock<T> {
     axial: [[T; BLOCK_ROWS]; 2],
 }
 
+impl<T: Real> FaceBlock<T> {
+    /// Adds the entries of the block along one change of the gap, which
+    /// is `here` on the block's grid column and `there` on the next, to the
+    /// result's rows of that column (`own`, by [`add_rows`]) and of the
+    /// next (`ahead`).
+    #[inline(always)]
+    fn add_along(&self, (here, there): (T, T), rows: Range<usize>, own: &mut [T], ahead: &mut [T]) {
+        let len = rows.len();
+        let mut circumferential = [T::zero(); BLOCK_ROWS];
+        let mut axial = [T::zero(); BLOCK_ROWS];
+        let [c_k, c_m] = &self.circumferential;
+        let [a_k, a_m] = &self.axial;
+        for t in 0..len {
+            circumferential[t] = c_k[t] * here + c_m[t] * there;
+            axial[t] = a_k[t] * here + a_m[t] * here;
+        }
+        subtract(&mut ahead[rows.clone()], &circumferential[..len]);
+        add_rows(own, rows, &circumferential, &axial, &axial);
+    }
+}
+
+/// Adds the entries of a block of rows `rows` to their rows of one grid
+/// column `own` (all of it): row `j` takes `− below[j − 1]` (its `z − 1`
+/// face), `+ centre[j]`, `+ above[j]` (its `z + 1` face), in this order (the
+/// module docs' order of the faces), in one pass without a dependence from
+/// row to row (indices relative to the block). The first row's `z − 1`
+/// entry came with the block below; the row above the block takes the last
+/// row's; the column's last row has no `z + 1` face.
+#[inline(always)]
+fn add_rows<T: Real>(own: &mut [T], rows: Range<usize>, centre: &[T], above: &[T], below: &[T]) {
+    let nz = own.len();
+    let len = rows.len();
+    let with_up = if rows.end == nz { len - 1 } else { len };
+    let block = &mut own[rows.clone()];
+    block[0] += centre[0];
+    if with_up > 0 {
+        block[0] += above[0];
+    }
+    for t in 1..with_up {
+        block[t] = ((block[t] - below[t - 1]) + centre[t]) + above[t];
+    }
+    if with_up < len && len > 1 {
+        block[len - 1] = (block[len - 1] - below[len - 2]) + centre[len - 1];
+    }
+    if rows.end < nz {
+        own[rows.end] -= below[len - 1];
+    }
+}
+
+/// `to += v`, element by element.
+#[inline(always)]
+fn add<T: Real>(to: &mut [T], v: &[T]) {
+    for (t, v) in to.iter_mut().zip(v) {
+        *t += *v;
+    }
+}
+
+/// `to −= v`, element by element.
+#[inline(always)]
+fn subtract<T: Real>(to: &mut [T], v: &[T]) {
+    for (t, v) in to.iter_mut().zip(v) {
+        *t -= *v;
+    }
+}
+
 /// The factors of a row's circumferential faces that depend on its axial
 /// weight `w_j` alone ([`FaceLaw::row_factors`]).
 #[derive(Clone, Copy)]
@@ -66,6 +134,12 @@ fn row_blocks(nz: usize) -> impl Iterator<Item = Range<usize>> {
     (0..nz)
         .step_by(BLOCK_ROWS)
         .map(move |j| j..(j + BLOCK_ROWS).min(nz))
+}
+
+/// The grid columns starting at nodes `own` and `next` of the node-ordered
+/// `v`.
+fn column_and_next<T>(v: &[T], (own, next): (usize, usize), nz: usize) -> (&[T], &[T]) {
+    (&v[own..own + nz], &v[next..next + nz])
 }
 
 /// Grid columns `a` and `b` (different) of the node-ordered `v`, mutably.
@@ -177,7 +251,11 @@ impl<T: Real, const ROUGH: bool> FaceLaw<'_, '_, T, ROUGH> {
         }
     }
 
-    /// Fills `block` with the face entries of rows `rows` of grid column `i`.
+    /// Fills `block` with the face entries of rows `rows` of grid column `i`:
+    /// the circumferential faces of the edge rows and of the inner ones
+    /// apart (the factors of a run of inner rows are the same), then the
+    /// axial faces, each a loop over slices of the two columns without
+    /// writes but to the block.
     #[inline(always)]
     fn face_block(
         &self,
@@ -191,31 +269,61 @@ impl<T: Real, const ROUGH: bool> FaceLaw<'_, '_, T, ROUGH> {
         let grid = problem.grid;
         let nz = grid.n_z();
         let half = cst::<T>(0.5);
-        let axial_ratio = self.d_theta / self.d_zeta;
         let (own, next) = (grid.index(i, 0), grid.index(grid.next(i), 0));
-        let gap = problem.gap;
+        let columns = |v| column_and_next(v, (own, next), nz);
+        let ((gap_k, gap_m), (p_k, p_m)) = (columns(problem.gap), columns(p));
+        let ((r_k, r_m), (s_k, s_m)) = (columns(r), columns(slope));
+        let [to_k, to_m] = &mut block.circumferential;
         // Row 1 is inner, row 0 an edge: `Nz ≥ 3`.
-        let row_factors = [self.row_factors(1), self.row_factors(0)];
-        for (t, j) in rows.enumerate() {
-            let (k, m) = (own + j, next + j);
-            let (on_k, on_m) = self.circumferential_slopes(
-                row_factors[usize::from(grid.is_edge_row(j))],
-                (gap[k], gap[m]),
-                p[k] - p[m],
-                (r[k], r[m]),
-            );
-            block.circumferential[0][t] = on_k * slope[k];
-            block.circumferential[1][t] = on_m * slope[m];
-            let (up_k, up_m) = if j + 1 < nz {
-                let hf = (gap[k] + gap[k + 1]) * half;
-                let dc = self.conductance_slope(hf, axial_ratio, |f, h| (f.phi_z(h), f.dphi_z(h)));
-                let both = dc * half * (p[k] - p[k + 1]);
-                (both * slope[k], both * slope[k + 1])
-            } else {
-                (T::zero(), T::zero())
-            };
-            block.axial[0][t] = up_k;
-            block.axial[1][t] = up_m;
+        let (inner, edge) = (self.row_factors(1), self.row_factors(0));
+        let first_inner = rows.start.max(1);
+        let last_inner = rows.end.min(nz - 1).max(first_inner);
+        let runs = [
+            (rows.start..first_inner.min(rows.end), edge),
+            (first_inner..last_inner, inner),
+            (last_inner.max(rows.start)..rows.end, edge),
+        ];
+        for (run, factors) in runs {
+            let t = run.start - rows.start..run.end - rows.start;
+            let (to_k, to_m) = (&mut to_k[t.clone()], &mut to_m[t]);
+            let (gap_k, gap_m) = (&gap_k[run.clone()], &gap_m[run.clone()]);
+            let (p_k, p_m) = (&p_k[run.clone()], &p_m[run.clone()]);
+            let (r_k, r_m) = (&r_k[run.clone()], &r_m[run.clone()]);
+            let (s_k, s_m) = (&s_k[run.clone()], &s_m[run]);
+            for t in 0..to_k.len().min(to_m.len()) {
+                let (on_k, on_m) = self.circumferential_slopes(
+                    factors,
+                    (gap_k[t], gap_m[t]),
+                    p_k[t] - p_m[t],
+                    (r_k[t], r_m[t]),
+                );
+                to_k[t] = on_k * s_k[t];
+                to_m[t] = on_m * s_m[t];
+            }
+        }
+        // The axial faces to the row above, of every row of the block but
+        // the column's last.
+        let axial_ratio = self.d_theta / self.d_zeta;
+        let below = rows.start..rows.end.min(nz - 1);
+        let [up_k, up_m] = &mut block.axial;
+        let t = 0..below.len();
+        let (up_k, up_m) = (&mut up_k[t.clone()], &mut up_m[t]);
+        let (gap_lo, gap_hi) = (
+            &gap_k[below.clone()],
+            &gap_k[below.start + 1..below.end + 1],
+        );
+        let (p_lo, p_hi) = (&p_k[below.clone()], &p_k[below.start + 1..below.end + 1]);
+        let (s_lo, s_hi) = (&s_k[below.clone()], &s_k[below.start + 1..below.end + 1]);
+        for t in 0..up_k.len().min(up_m.len()) {
+            let hf = (gap_lo[t] + gap_hi[t]) * half;
+            let dc = self.conductance_slope(hf, axial_ratio, |f, h| (f.phi_z(h), f.dphi_z(h)));
+            let both = dc * half * (p_lo[t] - p_hi[t]);
+            up_k[t] = both * s_lo[t];
+            up_m[t] = both * s_hi[t];
+        }
+        if rows.end == nz {
+            block.axial[0][rows.len() - 1] = T::zero();
+            block.axial[1][rows.len() - 1] = T::zero();
         }
     }
 
@@ -279,17 +387,7 @@ pub fn residual_gap_derivative<T: Real, const N: usize>(
             }
             for c in 0..N {
                 let (own, ahead) = column_pair(&mut out[c * n..(c + 1) * n], nz, i, next);
-                for (t, j) in rows.clone().enumerate() {
-                    let d = block.circumferential[0][t] * here[c]
-                        + block.circumferential[1][t] * there[c];
-                    own[j] += d;
-                    ahead[j] -= d;
-                    if j + 1 < nz {
-                        let d = block.axial[0][t] * here[c] + block.axial[1][t] * here[c];
-                        own[j] += d;
-                        own[j + 1] -= d;
-                    }
-                }
+                block.add_along((here[c], there[c]), rows.clone(), own, ahead);
             }
         });
     });
@@ -337,23 +435,37 @@ pub fn fill_gap_operator<T: Real>(
             let start = grid.index(i, 0);
             faces.storage_entries(i, r, slope, |j, value| entries[start + j] += value);
         }
+        let (own, rest) = entries.split_at_mut(n);
+        let (forward, rest) = rest.split_at_mut(n);
+        let (back, rest) = rest.split_at_mut(n);
+        let (upward, downward) = rest.split_at_mut(n);
         faces.for_each_face_block((p, r), slope, |i, rows, block| {
-            let (own, next) = (grid.index(i, 0), grid.index(grid.next(i), 0));
-            for (t, j) in rows.enumerate() {
-                let (k, m) = (own + j, next + j);
-                let [on_k, on_m] = [block.circumferential[0][t], block.circumferential[1][t]];
-                entries[k] += on_k;
-                entries[n + k] += on_m;
-                entries[2 * n + m] -= on_k;
-                entries[m] -= on_m;
-                if j + 1 < nz {
-                    let [on_k, on_m] = [block.axial[0][t], block.axial[1][t]];
-                    entries[k] += on_k;
-                    entries[3 * n + k] += on_m;
-                    entries[4 * n + k + 1] -= on_k;
-                    entries[k + 1] -= on_m;
-                }
-            }
+            let next = grid.next(i);
+            let [c_k, c_m] = &block.circumferential;
+            let [a_k, a_m] = &block.axial;
+            let (up, len) = (rows.start..rows.end.min(nz - 1), rows.len());
+            let (own_i, own_next) = column_pair(own, nz, i, next);
+            // Row k: its own entry and its `θ + 1`, `z + 1` neighbours'; row
+            // m (the `θ + 1` neighbour): its own and its `θ − 1` neighbour's;
+            // the row above k: its `z − 1` neighbour's.
+            add_rows(own_i, rows.clone(), &c_k[..len], &a_k[..len], &a_m[..len]);
+            subtract(&mut own_next[rows.clone()], &c_m[..len]);
+            add(
+                &mut forward[i * nz + rows.start..i * nz + rows.end],
+                &c_m[..len],
+            );
+            subtract(
+                &mut back[next * nz + rows.start..next * nz + rows.end],
+                &c_k[..len],
+            );
+            add(
+                &mut upward[i * nz + up.start..i * nz + up.end],
+                &a_m[..up.len()],
+            );
+            subtract(
+                &mut downward[i * nz + up.start + 1..i * nz + up.end + 1],
+                &a_k[..up.len()],
+            );
         });
     });
     for s in 0..GAP_SLOTS {
