@@ -173,8 +173,8 @@
 //! slope above that comes from memory traffic once the fields and records
 //! (about 43 scalars per node then, 33 since the records are leaner) leave
 //! the caches, and varies with the load of the (shared, 2-core) machine:
-//! the same group measured 305 ms at 768 × 192 in another run. Where the time goes at 96 × 24 (callgrind):
-//! line sweeps about 45 %, coarse-level line Gauss–Seidel and residuals
+//! the same group measured 305 ms at 768 × 192 in another run. Where the
+//! time goes at 96 × 24 (callgrind): line sweeps about 45 %, coarse-level line Gauss–Seidel and residuals
 //! 20 %, restriction and prolongation 15 %, Galerkin builds 8 %, the
 //! convergence tests 5 %. On the engine cycle `fixtures/hp-steel-12500.toml`
 //! (96 × 24, warm-started BDF2 steps, outer load balance at a film tolerance

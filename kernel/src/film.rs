@@ -1387,7 +1387,10 @@ mod tests {
         use crate::flow_factors::{FlowFactors, GammaRule};
         assert_eq!(E, GAP_SLOTS * N);
         let g = Grid::<f64>::new(n_theta, n_z, 1.0, AxialBoundary::Ambient).unwrap();
-        let gap: [f64; N] = core::array::from_fn(|k| 0.5 + 0.01 * (k % 40) as f64);
+        // Within 0.5–0.91 clearances, the range the central differences
+        // resolve; varying along both directions (on 8 × 5 the original data).
+        let gap: [f64; N] =
+            core::array::from_fn(|k| 0.5 + 0.01 * (k % 40) as f64 + 0.003 * (k / 40) as f64);
         let p: [f64; N] = core::array::from_fn(|k| (0.7 * k as f64).sin().max(0.0));
         let r: [f64; N] = core::array::from_fn(|k| if p[k] > 0.0 { 0.0 } else { 0.3 });
         let dh: [f64; N] = core::array::from_fn(|k| (1.3 * k as f64).cos());

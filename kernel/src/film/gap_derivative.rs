@@ -33,7 +33,7 @@
 
 use core::ops::Range;
 
-use super::{FaceLaw, FilmProblem, TimeTerm, content_gap_slope};
+use super::{FaceLaw, FilmProblem, TimeTerm, content_gap_slope, neighbour_columns};
 use crate::error::{KernelError, check_len};
 use crate::flow_factors::FlowFactors;
 use crate::grid::Grid;
@@ -134,12 +134,6 @@ fn row_blocks(nz: usize) -> impl Iterator<Item = Range<usize>> {
     (0..nz)
         .step_by(BLOCK_ROWS)
         .map(move |j| j..(j + BLOCK_ROWS).min(nz))
-}
-
-/// The grid columns starting at nodes `own` and `next` of the node-ordered
-/// `v`.
-fn column_and_next<T>(v: &[T], (own, next): (usize, usize), nz: usize) -> (&[T], &[T]) {
-    (&v[own..own + nz], &v[next..next + nz])
 }
 
 /// Grid columns `a` and `b` (different) of the node-ordered `v`, mutably.
@@ -269,8 +263,10 @@ impl<T: Real, const ROUGH: bool> FaceLaw<'_, '_, T, ROUGH> {
         let grid = problem.grid;
         let nz = grid.n_z();
         let half = cst::<T>(0.5);
-        let (own, next) = (grid.index(i, 0), grid.index(grid.next(i), 0));
-        let columns = |v| column_and_next(v, (own, next), nz);
+        let columns = |v| {
+            let [own, next, _] = neighbour_columns(grid, v, i);
+            (own, next)
+        };
         let ((gap_k, gap_m), (p_k, p_m)) = (columns(problem.gap), columns(p));
         let ((r_k, r_m), (s_k, s_m)) = (columns(r), columns(slope));
         let [to_k, to_m] = &mut block.circumferential;
