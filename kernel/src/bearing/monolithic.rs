@@ -65,8 +65,10 @@ use crate::scalar::Real;
 pub(crate) struct Modes<'a, T> {
     /// `Ψ` column-major: mode `c` at `shapes[c N .. (c + 1) N]`.
     pub(crate) shapes: &'a [T],
+    /// `Ψ` as its products read it ([`ShapeValues`]).
+    pub(crate) values: ShapeValues<'a, T>,
     /// `Λ`, m/N.
-    pub(crate) values: &'a [T],
+    pub(crate) values_of_modes: &'a [T],
     /// `w_c = max_k |ψ_ck| / c`, clearances per unit amplitude.
     pub(crate) scales: &'a [T],
     /// The pressure-independent offset of the gap, m per node.
@@ -77,9 +79,117 @@ pub(crate) struct Modes<'a, T> {
     pub(crate) r2: T,
     /// `c`, m.
     pub(crate) clearance: T,
-    /// The compliance rows' weights `w_c λ_c R² ψ_ck A_k` (m per Pa), mode
-    /// `c` at `weighted[c N .. (c + 1) N]`.
+    /// The compliance rows' weights without the node areas, `w_c λ_c R²
+    /// ψ_ck` (m per Pa per unit area), laid out as [`Modes::values`]: the
+    /// weight of node `k = (i, j)` is this times `A_j`.
     pub(crate) weighted: &'a [T],
+    /// The node areas `A_j` along a grid column.
+    pub(crate) areas: &'a [T],
+}
+
+/// The mode shapes as their products read them: mode `c` at `data[c len ..
+/// (c + 1) len]`, one value per node (`run` = 1, `len` = N) or, where
+/// every shape is constant along z (the ring model's), one per grid column
+/// (`run` = n_z, `len` = n_θ). The combinations `Σ_c a_c ψ_c` and the
+/// products with the rows then take `m n_θ` operations instead of `m N`;
+/// every value a node reads is the same, so a combination is the same to
+/// the bit either way.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ShapeValues<'a, T> {
+    data: &'a [T],
+    len: usize,
+    /// `n_z`.
+    nz: usize,
+    /// Whether the values are one per grid column.
+    axial: bool,
+}
+
+impl<'a, T: Real> ShapeValues<'a, T> {
+    /// The values of `shapes` (`m` modes of `grid.len()` nodes): one per
+    /// grid column on `memory` if every shape is constant along z, else
+    /// `shapes` itself.
+    ///
+    /// # Errors
+    /// [`KernelError::BufferTooSmall`] when `memory` is short of
+    /// [`ShapeValues::memory`].
+    pub(crate) fn new<'m: 'a>(
+        shapes: &'a [T],
+        grid: &Grid<T>,
+        memory: &mut Memory<'m, T>,
+    ) -> Result<Self, KernelError> {
+        let nz = grid.n_z();
+        let axial = shapes
+            .chunks_exact(nz)
+            .all(|column| column.iter().all(|v| *v == column[0]));
+        if !axial {
+            return Ok(Self {
+                data: shapes,
+                len: grid.len(),
+                nz,
+                axial,
+            });
+        }
+        let profiles = memory.take_reals(shapes.len() / nz)?;
+        for (p, column) in profiles.iter_mut().zip(shapes.chunks_exact(nz)) {
+            *p = column[0];
+        }
+        Ok(Self {
+            data: profiles,
+            len: grid.n_theta(),
+            nz,
+            axial,
+        })
+    }
+
+    /// The most memory [`ShapeValues::new`] takes for `m` modes on `grid`.
+    pub(crate) fn memory(grid: &Grid<T>, m: usize) -> MemReq {
+        MemReq::reals(m * grid.n_theta())
+    }
+
+    /// The values of mode `c`.
+    fn mode(&self, c: usize) -> &'a [T] {
+        &self.data[c * self.len..(c + 1) * self.len]
+    }
+
+    /// Nodes per value: `n_z` or 1.
+    fn run(&self) -> usize {
+        if self.axial { self.nz } else { 1 }
+    }
+
+    /// The index of the value of node `(i, j)` among a mode's values.
+    fn index(&self, i: usize, j: usize) -> usize {
+        if self.axial { i } else { i * self.nz + j }
+    }
+
+    /// `out[..len] = Σ_c a_c ψ_c` over the `count` modes, `a_c =
+    /// coefficient(c)`, added in mode order as [`add_columns`] adds them.
+    fn combine(&self, out: &mut [T], count: usize, coefficient: impl Fn(usize) -> T) {
+        let out = &mut out[..self.len];
+        out.fill(T::zero());
+        add_columns(out, self.data, self.len, count, coefficient);
+    }
+
+    /// Spreads the values in `out[..len]` over the nodes (in place): node
+    /// `k = (i, j)` gets `node(i, k, its value)`.
+    fn spread(&self, out: &mut [T], mut node: impl FnMut(usize, usize, T) -> T) {
+        let nz = self.nz;
+        if !self.axial {
+            for (i, column) in out.chunks_exact_mut(nz).enumerate() {
+                for (j, v) in column.iter_mut().enumerate() {
+                    *v = node(i, i * nz + j, *v);
+                }
+            }
+            return;
+        }
+        // From the last column down: the nodes `i n_z ..` of column `i` lie
+        // at or past value `i`, and the values below `i` are not yet read.
+        for i in (0..self.len).rev() {
+            let value = out[i];
+            for (j, v) in out[i * nz..(i + 1) * nz].iter_mut().enumerate() {
+                *v = node(i, i * nz + j, value);
+            }
+        }
+    }
 }
 
 /// Nodes per block of the blocked gap residual.
@@ -92,42 +202,46 @@ impl<T: Real> Modes<'_, T> {
 
     /// The elastic field `Ψ a + δ_off` (m per node) of border amplitudes `b`.
     fn field(&self, b: &[T], out: &mut [T]) {
+        self.values.combine(out, b.len(), |c| b[c] / self.scales[c]);
         match self.offset {
-            Some(offset) => out.copy_from_slice(offset),
-            None => out.fill(T::zero()),
+            Some(offset) => self.values.spread(out, |_, k, v| offset[k] + v),
+            None => self.values.spread(out, |_, _, v| v),
         }
-        let n = out.len();
-        add_columns(out, self.shapes, n, b.len(), |c| b[c] / self.scales[c]);
     }
 
-    /// Fills [`Modes::weighted`] into `out` for `grid`.
-    fn fill_weights(&self, grid: &Grid<T>, out: &mut [T]) {
-        let n = grid.len();
-        let nz = grid.n_z();
-        for (c, row) in out.chunks_exact_mut(n).enumerate() {
-            let factor = self.scales[c] * self.values[c] * self.r2;
-            // Grid columns of `n_z` nodes, `area(j)` along each.
-            for (column, shape) in row
-                .chunks_exact_mut(nz)
-                .zip(self.mode(c, n).chunks_exact(nz))
-            {
-                for (j, (g, v)) in column.iter_mut().zip(shape).enumerate() {
-                    *g = factor * *v * grid.area(j);
-                }
+    /// Fills [`Modes::weighted`] into `out` (`m` times the values' length).
+    fn fill_weights(&self, out: &mut [T]) {
+        let len = self.values.len;
+        for (c, row) in out.chunks_exact_mut(len).enumerate() {
+            let factor = self.scales[c] * self.values_of_modes[c] * self.r2;
+            for (g, v) in row.iter_mut().zip(self.values.mode(c)) {
+                *g = factor * *v;
             }
         }
     }
 
+    /// The compliance row weights `w_ck` (m per Pa) of mode `c` along
+    /// grid column `i`.
+    fn column_weights(&self, c: usize, i: usize) -> impl Iterator<Item = T> + '_ {
+        let values = &self.values;
+        let row = &self.weighted[c * values.len..(c + 1) * values.len];
+        self.areas
+            .iter()
+            .enumerate()
+            .map(move |(j, a)| row[values.index(i, j)] * *a)
+    }
+
     /// `max_k |Σ_c ψ_ck r_c / w_c| / c` for scaled rows `r`, in blocks of
-    /// nodes (each shape read in order). At most `Σ_c |r_c|`, since
+    /// values (each shape read in order). At most `Σ_c |r_c|`, since
     /// `|ψ_ck| ≤ w_c c` ([`BorderedFilm::extra_residual`]'s bound).
-    fn gap_residual(&self, r: &[T], n: usize) -> T {
+    fn gap_residual(&self, r: &[T]) -> T {
+        let len = self.values.len;
         let mut worst = T::zero();
         let mut start = 0;
-        while start < n {
-            let end = (start + BLOCK).min(n);
+        while start < len {
+            let end = (start + BLOCK).min(len);
             let gap = &mut [T::zero(); BLOCK][..end - start];
-            add_columns(gap, &self.shapes[start..], n, r.len(), |c| {
+            add_columns(gap, &self.values.data[start..], len, r.len(), |c| {
                 r[c] / self.scales[c]
             });
             worst = gap.iter().fold(worst, |w, g| w.max(g.abs()));
@@ -209,31 +323,37 @@ impl<'a, T: Real, A: AsperityModel<T>> ModalSetup<'a, T, A> {
 
     /// The compliance rows `f_{2+c} = Σ_k w_ck (p_ref p_k + p_asp,k) − b_c`
     /// at film pressure `p` (dimensionless) into `out`: in blocks of
-    /// [`BLOCK`] nodes, the block's load `p_ref p + p_asp` formed once for
-    /// every mode, and blocks without load (cavitated, out of contact)
-    /// skipped.
+    /// [`BLOCK`] shape values ([`ShapeValues`]), the block's load `A_j
+    /// (p_ref p + p_asp)` summed over each value's nodes once for every
+    /// mode, and blocks without load (cavitated, out of contact) skipped.
     fn compliance_rows(&self, p: &[T], out: &mut [T]) {
-        let n = p.len();
+        let nz = self.grid().n_z();
+        let values = &self.modes.values;
         let contact = self.film.asperity_pressure();
         let p_ref = self.modes.p_ref;
         for (o, b) in out.iter_mut().zip(&self.border[2..]) {
             *o = -*b;
         }
+        let run = values.run();
         let mut start = 0;
-        while start < n {
-            let end = (start + BLOCK).min(n);
+        while start < values.len {
+            let end = (start + BLOCK).min(values.len);
             let load = &mut [T::zero(); BLOCK][..end - start];
-            for ((l, p), a) in load
-                .iter_mut()
-                .zip(&p[start..end])
-                .zip(&contact[start..end])
+            let nodes = start * run..end * run;
+            // The node's axial index `j`, counted along (`start run` is a
+            // multiple of `n_z` for axial values, any node for nodal ones).
+            let mut j = nodes.start % nz;
+            for (k, (p, a)) in nodes
+                .clone()
+                .zip(p[nodes.clone()].iter().zip(&contact[nodes]))
             {
-                *l = p_ref * *p + *a;
+                load[k / run - start] += self.modes.areas[j] * (p_ref * *p + *a);
+                j = if j + 1 == nz { 0 } else { j + 1 };
             }
             if load.iter().any(|l| *l != T::zero()) {
                 let weights = Strided {
                     data: &self.modes.weighted[start..],
-                    stride: n,
+                    stride: values.len,
                     count: out.len(),
                 };
                 row_products(weights, load, |c, w| out[c] += w);
@@ -298,7 +418,7 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
     }
 
     fn extra_residual(&self, f: &[T]) -> T {
-        self.modes.gap_residual(&f[2..], self.grid().len())
+        self.modes.gap_residual(&f[2..])
     }
 
     fn load_rows(&self, rows: &mut [T]) {
@@ -307,12 +427,12 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
         let (position, compliance) = rows.split_at_mut(2 * n);
         let (gx, gy) = position.split_at_mut(n);
         self.film.fill_load_rows(gx, gy);
-        for (row, weights) in compliance
-            .chunks_exact_mut(n)
-            .zip(self.modes.weighted.chunks_exact(n))
-        {
-            for (g, w) in row.iter_mut().zip(weights) {
-                *g = *w * self.modes.p_ref;
+        let nz = grid.n_z();
+        for (c, row) in compliance.chunks_exact_mut(n).enumerate() {
+            for (i, column) in row.chunks_exact_mut(nz).enumerate() {
+                for (g, w) in column.iter_mut().zip(self.modes.column_weights(c, i)) {
+                    *g = w * self.modes.p_ref;
+                }
             }
         }
     }
@@ -373,7 +493,12 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
             let modal = modal_rows
                 .chunks_exact_mut(len)
                 .enumerate()
-                .map(|(mode, row)| (row, modes.weighted[mode * n + k] * *slope));
+                .map(|(mode, row)| {
+                    let weight = modes.weighted
+                        [mode * modes.values.len + modes.values.index(k / nz, k % nz)]
+                        * modes.areas[k % nz];
+                    (row, weight * *slope)
+                });
             for (row, factor) in rows.into_iter().chain(modal) {
                 for (ej, d) in row.iter_mut().zip(&*dh_k) {
                     *ej += factor * *d;
@@ -402,20 +527,17 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
     /// one product with `D` for the whole border instead of one per column.
     fn add_column_product(&mut self, _columns: &[T], v: &[T], y: &mut [T]) {
         let grid = *self.grid();
-        let (n, nz) = (grid.len(), grid.n_z());
         let s = &mut self.scratch;
         let inv_c = T::one() / self.modes.clearance;
-        s.direction.fill(T::zero());
-        add_columns(s.direction, self.modes.shapes, n, v.len() - 2, |c| {
-            v[c + 2] * inv_c / self.modes.scales[c]
+        let modes = &self.modes;
+        modes.values.combine(s.direction, v.len() - 2, |c| {
+            v[c + 2] * inv_c / modes.scales[c]
         });
-        for (i, column) in s.direction.chunks_exact_mut(nz).enumerate() {
-            let (sin, cos) = self.film.trig(i);
-            let position = v[0] * cos + v[1] * sin;
-            for d in column {
-                *d -= position;
-            }
-        }
+        let film = &self.film;
+        modes.values.spread(s.direction, |i, _, d| {
+            let (sin, cos) = film.trig(i);
+            d - (v[0] * cos + v[1] * sin)
+        });
         add_gap_operator(&grid, s.operator, s.direction, y);
     }
 }
@@ -430,7 +552,8 @@ pub(crate) fn monolithic_memory<T: Real>(grid: &Grid<T>, m: usize) -> MemReq {
     ModalState::<T>::memory(m)
         .and(setup_memory(n))
         .and(scratch_memory(grid))
-        .and(MemReq::reals(3 * n + 2 + 3 * m + m * n))
+        .and(MemReq::reals(3 * n + 2 + 3 * m + m * n + grid.n_z()))
+        .and(ShapeValues::<T>::memory(grid, m))
 }
 
 impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
@@ -469,18 +592,25 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
                 return Err(not_modal);
             }
         }
+        let shape_values = ShapeValues::new(shapes, &self.grid, &mut mem)?;
+        let areas = mem.take_reals(self.grid.n_z())?;
+        for (j, a) in areas.iter_mut().enumerate() {
+            *a = self.grid.area(j);
+        }
         let modes = Modes {
             shapes,
-            values,
+            values: shape_values,
+            values_of_modes: values,
             scales,
             offset: elastic.offset,
             p_ref: self.pressure_scale(op),
             r2: self.radius * self.radius,
             clearance: self.clearance,
             weighted: &[],
+            areas,
         };
-        let weighted = mem.take_reals(m * n)?;
-        modes.fill_weights(&self.grid, weighted);
+        let weighted = mem.take_reals(m * shape_values.len)?;
+        modes.fill_weights(weighted);
         let modes = Modes { weighted, ..modes };
         let border = mem.take_reals(2 + m)?;
         border[..2].copy_from_slice(&x);
