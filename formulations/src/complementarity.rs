@@ -193,7 +193,7 @@
 //! `|F|` below the load tolerance of the border).
 
 use bigend_kernel::Real;
-use bigend_kernel::coupled::{BorderedFilm, CoupledReport, norm2, solve_outer};
+use bigend_kernel::coupled::{BorderedFilm, CoupledReport, RowLayout, norm2, solve_outer};
 use bigend_kernel::error::{InputField, KernelError, Solver};
 pub use bigend_kernel::film::PairFunction;
 use bigend_kernel::film::{
@@ -384,26 +384,40 @@ struct Buffers<'s, T> {
 ///
 /// `G` is zero at the nodes whose primary unknown is `δr` with a zero
 /// elimination slope (every cavitated node of a min step: `δP = −P` does not
-/// depend on `δr`), often half the film. Its rows are therefore kept
-/// compacted to the other, `active` nodes
+/// depend on `δr`), often half the film. Rows in the [`RowLayout::Nodal`]
+/// layout are therefore kept compacted to the other, `active` nodes
 /// ([`BorderBuffers::eliminate_rows`]), and every product with `G` gathers
-/// its vector there first: the same sums without their zero terms.
+/// its vector there first: the same sums without their zero terms. Rows in
+/// the [`RowLayout::Axial`] layout, `G_qk = ĝ_q(i) A_j s_k` through the
+/// elimination (`s_k` the elimination slope where `u_k = δr_k`, 1
+/// elsewhere), are kept as their profiles `ĝ`, and every product with `G`
+/// takes the column sums `Σ_j A_j s_ij v_ij` of its vector first (the node
+/// weights `A_j s_k` in `active_slope`): `len n_θ` operations for the
+/// product instead of `len N`.
 struct BorderBuffers<'s, T> {
     len: usize,
+    /// The layout [`BorderedFilm::load_rows`] wrote `rows` in.
+    layout: RowLayout,
+    grid: Grid<T>,
+    /// The node areas `A_j` along a grid column (axial rows).
+    areas: &'s mut [T],
     columns: &'s mut [T],
     solved: &'s mut [T],
     /// `G`, row `q` at `q n`; after [`BorderBuffers::eliminate_rows`] its
-    /// first `active_len` entries are those of the `active` nodes.
+    /// first `active_len` entries are those of the `active` nodes. Axial
+    /// rows: the profiles, row `q` at `q n_θ`.
     rows: &'s mut [T],
-    /// The nodes where `G` can be nonzero, ascending.
+    /// The nodes where `G` can be nonzero, ascending (nodal rows).
     active: &'s mut [usize],
     active_len: usize,
     /// The elimination slope `b_k` at the active nodes where `u_k = δr_k`,
-    /// 1 at the others.
+    /// 1 at the others; for axial rows, the node weights `A_j s_k` at every
+    /// node.
     active_slope: &'s mut [T],
     /// The elimination offset `a_k` where `u_k = δr_k`, 0 elsewhere.
     void_offset: &'s mut [T],
-    /// `X` on the `active` nodes, column `c` at `c active_len`.
+    /// `X` on the `active` nodes, column `c` at `c active_len`; for axial
+    /// rows, the column sums of `X` (column `c` at `c n_θ`).
     solved_active: &'s mut [T],
     e: &'s mut [T],
     /// `S` before its factorisation.
@@ -422,11 +436,17 @@ struct BorderBuffers<'s, T> {
 /// and a row (34 kB) fit a 64 kB first-level cache.
 const SCHUR_BLOCK: usize = 128;
 
-/// Memory of the border buffers of `len` unknowns on `n` nodes, with the
-/// two gathered vectors of the products with `G` (none without a border).
-const fn border_memory(n: usize, len: usize) -> MemReq {
-    let active = if len > 0 { n } else { 0 };
-    MemReq::reals(4 * n * len + 3 * len * len + 4 * len + 4 * active)
+/// Memory of the border buffers of `len` unknowns on `grid`, with the two
+/// gathered vectors of the products with `G` and the node areas (none
+/// without a border).
+fn border_memory<T: Real>(grid: &Grid<T>, len: usize) -> MemReq {
+    let (active, areas) = if len > 0 {
+        (grid.len(), grid.n_z())
+    } else {
+        (0, 0)
+    };
+    let n = grid.len();
+    MemReq::reals(4 * n * len + 3 * len * len + 4 * len + 4 * active + areas)
         .and(MemReq::indices(len + active))
 }
 
@@ -439,7 +459,7 @@ fn film_memory<T: Real, L: LinearSolver<T>>(linear: &L, grid: &Grid<T>, border: 
     // residual of the merit, and the start kept for a restart with
     // Fischer–Burmeister.
     MemReq::reals(14 * n + unknowns * 2)
-        .and(border_memory(n, border))
+        .and(border_memory(grid, border))
         .and(MemReq::flags(2 * n))
         .and(linear.memory(grid))
         .and(gmres_memory(unknowns, L::KRYLOV_MAX))
@@ -480,11 +500,19 @@ impl<'s, T: Real> Buffers<'s, T> {
 }
 
 impl<'s, T: Real> BorderBuffers<'s, T> {
-    fn carve(n: usize, len: usize, mem: &mut Memory<'s, T>) -> Result<Self, KernelError> {
+    fn carve(grid: &Grid<T>, len: usize, mem: &mut Memory<'s, T>) -> Result<Self, KernelError> {
+        let n = grid.len();
         // The compaction of `G` (none without a border).
         let active = if len > 0 { n } else { 0 };
+        let areas = mem.take_reals(if len > 0 { grid.n_z() } else { 0 })?;
+        for (j, a) in areas.iter_mut().enumerate() {
+            *a = grid.area(j);
+        }
         Ok(Self {
             len,
+            layout: RowLayout::Nodal,
+            grid: *grid,
+            areas,
             columns: mem.take_reals(n * len)?,
             solved: mem.take_reals(n * len)?,
             rows: mem.take_reals(n * len)?,
@@ -512,6 +540,10 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
     /// nodes where they can be nonzero: all but those with `u_k = δr_k`
     /// and `b_k = 0` (struct docs).
     fn eliminate_rows(&mut self, buf: &Buffers<'_, T>, rhs: &mut [T]) {
+        if self.layout == RowLayout::Axial {
+            self.eliminate_axial_rows(buf, rhs);
+            return;
+        }
         let n = self.active.len();
         let mut count = 0;
         for k in 0..n {
@@ -534,9 +566,49 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
         compact_rows(self.rows, n, &self.active[..count], self.active_slope);
     }
 
-    /// `v` at the `active` nodes, written into `out`.
+    /// [`BorderBuffers::eliminate_rows`] for axial rows: the node weights
+    /// `A_j s_k` and the right-hand side `rhs = −f − Σ_i ĝ(i) Σ_j A_j a_ij`
+    /// (`a_k` the elimination offset where `u_k = δr_k`, 0 elsewhere).
+    fn eliminate_axial_rows(&mut self, buf: &Buffers<'_, T>, rhs: &mut [T]) {
+        let nz = self.grid.n_z();
+        let columns = self.void_offset.chunks_exact_mut(nz);
+        let weights = self.active_slope.chunks_exact_mut(nz);
+        for (i, (offsets, weights)) in columns.zip(weights).enumerate() {
+            for (j, (offset, weight)) in offsets.iter_mut().zip(weights).enumerate() {
+                let k = i * nz + j;
+                let void = buf.primary_is_void[k] != 0;
+                *offset = if void { buf.offset[k] } else { T::zero() };
+                *weight = self.areas[j];
+            }
+        }
+        let sums = column_sums(
+            self.active_slope,
+            self.void_offset,
+            nz,
+            &mut *self.solved_active,
+        );
+        let rows = Strided {
+            data: self.rows,
+            stride: self.grid.n_theta(),
+            count: self.len,
+        };
+        let residual = &*self.residual;
+        row_products(rows, sums, |q, g| rhs[q] = -residual[q] - g);
+        for (k, weight) in self.active_slope.iter_mut().enumerate() {
+            if buf.primary_is_void[k] != 0 {
+                *weight *= buf.slope[k];
+            }
+        }
+    }
+
+    /// `v` as the products with the rows read it: at the `active` nodes
+    /// (nodal rows) or as the weighted column sums `Σ_j A_j s_ij v_ij`
+    /// (axial rows), written into `out`.
     fn gather<'o>(&self, v: &[T], out: &'o mut [T]) -> &'o [T] {
-        gather(&self.active[..self.active_len], v, out)
+        match self.layout {
+            RowLayout::Nodal => gather(&self.active[..self.active_len], v, out),
+            RowLayout::Axial => column_sums(self.active_slope, v, self.grid.n_z(), out),
+        }
     }
 
     /// `kept = E − G X` on the entries that are not `stale`: every entry,
@@ -551,13 +623,28 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
     fn update_schur(&mut self, stale: bool) {
         let len = self.len;
         let n = self.active.len();
-        let m = self.active_len;
-        gather_columns(
-            &self.active[..m],
-            self.solved,
-            n,
-            &mut self.solved_active[..len * m],
-        );
+        // The length of the rows' and gathered columns' vectors.
+        let m = match self.layout {
+            RowLayout::Nodal => {
+                let m = self.active_len;
+                gather_columns(
+                    &self.active[..m],
+                    self.solved,
+                    n,
+                    &mut self.solved_active[..len * m],
+                );
+                m
+            }
+            RowLayout::Axial => {
+                let (nt, nz) = (self.grid.n_theta(), self.grid.n_z());
+                let sums = self.solved_active.chunks_exact_mut(nt);
+                for (column, out) in self.solved.chunks_exact(n).zip(sums) {
+                    column_sums(self.active_slope, column, nz, out);
+                }
+                nt
+            }
+        };
+        let row_stride = self.active_rows().stride;
         let fresh = |q: usize, c: usize| !(stale && q >= 2 && c >= 2);
         for q in 0..len {
             for c in (0..len).filter(|c| fresh(q, *c)) {
@@ -576,8 +663,8 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
             let end = (start + SCHUR_BLOCK).min(m);
             for &(first, rows, columns) in blocks {
                 let g = Strided {
-                    data: &self.rows[first * n + start..],
-                    stride: n,
+                    data: &self.rows[first * row_stride + start..],
+                    stride: row_stride,
                     count: rows,
                 };
                 let x = Strided {
@@ -591,14 +678,44 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
         }
     }
 
-    /// The rows of `G` on the active nodes.
+    /// The rows of `G` on the active nodes (nodal rows) or their profiles
+    /// (axial rows).
     fn active_rows(&self) -> Strided<'_, T> {
         Strided {
             data: self.rows,
-            stride: self.active.len(),
+            stride: match self.layout {
+                RowLayout::Nodal => self.active.len(),
+                RowLayout::Axial => self.grid.n_theta(),
+            },
             count: self.len,
         }
     }
+}
+
+/// `out[i] = Σ_j w_ij v_ij`, the sums of `w v` along each grid column of
+/// `nz` nodes (`w`, `v` node by node), each in four interleaved partial
+/// sums (`j mod 4`, added as `(s₀ + s₂) + (s₁ + s₃)`, the `nz mod 4` last
+/// terms after them): four short chains the compiler keeps in one vector
+/// register instead of one chain of `nz` additions.
+fn column_sums<'o, T: Real>(w: &[T], v: &[T], nz: usize, out: &'o mut [T]) -> &'o [T] {
+    let columns = v.len() / nz;
+    let pairs = w.chunks_exact(nz).zip(v.chunks_exact(nz));
+    for (o, (w, v)) in out.iter_mut().zip(pairs) {
+        let (w4, w_rest) = w.as_chunks::<4>();
+        let (v4, v_rest) = v.as_chunks::<4>();
+        let mut s = [T::zero(); 4];
+        for (a, b) in w4.iter().zip(v4) {
+            for l in 0..4 {
+                s[l] += a[l] * b[l];
+            }
+        }
+        let rest = w_rest
+            .iter()
+            .zip(v_rest)
+            .fold(T::zero(), |r, (a, b)| r + *a * *b);
+        *o = ((s[0] + s[2]) + (s[1] + s[3])) + rest;
+    }
+    &out[..columns]
 }
 
 /// `v` at the nodes `active`, written into `out`.
@@ -703,7 +820,9 @@ impl<T: Real> BorderedFilm<T> for Unbordered<'_, T> {
     fn extra_residual(&self, _f: &[T]) -> T {
         T::zero()
     }
-    fn load_rows(&self, _rows: &mut [T]) {}
+    fn load_rows(&self, _rows: &mut [T]) -> RowLayout {
+        RowLayout::Nodal
+    }
     fn jacobian(
         &mut self,
         _p: &[T],
@@ -1085,7 +1204,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
     let mut buf = Buffers::carve(n, &mut mem)?;
     fill_row_weights(&border.problem(), buf.weight);
     let mut lu = linear.factors(&grid, &mut mem)?;
-    let mut bb = BorderBuffers::carve(n, len, &mut mem)?;
+    let mut bb = BorderBuffers::carve(&grid, len, &mut mem)?;
     // The vectors of the products with `G`, gathered (`BorderBuffers`).
     let active = if bordered { n } else { 0 };
     let gathered_solve = mem.take_reals(active)?;
@@ -1232,7 +1351,7 @@ fn newton<T: Real, L: LinearSolver<T>, B: BorderedFilm<T>>(
                 // Border rows through the elimination: δP_k = a_k + b_k u_k;
                 // `bb.residual` is the border's residual of the accepted
                 // state, from its merit.
-                border.load_rows(bb.rows);
+                bb.layout = border.load_rows(bb.rows);
                 bb.eliminate_rows(&buf, &mut system_rhs[n..]);
             }
             let dim = if coupled { n + len } else { n };

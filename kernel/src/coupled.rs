@@ -91,6 +91,20 @@ const OUTER_FILM_TIGHTENING: f64 = 0.1;
 /// Iteration limit of the outer load balance.
 const OUTER_MAX_ITERATIONS: u32 = 60;
 
+/// How [`BorderedFilm::load_rows`] wrote the border rows `G = ∂f/∂P`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RowLayout {
+    /// `rows[q n + k] = ∂f_q/∂P_k` for every row `q` and node `k`.
+    Nodal,
+    /// `rows[q n_θ + i] = ĝ_q(i)`, the rows being `∂f_q/∂P_k = ĝ_q(i) A_j`
+    /// at node `k = (i, j)` (`A_j` the node area, [`Grid::area`]): rows
+    /// that vary only around the bearing, as the load balance's do
+    /// (`ĝ = (cos θ, sin θ)`) and a modal compliance's with shapes constant
+    /// along z. A product `G v` is then the column sums `Σ_j A_j v_ij`
+    /// followed by `len n_θ` operations instead of `len N`.
+    Axial,
+}
+
 /// A film problem bordered by the journal position and, for an elastic
 /// bore solved in one system, its modal amplitudes.
 ///
@@ -146,9 +160,11 @@ pub trait BorderedFilm<T: Real> {
     /// solve its linear systems.
     fn extra_residual(&self, f: &[T]) -> T;
 
-    /// Fills `rows[q n + k] = ∂f_q/∂P_k` for every border row `q` and node
-    /// `k` (`n` nodes).
-    fn load_rows(&self, rows: &mut [T]);
+    /// Fills the border rows `∂f_q/∂P_k` into `rows`, in the layout it
+    /// returns: [`RowLayout::Nodal`], `rows[q n + k]` for every row `q` and
+    /// node `k` (`n` nodes), or, where every row varies only around the
+    /// bearing, [`RowLayout::Axial`], their profiles `rows[q n_θ + i]`.
+    fn load_rows(&self, rows: &mut [T]) -> RowLayout;
 
     /// Linearises the border at the fields `p`, `r`: fills the position's
     /// columns `columns[c n + k] = ∂R_k/∂x_c`, `c < 2` (0 at Dirichlet

@@ -19,7 +19,7 @@
 //! ([`crate::film::residual_gap_derivative`]).
 
 use super::{Bearing, FilmRequest, FilmState, OperatingPoint};
-use crate::coupled::{BorderedFilm, border_fd_step, norm2, wall_cap};
+use crate::coupled::{BorderedFilm, RowLayout, border_fd_step, norm2, wall_cap};
 use crate::elastic::Elastic;
 use crate::error::{InputField, KernelError};
 use crate::film::{
@@ -579,6 +579,14 @@ impl<'a, T: Real, A: AsperityModel<T>> FilmSetup<'a, T, A> {
         f
     }
 
+    /// The profiles of the load rows `∂F/∂P_k = A_j (cos θ_i, sin θ_i)`
+    /// ([`RowLayout::Axial`]) into `gx`, `gy`.
+    pub(crate) fn fill_load_profiles(&self, gx: &mut [T], gy: &mut [T]) {
+        for (i, (x, y)) in gx.iter_mut().zip(gy.iter_mut()).enumerate() {
+            (*y, *x) = self.ctx.law.trig(i);
+        }
+    }
+
     /// The load rows `∂F/∂P` into `gx`, `gy`.
     pub(crate) fn fill_load_rows(&self, gx: &mut [T], gy: &mut [T]) {
         let g = self.ctx.law.grid;
@@ -635,10 +643,15 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for FilmSetup<'_, T, A> {
         T::zero()
     }
 
-    fn load_rows(&self, rows: &mut [T]) {
+    /// Node by node: the Newton solver's products with two rows compacted
+    /// to the nodes where they do not vanish take about as many
+    /// instructions as the column sums of [`RowLayout::Axial`] (callgrind,
+    /// the rigid 6° `hp-steel-12500` cycle: 3.549 G against 3.570 G).
+    fn load_rows(&self, rows: &mut [T]) -> RowLayout {
         let n = self.ctx.law.grid.len();
         let (gx, gy) = rows.split_at_mut(n);
         self.fill_load_rows(gx, &mut gy[..n]);
+        RowLayout::Nodal
     }
 
     fn jacobian(

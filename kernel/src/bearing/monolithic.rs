@@ -44,10 +44,23 @@
 //! complementarity Newton keeps them while GMRES converges), an `(m + 2)²`
 //! dense Schur complement, and per GMRES iteration the combination of the
 //! `m` shapes, instead of a whole film solve per amplitude update.
+//!
+//! **Shapes constant along z** (the thin ring's, a plane model's): then
+//! `ψ_ck = φ_c(θ_i)` and the rows `∂f_{2+c}/∂P_k = ĝ_c(i) A_j`, with
+//! `ĝ_c = w_c λ_c R² p_ref φ_c`, as the load balance's rows are
+//! `A_j (cos θ_i, sin θ_i)`. The shapes are checked once a solve
+//! ([`ShapeValues`]); where they are so, every combination `Σ_c a_c ψ_c`
+//! (the elastic field, the gap direction of a column product, the gap
+//! residual) is formed on the `n_θ` column values and spread along z, the
+//! compliance rows take the column sums `Σ_j A_j (p_ref P + p_asp)` first,
+//! and the rows go to the Newton solver as their profiles `ĝ`
+//! ([`RowLayout::Axial`]): `m n_θ` operations where `m N` were. An FE
+//! compliance with shapes that vary along z takes every product node by
+//! node ([`RowLayout::Nodal`]).
 
 use super::film_setup::FilmSetup;
 use super::{Bearing, Equilibrium, FilmRequest, FilmState, setup_memory};
-use crate::coupled::{BorderedFilm, wall_cap};
+use crate::coupled::{BorderedFilm, RowLayout, wall_cap};
 use crate::elastic::{Compliance, Elastic, ModalState};
 use crate::error::{InputField, KernelError};
 use crate::film::{
@@ -421,20 +434,36 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
         self.modes.gap_residual(&f[2..])
     }
 
-    fn load_rows(&self, rows: &mut [T]) {
+    fn load_rows(&self, rows: &mut [T]) -> RowLayout {
         let grid = *self.grid();
-        let n = grid.len();
-        let (position, compliance) = rows.split_at_mut(2 * n);
-        let (gx, gy) = position.split_at_mut(n);
-        self.film.fill_load_rows(gx, gy);
-        let nz = grid.n_z();
-        for (c, row) in compliance.chunks_exact_mut(n).enumerate() {
-            for (i, column) in row.chunks_exact_mut(nz).enumerate() {
-                for (g, w) in column.iter_mut().zip(self.modes.column_weights(c, i)) {
-                    *g = w * self.modes.p_ref;
+        let values = &self.modes.values;
+        let (len, layout) = if values.axial {
+            (grid.n_theta(), RowLayout::Axial)
+        } else {
+            (grid.len(), RowLayout::Nodal)
+        };
+        let (position, compliance) = rows.split_at_mut(2 * len);
+        let (gx, gy) = position.split_at_mut(len);
+        let compliance = compliance[..(self.border.len() - 2) * len].chunks_exact_mut(len);
+        if values.axial {
+            self.film.fill_load_profiles(gx, gy);
+            for (row, weights) in compliance.zip(self.modes.weighted.chunks_exact(len)) {
+                for (g, w) in row.iter_mut().zip(weights) {
+                    *g = *w * self.modes.p_ref;
+                }
+            }
+        } else {
+            self.film.fill_load_rows(gx, gy);
+            let nz = grid.n_z();
+            for (c, row) in compliance.enumerate() {
+                for (i, column) in row.chunks_exact_mut(nz).enumerate() {
+                    for (g, w) in column.iter_mut().zip(self.modes.column_weights(c, i)) {
+                        *g = w * self.modes.p_ref;
+                    }
                 }
             }
         }
+        layout
     }
 
     fn jacobian(
