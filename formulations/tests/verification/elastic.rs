@@ -234,16 +234,32 @@ fn p_theta_soft_compliance_converges() {
 /// and by the partitioned iteration: both stop at the same tolerances, so
 /// they agree to them (position and peak pressure within 1e-6 relative, as
 /// the modal and full solves above), and the monolithic solve is a single
-/// coupled Newton solve (no fallback) in fewer Newton iterations.
+/// coupled Newton solve (no fallback) in fewer Newton iterations. The
+/// ring's shapes are constant along z (the monolithic border's axial rows);
+/// the same shapes scaled by `1 + ζ²/4` along the bearing are not (its
+/// nodal rows).
 #[test]
 fn complementarity_monolithic_equals_partitioned() {
     let (nt, nz) = (48, 16);
-    let (shapes, values) = ring_modes(nt, nz, 3e-9);
+    let (ring, values) = ring_modes(nt, nz, 3e-9);
+    let varying: Vec<f64> = ring
+        .iter()
+        .enumerate()
+        .map(|(k, v)| {
+            let zeta = -1.0 + 2.0 * (k % nz) as f64 / (nz - 1) as f64;
+            v * (1.0 + 0.25 * zeta * zeta)
+        })
+        .collect();
+    for shapes in [ring, varying] {
+        monolithic_equals_partitioned(nt, nz, &shapes, &values);
+    }
+}
+
+/// [`complementarity_monolithic_equals_partitioned`] for the modal
+/// compliance `shapes`, `values` on an `nt × nz` grid.
+fn monolithic_equals_partitioned(nt: usize, nz: usize, shapes: &[f64], values: &[f64]) {
     let elastic = Elastic {
-        compliance: Compliance::Modal {
-            shapes: &shapes,
-            values: &values,
-        },
+        compliance: Compliance::Modal { shapes, values },
         offset: None,
     };
     let run = |coupling| {
