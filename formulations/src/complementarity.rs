@@ -697,6 +697,7 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
 /// sums (`j mod 4`, added as `(s₀ + s₂) + (s₁ + s₃)`, the `nz mod 4` last
 /// terms after them): four short chains the compiler keeps in one vector
 /// register instead of one chain of `nz` additions.
+#[inline]
 fn column_sums<'o, T: Real>(w: &[T], v: &[T], nz: usize, out: &'o mut [T]) -> &'o [T] {
     let columns = v.len() / nz;
     let pairs = w.chunks_exact(nz).zip(v.chunks_exact(nz));

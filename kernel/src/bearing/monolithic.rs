@@ -131,9 +131,12 @@ impl<'a, T: Real> ShapeValues<'a, T> {
         memory: &mut Memory<'m, T>,
     ) -> Result<Self, KernelError> {
         let nz = grid.n_z();
-        let axial = shapes
-            .chunks_exact(nz)
-            .all(|column| column.iter().all(|v| *v == column[0]));
+        // Without a branch per value (vectorised): a cycle step runs this
+        // once, over every value of every shape.
+        let axial = shapes.chunks_exact(nz).all(|column| {
+            let first = column[0];
+            column.iter().fold(true, |same, v| same & (*v == first))
+        });
         if !axial {
             return Ok(Self {
                 data: shapes,
