@@ -399,8 +399,6 @@ struct BorderBuffers<'s, T> {
     /// The layout [`BorderedFilm::load_rows`] wrote `rows` in.
     layout: RowLayout,
     grid: Grid<T>,
-    /// The node areas `A_j` along a grid column (axial rows).
-    areas: &'s mut [T],
     columns: &'s mut [T],
     solved: &'s mut [T],
     /// `G`, row `q` at `q n`; after [`BorderBuffers::eliminate_rows`] its
@@ -436,17 +434,11 @@ struct BorderBuffers<'s, T> {
 /// and a row (34 kB) fit a 64 kB first-level cache.
 const SCHUR_BLOCK: usize = 128;
 
-/// Memory of the border buffers of `len` unknowns on `grid`, with the two
-/// gathered vectors of the products with `G` and the node areas (none
-/// without a border).
-fn border_memory<T: Real>(grid: &Grid<T>, len: usize) -> MemReq {
-    let (active, areas) = if len > 0 {
-        (grid.len(), grid.n_z())
-    } else {
-        (0, 0)
-    };
-    let n = grid.len();
-    MemReq::reals(4 * n * len + 3 * len * len + 4 * len + 4 * active + areas)
+/// Memory of the border buffers of `len` unknowns on `n` nodes, with the
+/// two gathered vectors of the products with `G` (none without a border).
+const fn border_memory(n: usize, len: usize) -> MemReq {
+    let active = if len > 0 { n } else { 0 };
+    MemReq::reals(4 * n * len + 3 * len * len + 4 * len + 4 * active)
         .and(MemReq::indices(len + active))
 }
 
@@ -459,7 +451,7 @@ fn film_memory<T: Real, L: LinearSolver<T>>(linear: &L, grid: &Grid<T>, border: 
     // residual of the merit, and the start kept for a restart with
     // Fischer–Burmeister.
     MemReq::reals(14 * n + unknowns * 2)
-        .and(border_memory(grid, border))
+        .and(border_memory(n, border))
         .and(MemReq::flags(2 * n))
         .and(linear.memory(grid))
         .and(gmres_memory(unknowns, L::KRYLOV_MAX))
@@ -504,15 +496,10 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
         let n = grid.len();
         // The compaction of `G` (none without a border).
         let active = if len > 0 { n } else { 0 };
-        let areas = mem.take_reals(if len > 0 { grid.n_z() } else { 0 })?;
-        for (j, a) in areas.iter_mut().enumerate() {
-            *a = grid.area(j);
-        }
         Ok(Self {
             len,
             layout: RowLayout::Nodal,
             grid: *grid,
-            areas,
             columns: mem.take_reals(n * len)?,
             solved: mem.take_reals(n * len)?,
             rows: mem.take_reals(n * len)?,
@@ -578,7 +565,7 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
                 let k = i * nz + j;
                 let void = buf.primary_is_void[k] != 0;
                 *offset = if void { buf.offset[k] } else { T::zero() };
-                *weight = self.areas[j];
+                *weight = self.grid.area(j);
             }
         }
         let sums = column_sums(

@@ -79,9 +79,9 @@ pub(crate) struct Modes<'a, T> {
     /// `Ψ` column-major: mode `c` at `shapes[c N .. (c + 1) N]`.
     pub(crate) shapes: &'a [T],
     /// `Ψ` as its products read it ([`ShapeValues`]).
-    pub(crate) values: ShapeValues<'a, T>,
+    pub(crate) layout: ShapeValues<'a, T>,
     /// `Λ`, m/N.
-    pub(crate) values_of_modes: &'a [T],
+    pub(crate) values: &'a [T],
     /// `w_c = max_k |ψ_ck| / c`, clearances per unit amplitude.
     pub(crate) scales: &'a [T],
     /// The pressure-independent offset of the gap, m per node.
@@ -93,7 +93,7 @@ pub(crate) struct Modes<'a, T> {
     /// `c`, m.
     pub(crate) clearance: T,
     /// The compliance rows' weights without the node areas, `w_c λ_c R²
-    /// ψ_ck` (m per Pa per unit area), laid out as [`Modes::values`]: the
+    /// ψ_ck` (m per Pa per unit area), laid out as [`Modes::layout`]: the
     /// weight of node `k = (i, j)` is this times `A_j`.
     pub(crate) weighted: &'a [T],
     /// The node areas `A_j` along a grid column.
@@ -218,46 +218,41 @@ impl<T: Real> Modes<'_, T> {
 
     /// The elastic field `Ψ a + δ_off` (m per node) of border amplitudes `b`.
     fn field(&self, b: &[T], out: &mut [T]) {
-        self.values.combine(out, b.len(), |c| b[c] / self.scales[c]);
+        self.layout.combine(out, b.len(), |c| b[c] / self.scales[c]);
         match self.offset {
-            Some(offset) => self.values.spread(out, |_, k, v| offset[k] + v),
-            None => self.values.spread(out, |_, _, v| v),
+            Some(offset) => self.layout.spread(out, |_, k, v| offset[k] + v),
+            None => self.layout.spread(out, |_, _, v| v),
         }
     }
 
     /// Fills [`Modes::weighted`] into `out` (`m` times the values' length).
     fn fill_weights(&self, out: &mut [T]) {
-        let len = self.values.len;
+        let len = self.layout.len;
         for (c, row) in out.chunks_exact_mut(len).enumerate() {
-            let factor = self.scales[c] * self.values_of_modes[c] * self.r2;
-            for (g, v) in row.iter_mut().zip(self.values.mode(c)) {
+            let factor = self.scales[c] * self.values[c] * self.r2;
+            for (g, v) in row.iter_mut().zip(self.layout.mode(c)) {
                 *g = factor * *v;
             }
         }
     }
 
-    /// The compliance row weights `w_ck` (m per Pa) of mode `c` along
-    /// grid column `i`.
-    fn column_weights(&self, c: usize, i: usize) -> impl Iterator<Item = T> + '_ {
-        let values = &self.values;
-        let row = &self.weighted[c * values.len..(c + 1) * values.len];
-        self.areas
-            .iter()
-            .enumerate()
-            .map(move |(j, a)| row[values.index(i, j)] * *a)
+    /// The compliance row weight `w_ck` (m per Pa) of mode `c` at node
+    /// `k = (i, j)`.
+    fn weight(&self, c: usize, i: usize, j: usize) -> T {
+        self.weighted[c * self.layout.len + self.layout.index(i, j)] * self.areas[j]
     }
 
     /// `max_k |Σ_c ψ_ck r_c / w_c| / c` for scaled rows `r`, in blocks of
     /// values (each shape read in order). At most `Σ_c |r_c|`, since
     /// `|ψ_ck| ≤ w_c c` ([`BorderedFilm::extra_residual`]'s bound).
     fn gap_residual(&self, r: &[T]) -> T {
-        let len = self.values.len;
+        let len = self.layout.len;
         let mut worst = T::zero();
         let mut start = 0;
         while start < len {
             let end = (start + BLOCK).min(len);
             let gap = &mut [T::zero(); BLOCK][..end - start];
-            add_columns(gap, &self.values.data[start..], len, r.len(), |c| {
+            add_columns(gap, &self.layout.data[start..], len, r.len(), |c| {
                 r[c] / self.scales[c]
             });
             worst = gap.iter().fold(worst, |w, g| w.max(g.abs()));
@@ -344,7 +339,7 @@ impl<'a, T: Real, A: AsperityModel<T>> ModalSetup<'a, T, A> {
     /// mode, and blocks without load (cavitated, out of contact) skipped.
     fn compliance_rows(&self, p: &[T], out: &mut [T]) {
         let nz = self.grid().n_z();
-        let values = &self.modes.values;
+        let values = &self.modes.layout;
         let contact = self.film.asperity_pressure();
         let p_ref = self.modes.p_ref;
         for (o, b) in out.iter_mut().zip(&self.border[2..]) {
@@ -439,7 +434,7 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
 
     fn load_rows(&self, rows: &mut [T]) -> RowLayout {
         let grid = *self.grid();
-        let values = &self.modes.values;
+        let values = &self.modes.layout;
         let (len, layout) = if values.axial {
             (grid.n_theta(), RowLayout::Axial)
         } else {
@@ -460,8 +455,8 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
             let nz = grid.n_z();
             for (c, row) in compliance.enumerate() {
                 for (i, column) in row.chunks_exact_mut(nz).enumerate() {
-                    for (g, w) in column.iter_mut().zip(self.modes.column_weights(c, i)) {
-                        *g = w * self.modes.p_ref;
+                    for (j, g) in column.iter_mut().enumerate() {
+                        *g = self.modes.weight(c, i, j) * self.modes.p_ref;
                     }
                 }
             }
@@ -525,12 +520,7 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
             let modal = modal_rows
                 .chunks_exact_mut(len)
                 .enumerate()
-                .map(|(mode, row)| {
-                    let weight = modes.weighted
-                        [mode * modes.values.len + modes.values.index(k / nz, k % nz)]
-                        * modes.areas[k % nz];
-                    (row, weight * *slope)
-                });
+                .map(|(mode, row)| (row, modes.weight(mode, k / nz, k % nz) * *slope));
             for (row, factor) in rows.into_iter().chain(modal) {
                 for (ej, d) in row.iter_mut().zip(&*dh_k) {
                     *ej += factor * *d;
@@ -562,11 +552,11 @@ impl<T: Real, A: AsperityModel<T>> BorderedFilm<T> for ModalSetup<'_, T, A> {
         let s = &mut self.scratch;
         let inv_c = T::one() / self.modes.clearance;
         let modes = &self.modes;
-        modes.values.combine(s.direction, v.len() - 2, |c| {
+        modes.layout.combine(s.direction, v.len() - 2, |c| {
             v[c + 2] * inv_c / modes.scales[c]
         });
         let film = &self.film;
-        modes.values.spread(s.direction, |i, _, d| {
+        modes.layout.spread(s.direction, |i, _, d| {
             let (sin, cos) = film.trig(i);
             d - (v[0] * cos + v[1] * sin)
         });
@@ -631,8 +621,8 @@ impl<T: Real, C: CavitationModel<T>, A: AsperityModel<T>> Bearing<T, C, A> {
         }
         let modes = Modes {
             shapes,
-            values: shape_values,
-            values_of_modes: values,
+            layout: shape_values,
+            values,
             scales,
             offset: elastic.offset,
             p_ref: self.pressure_scale(op),
