@@ -568,19 +568,15 @@ impl<'s, T: Real> BorderBuffers<'s, T> {
                 *weight = self.grid.area(j);
             }
         }
-        let sums = column_sums(
+        column_sums(
             self.active_slope,
             self.void_offset,
             nz,
             &mut *self.solved_active,
         );
-        let rows = Strided {
-            data: self.rows,
-            stride: self.grid.n_theta(),
-            count: self.len,
-        };
+        let sums = &self.solved_active[..self.grid.n_theta()];
         let residual = &*self.residual;
-        row_products(rows, sums, |q, g| rhs[q] = -residual[q] - g);
+        row_products(self.active_rows(), sums, |q, g| rhs[q] = -residual[q] - g);
         for (k, weight) in self.active_slope.iter_mut().enumerate() {
             if buf.primary_is_void[k] != 0 {
                 *weight *= buf.slope[k];

@@ -351,15 +351,16 @@ impl<'a, T: Real, A: AsperityModel<T>> ModalSetup<'a, T, A> {
             let end = (start + BLOCK).min(values.len);
             let load = &mut [T::zero(); BLOCK][..end - start];
             let nodes = start * run..end * run;
+            let (p, contact) = (&p[nodes.clone()], &contact[nodes.clone()]);
             // The node's axial index `j`, counted along (`start run` is a
             // multiple of `n_z` for axial values, any node for nodal ones).
             let mut j = nodes.start % nz;
-            for (k, (p, a)) in nodes
-                .clone()
-                .zip(p[nodes.clone()].iter().zip(&contact[nodes]))
-            {
-                load[k / run - start] += self.modes.areas[j] * (p_ref * *p + *a);
-                j = if j + 1 == nz { 0 } else { j + 1 };
+            let value_nodes = p.chunks_exact(run).zip(contact.chunks_exact(run));
+            for (l, (p, contact)) in load.iter_mut().zip(value_nodes) {
+                for (p, a) in p.iter().zip(contact) {
+                    *l += self.modes.areas[j] * (p_ref * *p + *a);
+                    j = if j + 1 == nz { 0 } else { j + 1 };
+                }
             }
             if load.iter().any(|l| *l != T::zero()) {
                 let weights = Strided {
